@@ -1,0 +1,1 @@
+//! Adaptive deformation laws (SPEC §4.7).

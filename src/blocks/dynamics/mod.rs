@@ -1,0 +1,1 @@
+//! The controller's model boxes (SPEC §4.6).

@@ -1,0 +1,1 @@
+//! The kinematic block (SPEC §4.3).

@@ -1,0 +1,189 @@
+//! `ChainFilter`: the chain low-pass filter of Eqs. 10 and 17.
+
+use crate::blocks::{check_finite, check_vector, derivative_signal};
+use crate::engine::{
+    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem,
+    Setup, Signal,
+};
+use serde::{Deserialize, Serialize};
+
+/// Chain low-pass filter (Eq. 10 with `order = 3`, Eq. 17 with `order = 4`;
+/// SPEC §4.2): `(lambda + d/dt)^n q_s = lambda^n q_o`, discretised with
+/// explicit Euler. Per component, with state `z = [z_0 .. z_{n-1}]`
+/// estimating `q, qd, ..., q^(n-1)` and input `u = q_o(k)`:
+///
+/// ```text
+/// z+_j     = z_j + dt*z_{j+1}                                    (j < n-1)
+/// z+_{n-1} = z_{n-1} + dt*(lambda^n u - sum_{j<n} C(n,j) lambda^(n-j) z_j)
+/// ```
+///
+/// The outputs at cycle `k` are `z+` (they already use `q_o(k)`: the block
+/// is feedthrough) and the update stores `z+`. With `lambda*dt = 1` the
+/// update matrix is nilpotent: the filter is a finite impulse response that
+/// settles exactly in `n` cycles (SPEC §7), a property of the paper's
+/// settings.
+///
+/// - Parameters: `order` (`n >= 1`), `lambda` (1/s, > 0), `initial`
+///   (`q(0)`, one per component; the derivatives start at 0).
+/// - Inputs: `u` (dimension of `initial`, any motion kind).
+/// - Outputs: `q`, `qd`, `qdd`, `qddd`, then `q4`, `q5`, ... (`n` in all;
+///   kinds shifted from the input's), all feedthrough.
+/// - State: `z` (`n` values per component).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChainFilter {
+    /// Order `n` of the chain.
+    pub order: usize,
+    /// Cut-off `lambda` (1/s).
+    pub lambda: f64,
+    /// Initial value of `q`, per component.
+    pub initial: Vec<f64>,
+    /// State `z`, component-major (`z[i*n + j]` is derivative `j` of
+    /// component `i`).
+    #[serde(skip)]
+    pub z: Vec<f64>,
+    #[serde(skip)]
+    coeff: Vec<f64>,
+    #[serde(skip)]
+    gain: f64,
+    #[serde(skip)]
+    dt: f64,
+}
+
+/// Output port names of a filter of order `n`.
+fn port_name(j: usize) -> String {
+    match j {
+        0 => "q".into(),
+        1 => "qd".into(),
+        2 => "qdd".into(),
+        3 => "qddd".into(),
+        j => format!("q{j}"),
+    }
+}
+
+fn binomial(n: usize, k: usize) -> f64 {
+    (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
+}
+
+impl ChainFilter {
+    /// A filter of order `order` and cut-off `lambda` starting at `initial`.
+    pub fn new(order: usize, lambda: f64, initial: Vec<f64>) -> Self {
+        ChainFilter {
+            order,
+            lambda,
+            initial,
+            z: Vec::new(),
+            coeff: Vec::new(),
+            gain: 0.0,
+            dt: 0.0,
+        }
+    }
+
+    /// `lambda^n u - sum_j C(n,j) lambda^(n-j) z_j` for component `i`.
+    #[inline]
+    fn drive(&self, i: usize, u: f64) -> f64 {
+        let n = self.order;
+        let z = &self.z[i * n..(i + 1) * n];
+        z.iter()
+            .zip(&self.coeff)
+            .fold(self.gain * u, |acc, (z, c)| acc - c * z)
+    }
+}
+
+#[typetag::serde]
+impl Block for ChainFilter {
+    fn inputs(&self) -> Vec<InputPort> {
+        vec![InputPort::any("u").with_dim(self.initial.len())]
+    }
+    fn outputs(&self, inputs: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem> {
+        let kind = inputs[0].map(|s| s.kind);
+        if let Some(k) = kind
+            && k.nth_derivative(self.order.saturating_sub(1)).is_none()
+        {
+            return Err(PortProblem::new(
+                "u",
+                format!(
+                    "a {k} signal has no {} derivatives to estimate",
+                    self.order - 1
+                ),
+            ));
+        }
+        Ok((0..self.order)
+            .map(|j| {
+                let s = kind.map(|k| derivative_signal(self.initial.len(), k, j));
+                OutputPort::feedthrough(port_name(j), s)
+            })
+            .collect())
+    }
+    fn check_parameters(&self) -> Vec<ParamProblem> {
+        let mut p = Vec::new();
+        if self.order == 0 {
+            p.push(ParamProblem::new(
+                "order",
+                "must be at least 1 (the paper uses 3 for the arm, 4 for the springs)",
+            ));
+        }
+        check_finite("lambda", self.lambda, &mut p);
+        if self.lambda <= 0.0 {
+            p.push(ParamProblem::new(
+                "lambda",
+                format!(
+                    "must be positive (a non-positive cut-off makes the filter unstable), got {}",
+                    self.lambda
+                ),
+            ));
+        }
+        check_vector("initial", &self.initial, &mut p);
+        p
+    }
+    fn prepare(&mut self, setup: &Setup<'_>) -> Result<(), String> {
+        let n = self.order;
+        self.dt = setup.dt;
+        self.gain = self.lambda.powi(n as i32);
+        self.coeff = (0..n)
+            .map(|j| binomial(n, j) * self.lambda.powi((n - j) as i32))
+            .collect();
+        self.z = vec![0.0; n * self.initial.len()];
+        self.reset();
+        Ok(())
+    }
+    fn reset(&mut self) {
+        let n = self.order;
+        self.z.fill(0.0);
+        for (i, q0) in self.initial.iter().enumerate() {
+            self.z[i * n] = *q0;
+        }
+    }
+    fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        let n = self.order;
+        for (i, &ui) in u.get(0).iter().enumerate() {
+            let acc = self.drive(i, ui);
+            let z = &self.z[i * n..(i + 1) * n];
+            for j in 0..n - 1 {
+                y.get_mut(j)[i] = z[j] + self.dt * z[j + 1];
+            }
+            y.get_mut(n - 1)[i] = z[n - 1] + self.dt * acc;
+        }
+        Ok(())
+    }
+    fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        let n = self.order;
+        for (i, &ui) in u.get(0).iter().enumerate() {
+            let acc = self.drive(i, ui);
+            // ascending order: z_j uses the old z_{j+1}
+            let z = &mut self.z[i * n..(i + 1) * n];
+            for j in 0..n - 1 {
+                z[j] += self.dt * z[j + 1];
+            }
+            z[n - 1] += self.dt * acc;
+        }
+        Ok(())
+    }
+}
+
+crate::register_block!(
+    ChainFilter,
+    "Eqs. 10, 17: (lambda + d/dt)^n q_s = lambda^n q_o, Euler-discretised (SPEC 4.2)",
+    || Box::new(ChainFilter::new(4, 1000.0, vec![1.0, 2.5]))
+);
+

@@ -1,0 +1,58 @@
+//! The blocks, one file each, grouped by what they are in the paper's
+//! diagrams.
+//!
+//! | folder | blocks |
+//! |---|---|
+//! | [`sources`] | `Constant`, `Ramp`, `Sine`, `TanhSine`: nominal trajectories with exact derivatives |
+//! | [`measurement`] | `GaussianNoise`, `ChainFilter`, `BackwardDifference` |
+//! | [`routing`] | `Delay`, `Select`, `Mux`, `Gain`, `Sum` |
+//! | [`kinematic`] | `Kinematic`: the purely kinematic prescription (Eqs. 9a, 9b, 16) |
+//! | [`dynamics`] | `InverseDynamics`, `AffineModel`, `SpringsJerkInverse`: the controller's model boxes |
+//! | [`deformation`] | `AbstractRotation`, `LinearIteration`, `Rfpt`: the adaptive deformation laws |
+//! | [`plant`] | `Plant`: the controlled system, integrated by Euler |
+
+pub mod deformation;
+pub mod dynamics;
+pub mod kinematic;
+pub mod measurement;
+pub mod plant;
+pub mod routing;
+pub mod sources;
+
+pub use deformation::*;
+pub use dynamics::*;
+pub use kinematic::*;
+pub use plant::*;
+
+pub use measurement::{BackwardDifference, ChainFilter, GaussianNoise};
+pub use routing::{Delay, Gain, Mux, Select, Sum};
+pub use sources::{Constant, Ramp, Sine, TanhSine};
+
+use crate::engine::{Kind, ParamProblem, Signal};
+
+/// Problems for a vector parameter that is empty or has non-finite entries.
+pub(crate) fn check_vector(name: &str, v: &[f64], problems: &mut Vec<ParamProblem>) {
+    if v.is_empty() {
+        problems.push(ParamProblem::new(name, "must have at least one component"));
+    }
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        problems.push(ParamProblem::new(name, format!("must be finite, got {x}")));
+    }
+}
+
+/// A problem for a scalar parameter that is not finite.
+pub(crate) fn check_finite(name: &str, v: f64, problems: &mut Vec<ParamProblem>) {
+    if !v.is_finite() {
+        problems.push(ParamProblem::new(name, format!("must be finite, got {v}")));
+    }
+}
+
+/// The type of the `order`-th derivative of a signal of kind `kind`
+/// (`scalar` past `jerk`).
+pub(crate) fn derivative_signal(dim: usize, kind: Kind, order: usize) -> Signal {
+    Signal::new(dim, kind.nth_derivative(order).unwrap_or(Kind::Scalar))
+}
+
+fn default_position() -> Kind {
+    Kind::Position
+}

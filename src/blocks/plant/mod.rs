@@ -1,0 +1,1 @@
+//! The plant (SPEC §4.5).

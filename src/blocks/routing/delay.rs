@@ -1,0 +1,82 @@
+//! `Delay`: the unit delay `z^-1`.
+
+use crate::blocks::check_vector;
+use crate::engine::{
+    Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
+    Setup, Signal,
+};
+use serde::{Deserialize, Serialize};
+
+/// Unit delay `z^-1` (SPEC §4.8): `y(k) = u(k-1)`, `y(0) = initial`. Its
+/// output is not feedthrough, so it breaks feedback loops: the paper's
+/// "delay" boxes that feed the previous deformed value back to the
+/// adaptive deformation.
+///
+/// - Parameters: `initial` (vector), `kind` (optional; default: the kind of
+///   the input).
+/// - Inputs: `u` (dimension of `initial`). Outputs: `y` (state only).
+/// - State: the stored value.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Delay {
+    /// Output at cycle 0.
+    pub initial: Vec<f64>,
+    /// Kind of the signal, when it cannot be inferred from the input.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<Kind>,
+    /// The stored value `u(k-1)`.
+    #[serde(skip)]
+    pub state: Vec<f64>,
+}
+
+impl Delay {
+    /// A delay starting at `initial`.
+    pub fn new(initial: Vec<f64>) -> Self {
+        Delay {
+            initial,
+            kind: None,
+            state: Vec::new(),
+        }
+    }
+}
+
+#[typetag::serde]
+impl Block for Delay {
+    fn inputs(&self) -> Vec<InputPort> {
+        vec![InputPort {
+            name: "u".into(),
+            dim: Some(self.initial.len()),
+            kind: self.kind,
+        }]
+    }
+    fn outputs(&self, inputs: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem> {
+        let kind = self.kind.or(inputs[0].map(|s| s.kind));
+        let s = kind.map(|k| Signal::new(self.initial.len(), k));
+        Ok(vec![OutputPort::state("y", s)])
+    }
+    fn check_parameters(&self) -> Vec<ParamProblem> {
+        let mut p = Vec::new();
+        check_vector("initial", &self.initial, &mut p);
+        p
+    }
+    fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
+        self.reset();
+        Ok(())
+    }
+    fn reset(&mut self) {
+        self.state.clear();
+        self.state.extend_from_slice(&self.initial);
+    }
+    fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        y.get_mut(0).copy_from_slice(&self.state);
+        Ok(())
+    }
+    fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        self.state.copy_from_slice(u.get(0));
+        Ok(())
+    }
+}
+
+crate::register_block!(Delay, "unit delay y(k) = u(k-1), y(0) = initial (SPEC 4.8)", || {
+    Box::new(Delay::new(vec![0.0]))
+});

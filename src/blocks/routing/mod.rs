@@ -1,0 +1,15 @@
+//! Routing and arithmetic (SPEC §4.8): what the paper's figures draw as
+//! arrows, forks and delay boxes. All of them take the kind and dimension of
+//! what feeds them.
+
+mod delay;
+mod gain;
+mod mux;
+mod select;
+mod sum;
+
+pub use delay::Delay;
+pub use gain::Gain;
+pub use mux::Mux;
+pub use select::Select;
+pub use sum::Sum;

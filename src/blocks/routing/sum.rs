@@ -1,0 +1,81 @@
+//! `Sum`: signed sum of several inputs.
+
+use crate::engine::{
+    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Setup,
+    Signal,
+};
+use serde::{Deserialize, Serialize};
+
+/// Sum (SPEC §4.8): `y = sum_i signs[i] * u_i`. The inputs must share one
+/// dimension and one kind.
+///
+/// - Parameters: `signs` (one factor per input, usually `1.0` or `-1.0`).
+/// - Inputs: `u0`, `u1`, ... Outputs: `y` (type of the inputs, feedthrough).
+/// - State: none.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sum {
+    /// Factor of each input.
+    pub signs: Vec<f64>,
+}
+
+impl Sum {
+    /// A sum with the given factors.
+    pub fn new(signs: Vec<f64>) -> Self {
+        Sum { signs }
+    }
+}
+
+#[typetag::serde]
+impl Block for Sum {
+    fn inputs(&self) -> Vec<InputPort> {
+        (0..self.signs.len())
+            .map(|i| InputPort::any(format!("u{i}")))
+            .collect()
+    }
+    fn outputs(&self, inputs: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem> {
+        let first = inputs.iter().flatten().next().copied();
+        for (i, s) in inputs.iter().enumerate() {
+            if let (Some(s), Some(f)) = (s, first)
+                && *s != f
+            {
+                return Err(PortProblem::new(
+                    format!("u{i}"),
+                    format!("is {s} but the first input is {f}: a sum adds signals of one kind and dimension"),
+                ));
+            }
+        }
+        let all_known = inputs.iter().all(Option::is_some);
+        Ok(vec![OutputPort::feedthrough(
+            "y",
+            if all_known { first } else { None },
+        )])
+    }
+    fn check_parameters(&self) -> Vec<ParamProblem> {
+        let mut p = Vec::new();
+        if self.signs.is_empty() {
+            p.push(ParamProblem::new("signs", "must have one entry per input"));
+        }
+        crate::blocks::check_vector("signs", &self.signs, &mut p);
+        p.dedup();
+        p
+    }
+    fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
+        Ok(())
+    }
+    fn reset(&mut self) {}
+    fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        let y = y.get_mut(0);
+        y.fill(0.0);
+        for (i, s) in self.signs.iter().enumerate() {
+            for (y, u) in y.iter_mut().zip(u.get(i)) {
+                *y += s * u;
+            }
+        }
+        Ok(())
+    }
+}
+
+crate::register_block!(Sum, "y = sum_i signs[i] u_i (SPEC 4.8)", || Box::new(Sum::new(vec![
+    1.0, -1.0
+])));

@@ -1,0 +1,125 @@
+//! `TanhSine`: the deformed, shifted sinusoid of Eq. 18.
+
+use super::{trajectory_outputs, write_jet};
+use crate::blocks::check_finite;
+use crate::engine::{
+    Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
+    Setup, Signal,
+};
+use serde::{Deserialize, Serialize};
+
+/// The springs' nominal trajectory, Eq. 18 (SPEC §4.1):
+/// `q(t) = tanh(t/T) * A_o * tanh(A_i*sin(Omega*t)) + S`,
+/// with exact derivatives to order 3 (chain and Leibniz rules on the jets of
+/// `tanh`, no finite differences).
+///
+/// - Parameters: `t_rise` (`T`, s, > 0), `a_o` (`A_o`), `a_i` (`A_i`),
+///   `omega` (`Omega`, 1/s), `shift` (`S`); `kind` (default `Position`).
+/// - Inputs: none. Outputs: `q`, `qd`, `qdd`, `qddd` (dimension 1).
+/// - State: none.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TanhSine {
+    /// Rise time `T` (s).
+    pub t_rise: f64,
+    /// Outer amplitude `A_o`.
+    pub a_o: f64,
+    /// Inner deformation factor `A_i`.
+    pub a_i: f64,
+    /// Circular frequency `Omega` (1/s).
+    pub omega: f64,
+    /// Shift `S`.
+    pub shift: f64,
+    /// Kind of `q`.
+    #[serde(default = "crate::blocks::default_position")]
+    pub kind: Kind,
+}
+
+/// Derivatives 0..=3 of `tanh(u(t))` from those of `u(t)`.
+pub fn tanh_jet(u: [f64; 4]) -> [f64; 4] {
+    let th = u[0].tanh();
+    let s = 1.0 - th * th; // sech^2
+    let (u1, u2, u3) = (u[1], u[2], u[3]);
+    [
+        th,
+        s * u1,
+        s * u2 - 2.0 * th * s * u1 * u1,
+        s * u3 - 6.0 * th * s * u1 * u2 + (4.0 * th * th * s - 2.0 * s * s) * u1 * u1 * u1,
+    ]
+}
+
+/// Derivatives 0..=3 of the product `f g` (Leibniz rule).
+pub fn product_jet(f: [f64; 4], g: [f64; 4]) -> [f64; 4] {
+    [
+        f[0] * g[0],
+        f[1] * g[0] + f[0] * g[1],
+        f[2] * g[0] + 2.0 * f[1] * g[1] + f[0] * g[2],
+        f[3] * g[0] + 3.0 * f[2] * g[1] + 3.0 * f[1] * g[2] + f[0] * g[3],
+    ]
+}
+
+impl TanhSine {
+    /// The jet `[q, qd, qdd, qddd]` at time `t`.
+    pub fn jet(&self, t: f64) -> [f64; 4] {
+        let inv = 1.0 / self.t_rise;
+        let rise = tanh_jet([t * inv, inv, 0.0, 0.0]);
+        let w = self.omega;
+        let (s, c) = (w * t).sin_cos();
+        let a = self.a_i;
+        let inner = tanh_jet([a * s, a * w * c, -a * w * w * s, -a * w * w * w * c]);
+        let wave = inner.map(|v| self.a_o * v);
+        let mut q = product_jet(rise, wave);
+        q[0] += self.shift;
+        q
+    }
+}
+
+#[typetag::serde]
+impl Block for TanhSine {
+    fn inputs(&self) -> Vec<InputPort> {
+        Vec::new()
+    }
+    fn outputs(&self, _: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem> {
+        Ok(trajectory_outputs(1, self.kind))
+    }
+    fn check_parameters(&self) -> Vec<ParamProblem> {
+        let mut p = Vec::new();
+        for (n, v) in [
+            ("t_rise", self.t_rise),
+            ("a_o", self.a_o),
+            ("a_i", self.a_i),
+            ("omega", self.omega),
+            ("shift", self.shift),
+        ] {
+            check_finite(n, v, &mut p);
+        }
+        if self.t_rise <= 0.0 {
+            p.push(ParamProblem::new(
+                "t_rise",
+                format!("must be positive, got {}", self.t_rise),
+            ));
+        }
+        p
+    }
+    fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
+        Ok(())
+    }
+    fn reset(&mut self) {}
+    fn output(&mut self, c: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        write_jet(y, 0, self.jet(c.t));
+        Ok(())
+    }
+}
+
+crate::register_block!(
+    TanhSine,
+    "Eq. 18: q = tanh(t/T) A_o tanh(A_i sin(Omega t)) + S",
+    || Box::new(TanhSine {
+        t_rise: 3.0,
+        a_o: 0.5,
+        a_i: 2.0,
+        omega: 2.0,
+        shift: 2.5,
+        kind: Kind::Position,
+    })
+);

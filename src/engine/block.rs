@@ -1,0 +1,224 @@
+//! The [`Block`] trait: what every block of a graph implements.
+//!
+//! # Discrete-time semantics (SPEC §2)
+//!
+//! Time advances in digital cycles of length `dt`; cycle `k` has time
+//! `t_k = k*dt`, `k = 0, 1, ..., N-1`. A block has parameters (fixed after
+//! loading), a state (changed only by [`Block::update`]), input ports and
+//! output ports. In every cycle the engine
+//!
+//! 1. calls [`Block::output`] of every block, in an order in which each
+//!    *feedthrough* output is computed after every output it reads, then
+//! 2. calls [`Block::update`] of every block with the inputs of cycle `k`.
+//!
+//! An output that is not feedthrough depends on the state only, so it can be
+//! computed before its block's inputs are known: such outputs (a `Delay`, a
+//! `Plant`) break feedback loops. A loop made only of feedthrough outputs is
+//! an *algebraic loop* and is rejected at load time.
+//!
+//! What does a delay output at cycle 0? Its `initial` value: the state it was
+//! reset to. This is the semantics of Simulink's discrete sample time and of
+//! Drake's discrete systems.
+//!
+//! # Writing a block
+//!
+//! A block type is a serde struct of its parameters (with
+//! `#[serde(deny_unknown_fields)]`) plus skipped state fields, registered with
+//! `#[typetag::serde]` on its `impl Block` so that graph files can name it, and
+//! with [`crate::register_block!`] so that `fpiac blocks` lists it. A crate
+//! outside fpiac does the same.
+
+use super::port::{InputPort, Inputs, OutputPort, Outputs};
+use super::signal::Signal;
+use std::fmt;
+
+/// Where the simulation is: the cycle index, its time and the cycle length.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cycle {
+    /// Cycle index `k`, from 0.
+    pub k: usize,
+    /// Time of the cycle, `t = k*dt` (s).
+    pub t: f64,
+    /// Length of a digital cycle (s).
+    pub dt: f64,
+}
+
+impl Cycle {
+    /// Cycle `k` of a run with cycle length `dt`.
+    pub fn new(k: usize, dt: f64) -> Self {
+        Cycle {
+            k,
+            t: k as f64 * dt,
+            dt,
+        }
+    }
+}
+
+/// A run-time fault raised by a block: a domain error, a singular system, a
+/// norm beyond what a law allows. The engine adds the block name, the cycle
+/// and the time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fault {
+    /// What went wrong, in the block's terms.
+    pub message: String,
+}
+
+impl Fault {
+    /// A fault with the given message.
+    pub fn new(message: impl Into<String>) -> Self {
+        Fault {
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for Fault {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// An invalid parameter value, found when the graph is checked.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ParamProblem {
+    /// The parameter's name as written in graph files (`lambda`, `model.m1`).
+    pub param: String,
+    /// What is wrong with it, and the fix where one is obvious.
+    pub message: String,
+}
+
+impl ParamProblem {
+    /// A problem with parameter `param`.
+    pub fn new(param: impl Into<String>, message: impl Into<String>) -> Self {
+        ParamProblem {
+            param: param.into(),
+            message: message.into(),
+        }
+    }
+}
+
+/// What a block is told when a graph is built: the cycle length and the
+/// resolved types of its inputs, in declaration order.
+#[derive(Debug, Clone, Copy)]
+pub struct Setup<'a> {
+    /// Length of a digital cycle (s).
+    pub dt: f64,
+    /// The type of each input port, as resolved from the wires.
+    pub inputs: &'a [Signal],
+}
+
+/// A block of a controller graph.
+///
+/// See the [module documentation](self) for the evaluation order. `output`
+/// takes `&mut self` so that a block can use preallocated scratch space, but
+/// it must not change the block's *state*: only `update` does.
+#[typetag::serde]
+pub trait Block: BlockClone + fmt::Debug + Send + Sync {
+    /// The input ports, in order. Called at load time only.
+    fn inputs(&self) -> Vec<InputPort>;
+
+    /// The output ports, in order, given the types of the inputs inferred so
+    /// far (`None` where not yet known). Return `signal: None` for an output
+    /// whose type depends on an input that is still unknown. An `Err` names
+    /// an input port and what is wrong with its type. Called at load time
+    /// only.
+    fn outputs(&self, inputs: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem>;
+
+    /// Checks parameter values (`lambda > 0`, matching vector lengths, ...).
+    fn check_parameters(&self) -> Vec<ParamProblem> {
+        Vec::new()
+    }
+
+    /// Allocates state and scratch space for the resolved input types and
+    /// `dt`, then resets. Called once when the graph is built; this is where
+    /// a block may allocate.
+    fn prepare(&mut self, setup: &Setup<'_>) -> Result<(), String>;
+
+    /// Restores the initial state (cycle 0). Must not allocate.
+    fn reset(&mut self);
+
+    /// Computes the outputs of cycle `cycle` from the state and, for
+    /// feedthrough outputs, the inputs. Must not allocate on success.
+    fn output(&mut self, cycle: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault>;
+
+    /// Advances the state from cycle `k` to `k + 1` using the inputs of
+    /// cycle `k`. Must not allocate on success. The default does nothing
+    /// (stateless blocks).
+    fn update(&mut self, cycle: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        let _ = (cycle, u);
+        Ok(())
+    }
+}
+
+/// A problem with the type of one of a block's input ports.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PortProblem {
+    /// The input port's name.
+    pub port: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl PortProblem {
+    /// A problem with input port `port`.
+    pub fn new(port: impl Into<String>, message: impl Into<String>) -> Self {
+        PortProblem {
+            port: port.into(),
+            message: message.into(),
+        }
+    }
+}
+
+/// Cloning of boxed blocks (sweeps and resets of a graph need copies).
+pub trait BlockClone {
+    /// A boxed copy of this block.
+    fn clone_box(&self) -> Box<dyn Block>;
+}
+
+impl<T: Block + Clone + 'static> BlockClone for T {
+    fn clone_box(&self) -> Box<dyn Block> {
+        Box::new(self.clone())
+    }
+}
+
+impl Clone for Box<dyn Block> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+/// The registration of a block type, listed by `fpiac blocks`.
+///
+/// Submitted with [`crate::register_block!`].
+pub struct BlockInfo {
+    /// The type name used in graph files (the typetag name).
+    pub name: &'static str,
+    /// One line: what the block is, with its paper equation number.
+    pub summary: &'static str,
+    /// A typical instance, to show parameters and ports.
+    pub example: fn() -> Box<dyn Block>,
+}
+
+inventory::collect!(BlockInfo);
+
+/// Every registered block type, sorted by name.
+pub fn registered_blocks() -> Vec<&'static BlockInfo> {
+    let mut all: Vec<&'static BlockInfo> = inventory::iter::<BlockInfo>.into_iter().collect();
+    all.sort_by_key(|b| b.name);
+    all
+}
+
+/// Registers a block type for `fpiac blocks`:
+/// `register_block!(Gain, "y = k u", || Box::new(Gain { k: 2.0 }))`.
+#[macro_export]
+macro_rules! register_block {
+    ($ty:ident, $summary:expr, $example:expr) => {
+        $crate::inventory::submit! {
+            $crate::engine::BlockInfo {
+                name: stringify!($ty),
+                summary: $summary,
+                example: $example,
+            }
+        }
+    };
+}

@@ -1,0 +1,144 @@
+//! Load-time problems and their report: every problem found, each with the
+//! file, line and (where known) column, the offending line and a hint.
+
+use std::fmt;
+
+/// One problem found while loading or checking a graph.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Problem {
+    /// The graph file (or `<code>` for a graph built in Rust).
+    pub file: String,
+    /// 1-based line, where known.
+    pub line: Option<usize>,
+    /// 1-based column, where known.
+    pub column: Option<usize>,
+    /// What is wrong.
+    pub message: String,
+    /// The offending source line, where known.
+    pub snippet: Option<String>,
+    /// How to fix it, where obvious.
+    pub help: Option<String>,
+}
+
+impl Problem {
+    /// A problem with no position yet.
+    pub fn new(file: &str, message: impl Into<String>) -> Self {
+        Problem {
+            file: file.to_string(),
+            line: None,
+            column: None,
+            message: message.into(),
+            snippet: None,
+            help: None,
+        }
+    }
+
+    /// Adds a hint.
+    pub fn with_help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
+    }
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "error: {}", self.file)?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+            if let Some(col) = self.column {
+                write!(f, ":{col}")?;
+            }
+        }
+        write!(f, ": {}", self.message)?;
+        if let (Some(line), Some(snippet)) = (self.line, &self.snippet) {
+            let gutter = line.to_string().len();
+            write!(f, "\n {:gutter$} |\n {line} | {snippet}", "")?;
+            if let Some(col) = self.column {
+                let pad = snippet
+                    .chars()
+                    .take(col.saturating_sub(1))
+                    .map(|c| if c == '\t' { '\t' } else { ' ' })
+                    .collect::<String>();
+                write!(f, "\n {:gutter$} | {pad}^", "")?;
+            }
+        }
+        if let Some(help) = &self.help {
+            write!(f, "\n  help: {help}")?;
+        }
+        Ok(())
+    }
+}
+
+/// Every problem found in a graph; loading stops only after all checks ran.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LoadError {
+    /// The problems, in the order found.
+    pub problems: Vec<Problem>,
+}
+
+impl LoadError {
+    /// A load error made of one problem.
+    pub fn single(problem: Problem) -> Self {
+        LoadError {
+            problems: vec![problem],
+        }
+    }
+}
+
+impl fmt::Display for LoadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for p in &self.problems {
+            writeln!(f, "{p}")?;
+        }
+        let n = self.problems.len();
+        let file = self.problems.first().map(|p| p.file.as_str()).unwrap_or("graph");
+        write!(
+            f,
+            "{n} problem{} found in {file}",
+            if n == 1 { "" } else { "s" }
+        )
+    }
+}
+
+impl std::error::Error for LoadError {}
+
+/// The closest candidate to `word` by edit distance, if it is close enough
+/// to be a likely typo (used for "did you mean ...?" hints).
+pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let mut best: Option<(usize, &str)> = None;
+    for c in candidates {
+        let d = edit_distance(word, c);
+        if best.is_none_or(|(bd, _)| d < bd) {
+            best = Some((d, c));
+        }
+    }
+    best.filter(|(d, c)| *d <= (c.len().max(word.len()) / 3).max(1))
+        .map(|(_, c)| c)
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.iter().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let cost = usize::from(ca != cb);
+            cur[j + 1] = (prev[j] + cost).min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closest_finds_typos_and_rejects_strangers() {
+        assert_eq!(closest("lamda", ["lambda", "order"]), Some("lambda"));
+        assert_eq!(closest("lambda_A", ["lambda_a", "r_a"]), Some("lambda_a"));
+        assert_eq!(closest("xyz", ["lambda", "order"]), None);
+    }
+}

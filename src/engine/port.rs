@@ -1,0 +1,154 @@
+//! Port declarations and the per-cycle views of a block's inputs and outputs.
+
+use super::signal::{Kind, Signal};
+
+/// An input port as a block declares it.
+///
+/// `dim` and `kind` are `None` for generic ports that take the dimension or
+/// kind of whatever feeds them (SPEC §3).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct InputPort {
+    /// Port name, unique among the block's inputs.
+    pub name: String,
+    /// Required dimension, or `None` for any.
+    pub dim: Option<usize>,
+    /// Required kind, or `None` for any.
+    pub kind: Option<Kind>,
+}
+
+impl InputPort {
+    /// A generic input: any dimension, any kind.
+    pub fn any(name: impl Into<String>) -> Self {
+        InputPort {
+            name: name.into(),
+            dim: None,
+            kind: None,
+        }
+    }
+
+    /// An input of fixed dimension and kind.
+    pub fn typed(name: impl Into<String>, signal: Signal) -> Self {
+        InputPort {
+            name: name.into(),
+            dim: Some(signal.dim),
+            kind: Some(signal.kind),
+        }
+    }
+
+    /// Requires the given dimension.
+    pub fn with_dim(mut self, dim: usize) -> Self {
+        self.dim = Some(dim);
+        self
+    }
+
+    /// Requires the given kind.
+    pub fn with_kind(mut self, kind: Kind) -> Self {
+        self.kind = Some(kind);
+        self
+    }
+}
+
+/// An output port as a block declares it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct OutputPort {
+    /// Port name, unique among the block's outputs.
+    pub name: String,
+    /// The signal type, or `None` while it cannot be inferred yet (it
+    /// depends on inputs whose types are still unknown).
+    pub signal: Option<Signal>,
+    /// Whether the output at cycle `k` depends on the inputs of cycle `k`
+    /// (SPEC §2). Non-feedthrough outputs depend on the state only and break
+    /// feedback loops.
+    pub feedthrough: bool,
+}
+
+impl OutputPort {
+    /// A direct-feedthrough output.
+    pub fn feedthrough(name: impl Into<String>, signal: Option<Signal>) -> Self {
+        OutputPort {
+            name: name.into(),
+            signal,
+            feedthrough: true,
+        }
+    }
+
+    /// An output that depends on the state only (not feedthrough).
+    pub fn state(name: impl Into<String>, signal: Option<Signal>) -> Self {
+        OutputPort {
+            name: name.into(),
+            signal,
+            feedthrough: false,
+        }
+    }
+}
+
+/// Read-only view of a block's input values in one cycle, one slice per
+/// declared input port, in declaration order.
+#[derive(Debug, Clone, Copy)]
+pub struct Inputs<'a> {
+    buf: &'a [f64],
+    ranges: &'a [(usize, usize)],
+}
+
+impl<'a> Inputs<'a> {
+    /// A view of `buf` split at `ranges` (`(start, end)` per port).
+    pub fn new(buf: &'a [f64], ranges: &'a [(usize, usize)]) -> Self {
+        Inputs { buf, ranges }
+    }
+
+    /// The values of input port `i`.
+    #[inline]
+    pub fn get(&self, i: usize) -> &'a [f64] {
+        let (a, b) = self.ranges[i];
+        &self.buf[a..b]
+    }
+
+    /// Number of input ports.
+    pub fn len(&self) -> usize {
+        self.ranges.len()
+    }
+
+    /// Whether the block has no inputs.
+    pub fn is_empty(&self) -> bool {
+        self.ranges.is_empty()
+    }
+}
+
+/// Writable view of a block's output values in one cycle, one slice per
+/// declared output port, in declaration order.
+#[derive(Debug)]
+pub struct Outputs<'a> {
+    buf: &'a mut [f64],
+    ranges: &'a [(usize, usize)],
+}
+
+impl<'a> Outputs<'a> {
+    /// A view of `buf` split at `ranges` (`(start, end)` per port).
+    pub fn new(buf: &'a mut [f64], ranges: &'a [(usize, usize)]) -> Self {
+        Outputs { buf, ranges }
+    }
+
+    /// The values of output port `i`, to be written.
+    #[inline]
+    pub fn get_mut(&mut self, i: usize) -> &mut [f64] {
+        let (a, b) = self.ranges[i];
+        &mut self.buf[a..b]
+    }
+
+    /// The values of output port `i` as written so far.
+    #[inline]
+    pub fn get(&self, i: usize) -> &[f64] {
+        let (a, b) = self.ranges[i];
+        &self.buf[a..b]
+    }
+
+    /// Number of output ports.
+    pub fn len(&self) -> usize {
+        self.ranges.len()
+    }
+
+    /// Whether the block has no outputs.
+    pub fn is_empty(&self) -> bool {
+        self.ranges.is_empty()
+    }
+}

@@ -1,0 +1,124 @@
+//! [`Probe`]: drive one block alone, without a graph (bdsim style): give
+//! inputs and state, check outputs and the next state.
+
+use super::block::{Block, Cycle, Fault, Setup};
+use super::port::{Inputs, OutputPort, Outputs};
+use super::signal::Signal;
+
+/// A single block with its buffers, stepped by hand.
+///
+/// ```
+/// use fpiac::blocks::Delay;
+/// use fpiac::engine::{Kind, Probe, Signal};
+///
+/// let mut p = Probe::new(Delay::new(vec![7.0]), &[Signal::new(1, Kind::Scalar)], 0.1).unwrap();
+/// assert_eq!(p.output(&[&[1.0]]).unwrap()[0], vec![7.0]); // the initial value at k = 0
+/// p.update(&[&[1.0]]).unwrap();
+/// assert_eq!(p.output(&[&[2.0]]).unwrap()[0], vec![1.0]);
+/// ```
+#[derive(Debug, Clone)]
+pub struct Probe<B: Block> {
+    /// The block under test; its public fields are its parameters and state.
+    pub block: B,
+    dt: f64,
+    k: usize,
+    ports: Vec<OutputPort>,
+    in_ranges: Vec<(usize, usize)>,
+    in_buf: Vec<f64>,
+    out_ranges: Vec<(usize, usize)>,
+    out_buf: Vec<f64>,
+}
+
+impl<B: Block> Probe<B> {
+    /// Prepares `block` for inputs of the given types and cycle length `dt`.
+    pub fn new(mut block: B, inputs: &[Signal], dt: f64) -> Result<Self, String> {
+        let problems = block.check_parameters();
+        if let Some(p) = problems.first() {
+            return Err(format!("parameter `{}`: {}", p.param, p.message));
+        }
+        let known: Vec<Option<Signal>> = inputs.iter().copied().map(Some).collect();
+        let ports = block
+            .outputs(&known)
+            .map_err(|p| format!("input `{}`: {}", p.port, p.message))?;
+        let mut out_ranges = Vec::new();
+        let mut at = 0;
+        for o in &ports {
+            let s = o
+                .signal
+                .ok_or_else(|| format!("output `{}` has no type", o.name))?;
+            out_ranges.push((at, at + s.dim));
+            at += s.dim;
+        }
+        let mut in_ranges = Vec::new();
+        let mut n = 0;
+        for s in inputs {
+            in_ranges.push((n, n + s.dim));
+            n += s.dim;
+        }
+        block.prepare(&Setup { dt, inputs })?;
+        Ok(Probe {
+            block,
+            dt,
+            k: 0,
+            ports,
+            in_ranges,
+            in_buf: vec![0.0; n],
+            out_ranges,
+            out_buf: vec![0.0; at],
+        })
+    }
+
+    /// The output ports with their resolved types.
+    pub fn ports(&self) -> &[OutputPort] {
+        &self.ports
+    }
+
+    /// The current cycle `k`.
+    pub fn cycle(&self) -> Cycle {
+        Cycle::new(self.k, self.dt)
+    }
+
+    fn load(&mut self, inputs: &[&[f64]]) {
+        assert_eq!(inputs.len(), self.in_ranges.len(), "number of inputs");
+        for (u, &(a, e)) in inputs.iter().zip(&self.in_ranges) {
+            self.in_buf[a..e].copy_from_slice(u);
+        }
+    }
+
+    /// The outputs of the current cycle for these inputs, one vector per port.
+    pub fn output(&mut self, inputs: &[&[f64]]) -> Result<Vec<Vec<f64>>, Fault> {
+        self.load(inputs);
+        let c = self.cycle();
+        let u = Inputs::new(&self.in_buf, &self.in_ranges);
+        let mut y = Outputs::new(&mut self.out_buf, &self.out_ranges);
+        self.block.output(&c, &u, &mut y)?;
+        Ok(self
+            .out_ranges
+            .iter()
+            .map(|&(a, e)| self.out_buf[a..e].to_vec())
+            .collect())
+    }
+
+    /// Updates the state with these inputs and advances to the next cycle.
+    pub fn update(&mut self, inputs: &[&[f64]]) -> Result<(), Fault> {
+        self.load(inputs);
+        let c = self.cycle();
+        let u = Inputs::new(&self.in_buf, &self.in_ranges);
+        self.block.update(&c, &u)?;
+        self.k += 1;
+        Ok(())
+    }
+
+    /// One whole cycle: the outputs, then the update.
+    pub fn step(&mut self, inputs: &[&[f64]]) -> Result<Vec<Vec<f64>>, Fault> {
+        let y = self.output(inputs)?;
+        self.update(inputs)?;
+        Ok(y)
+    }
+
+    /// Back to cycle 0 and the block's initial state.
+    pub fn reset(&mut self) {
+        self.k = 0;
+        self.block.reset();
+    }
+}

@@ -1,0 +1,119 @@
+//! Ordering the blocks of a cycle and finding algebraic loops.
+//!
+//! A block's [`output`](super::Block::output) computes all its outputs at
+//! once, so a block with at least one feedthrough output is scheduled after
+//! every block that feeds it. Edges into blocks without feedthrough outputs
+//! (a `Delay`, a `Plant`) carry no same-cycle dependency: they break loops.
+
+use super::build::Feed;
+use super::graph::Graph;
+use super::port::{InputPort, OutputPort};
+use petgraph::algo::tarjan_scc;
+use petgraph::graph::{DiGraph, NodeIndex};
+use petgraph::visit::EdgeRef;
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, VecDeque};
+
+fn has_feedthrough(outs: &[OutputPort]) -> bool {
+    outs.iter().any(|o| o.feedthrough)
+}
+
+/// The same-cycle dependency graph; edge weights are wire indices.
+fn dependencies(outs: &[Vec<OutputPort>], feeds: &[Vec<Option<Feed>>]) -> DiGraph<usize, usize> {
+    let mut g = DiGraph::new();
+    let nodes: Vec<NodeIndex> = (0..outs.len()).map(|b| g.add_node(b)).collect();
+    for (b, fs) in feeds.iter().enumerate() {
+        if !has_feedthrough(&outs[b]) {
+            continue;
+        }
+        for f in fs.iter().flatten() {
+            g.add_edge(nodes[f.block], nodes[b], f.wire);
+        }
+    }
+    g
+}
+
+/// Every algebraic loop, each as the wires `(from, to)` walked around it.
+pub(crate) fn algebraic_loops(
+    graph: &Graph,
+    outs: &[Vec<OutputPort>],
+    _ins: &[Vec<InputPort>],
+    feeds: &[Vec<Option<Feed>>],
+) -> Vec<Vec<(String, String)>> {
+    let g = dependencies(outs, feeds);
+    let mut sccs: Vec<Vec<NodeIndex>> = tarjan_scc(&g)
+        .into_iter()
+        .filter(|scc| scc.len() > 1 || g.find_edge(scc[0], scc[0]).is_some())
+        .collect();
+    for scc in &mut sccs {
+        scc.sort();
+    }
+    sccs.sort();
+    let wire = |w: usize| {
+        let w = &graph.wires[w];
+        (w.from.clone(), w.to.clone())
+    };
+    sccs.into_iter()
+        .map(|scc| {
+            let start = scc[0];
+            // breadth-first search inside the component for the shortest
+            // way back to `start`
+            let mut prev: Vec<Option<(NodeIndex, usize)>> = vec![None; g.node_count()];
+            let mut queue = VecDeque::from([start]);
+            let mut back = None;
+            'search: while let Some(n) = queue.pop_front() {
+                let mut edges: Vec<_> = g.edges(n).collect();
+                edges.sort_by_key(|e| (e.target(), *e.weight()));
+                for e in edges {
+                    let t = e.target();
+                    if !scc.contains(&t) {
+                        continue;
+                    }
+                    if t == start {
+                        back = Some((n, *e.weight()));
+                        break 'search;
+                    }
+                    if prev[t.index()].is_none() && t != start {
+                        prev[t.index()] = Some((n, *e.weight()));
+                        queue.push_back(t);
+                    }
+                }
+            }
+            let mut walk = Vec::new();
+            if let Some((mut n, w)) = back {
+                walk.push(wire(w));
+                while n != start {
+                    let Some((p, w)) = prev[n.index()] else { break };
+                    walk.push(wire(w));
+                    n = p;
+                }
+            }
+            walk.reverse();
+            walk
+        })
+        .collect()
+}
+
+/// A cycle order: each block with feedthrough outputs after every block
+/// feeding it; ties broken by the order of the blocks in the graph, so the
+/// schedule is deterministic.
+pub(crate) fn order(n: usize, outs: &[Vec<OutputPort>], feeds: &[Vec<Option<Feed>>]) -> Vec<usize> {
+    let g = dependencies(outs, feeds);
+    let mut indegree: Vec<usize> = (0..n)
+        .map(|b| g.edges_directed(NodeIndex::new(b), petgraph::Incoming).count())
+        .collect();
+    let mut ready: BinaryHeap<Reverse<usize>> =
+        (0..n).filter(|&b| indegree[b] == 0).map(Reverse).collect();
+    let mut order = Vec::with_capacity(n);
+    while let Some(Reverse(b)) = ready.pop() {
+        order.push(b);
+        for e in g.edges(NodeIndex::new(b)) {
+            let t = e.target().index();
+            indegree[t] -= 1;
+            if indegree[t] == 0 {
+                ready.push(Reverse(t));
+            }
+        }
+    }
+    order
+}

@@ -1,0 +1,258 @@
+//! [`Simulation`]: a checked graph compiled into a flat schedule over
+//! preallocated buffers. The cycle loop does not allocate.
+
+use super::block::{Block, Cycle};
+use super::log::SignalLog;
+use super::port::{Inputs, Outputs};
+use std::fmt;
+
+/// One copy from the signal buffer into a block's input buffer.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Gather {
+    pub src: usize,
+    pub dst: usize,
+    pub len: usize,
+}
+
+/// A block's buffers: its gathered inputs and the place of its outputs.
+#[derive(Debug, Clone)]
+pub(crate) struct BlockIo {
+    pub in_buf: Vec<f64>,
+    pub in_ranges: Vec<(usize, usize)>,
+    pub gathers: Vec<Gather>,
+    pub out: (usize, usize),
+    pub out_ranges: Vec<(usize, usize)>,
+}
+
+impl BlockIo {
+    #[inline]
+    fn gather(&mut self, signals: &[f64]) {
+        for g in &self.gathers {
+            self.in_buf[g.dst..g.dst + g.len].copy_from_slice(&signals[g.src..g.src + g.len]);
+        }
+    }
+}
+
+/// A run-time fault: which block, when, and what. The signals recorded
+/// before the faulty cycle are kept.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunFault {
+    /// Name of the block that failed.
+    pub block: String,
+    /// Its type.
+    pub block_type: &'static str,
+    /// The cycle in which it failed.
+    pub cycle: usize,
+    /// The time of that cycle (s).
+    pub time: f64,
+    /// What went wrong.
+    pub message: String,
+}
+
+impl fmt::Display for RunFault {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "run-time fault in block `{}` ({}) at cycle {} (t = {} s): {}",
+            self.block, self.block_type, self.cycle, self.time, self.message
+        )
+    }
+}
+
+impl std::error::Error for RunFault {}
+
+/// A compiled graph, ready to run.
+///
+/// ```
+/// # use fpiac::engine::Graph;
+/// # use fpiac::blocks::Constant;
+/// # let mut g = Graph::new("c", 0.1, 1.0);
+/// # g.add("c", Constant::new(vec![2.0]));
+/// let mut sim = g.build()?;
+/// sim.run()?;                 // all cycles; signals in sim.log()
+/// sim.reset();                // back to cycle 0, same parameters
+/// sim.run()?;                 // same signals again
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    name: String,
+    dt: f64,
+    cycles: usize,
+    k: usize,
+    blocks: Vec<Box<dyn Block>>,
+    names: Vec<String>,
+    types: Vec<&'static str>,
+    ports: Vec<Vec<String>>,
+    io: Vec<BlockIo>,
+    order: Vec<usize>,
+    signals: Vec<f64>,
+    recorded: Vec<(usize, usize)>,
+    log: SignalLog,
+    recording: bool,
+}
+
+impl Simulation {
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        name: String,
+        dt: f64,
+        cycles: usize,
+        blocks: Vec<Box<dyn Block>>,
+        names: Vec<String>,
+        types: Vec<&'static str>,
+        ports: Vec<Vec<String>>,
+        io: Vec<BlockIo>,
+        order: Vec<usize>,
+        signal_len: usize,
+        columns: Vec<String>,
+        recorded: Vec<(usize, usize)>,
+    ) -> Self {
+        let log = SignalLog::with_capacity(columns, cycles);
+        let mut sim = Simulation {
+            name,
+            dt,
+            cycles,
+            k: 0,
+            blocks,
+            names,
+            types,
+            ports,
+            io,
+            order,
+            signals: vec![0.0; signal_len],
+            recorded,
+            log,
+            recording: true,
+        };
+        sim.reset();
+        sim
+    }
+
+    /// The graph's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Length of a cycle (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Number of cycles of a full run.
+    pub fn cycles(&self) -> usize {
+        self.cycles
+    }
+
+    /// The next cycle to compute.
+    pub fn cycle(&self) -> usize {
+        self.k
+    }
+
+    /// The schedule: block names in the order their outputs are computed.
+    pub fn schedule(&self) -> Vec<&str> {
+        self.order.iter().map(|&b| self.names[b].as_str()).collect()
+    }
+
+    /// Names and types of the blocks, in graph order.
+    pub fn blocks(&self) -> impl Iterator<Item = (&str, &'static str)> {
+        self.names.iter().map(String::as_str).zip(self.types.iter().copied())
+    }
+
+    /// Turns recording on or off (on by default). Off, runs keep no signals.
+    pub fn set_recording(&mut self, on: bool) {
+        self.recording = on;
+    }
+
+    /// The recorded signals.
+    pub fn log(&self) -> &SignalLog {
+        &self.log
+    }
+
+    /// The current value of output `port` of block `block`, as of the last
+    /// computed cycle.
+    pub fn output(&self, block: &str, port: &str) -> Option<&[f64]> {
+        let b = self.names.iter().position(|n| n == block)?;
+        let p = self.ports[b].iter().position(|n| n == port)?;
+        let (a, e) = self.io[b].out_ranges[p];
+        let o = self.io[b].out.0;
+        Some(&self.signals[o + a..o + e])
+    }
+
+    /// Back to cycle 0: every block's initial state, an empty log.
+    pub fn reset(&mut self) {
+        self.k = 0;
+        for b in &mut self.blocks {
+            b.reset();
+        }
+        self.signals.fill(0.0);
+        self.log.clear();
+    }
+
+    /// Computes one cycle: all outputs in schedule order, the record, then
+    /// all state updates. On a fault nothing of the faulty cycle is recorded.
+    pub fn step(&mut self) -> Result<(), RunFault> {
+        let cycle = Cycle::new(self.k, self.dt);
+        for &b in &self.order {
+            let io = &mut self.io[b];
+            io.gather(&self.signals);
+            let (o0, o1) = io.out;
+            let u = Inputs::new(&io.in_buf, &io.in_ranges);
+            let mut y = Outputs::new(&mut self.signals[o0..o1], &io.out_ranges);
+            let res = self.blocks[b].output(&cycle, &u, &mut y);
+            if let Err(f) = res {
+                return Err(self.fault(b, &cycle, f.message));
+            }
+            if let Some(i) = self.signals[o0..o1].iter().position(|v| !v.is_finite()) {
+                let msg = self.non_finite(b, i, self.signals[o0 + i]);
+                return Err(self.fault(b, &cycle, msg));
+            }
+        }
+        if self.recording {
+            self.log.push_row(cycle.t, &self.signals, &self.recorded);
+        }
+        for b in 0..self.blocks.len() {
+            let io = &mut self.io[b];
+            io.gather(&self.signals);
+            let u = Inputs::new(&io.in_buf, &io.in_ranges);
+            if let Err(f) = self.blocks[b].update(&cycle, &u) {
+                return Err(self.fault(b, &cycle, f.message));
+            }
+        }
+        self.k += 1;
+        Ok(())
+    }
+
+    /// Runs the remaining cycles of the run (all of them after a reset).
+    pub fn run(&mut self) -> Result<(), RunFault> {
+        while self.k < self.cycles {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    fn fault(&self, b: usize, cycle: &Cycle, message: String) -> RunFault {
+        RunFault {
+            block: self.names[b].clone(),
+            block_type: self.types[b],
+            cycle: cycle.k,
+            time: cycle.t,
+            message,
+        }
+    }
+
+    fn non_finite(&self, b: usize, i: usize, v: f64) -> String {
+        let io = &self.io[b];
+        let p = io
+            .out_ranges
+            .iter()
+            .position(|&(a, e)| i >= a && i < e)
+            .unwrap_or(0);
+        let comp = i - io.out_ranges.get(p).map_or(0, |r| r.0);
+        let port = self.ports[b].get(p).map_or("?", String::as_str);
+        format!(
+            "output `{}.{port}[{comp}]` is {v} (the controller or the plant diverged)",
+            self.names[b]
+        )
+    }
+}

@@ -1,0 +1,23 @@
+//! # fpiac: fixed-point-iteration adaptive control as typed block graphs
+//!
+//! Controllers are dataflow graphs of typed blocks (trajectory sources,
+//! noise, filters, kinematic block, reference models, adaptive deformation,
+//! delay, plant), evaluated once per digital control cycle, as in the block
+//! diagrams of Atinga and Tar, *Tackling Modeling and Kinematic
+//! Inconsistencies by Fixed Point Iteration-Based Adaptive Control*,
+//! Machines 11(6), 585 (2023).
+//!
+//! - [`engine`]: loading, checking, ordering, running and logging graphs;
+//!   it knows nothing about any particular block.
+//! - [`blocks`]: the blocks, one file each, grouped by kind.
+//! - [`models`]: mechanical models shared by plants and controller models.
+#![deny(missing_docs)]
+
+pub mod blocks;
+pub mod engine;
+pub mod linalg;
+pub mod models;
+pub mod rng;
+
+#[doc(hidden)]
+pub use inventory;

@@ -1,0 +1,1 @@
+//! Mechanical models (SPEC §4.4).

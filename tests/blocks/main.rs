@@ -1,0 +1,9 @@
+//! Each block driven alone (bdsim style), mirroring `src/blocks`.
+
+mod deformation;
+mod dynamics;
+mod kinematic;
+mod measurement;
+mod plant;
+mod routing;
+mod sources;

@@ -1,0 +1,1 @@
+//! Tests of the mechanical models, mirroring `src/models`.
