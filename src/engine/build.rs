@@ -71,7 +71,9 @@ impl Checker<'_> {
     }
 
     fn input_types(&self, b: usize) -> Vec<Option<Signal>> {
-        (0..self.ins[b].len()).map(|p| self.input_type(b, p)).collect()
+        (0..self.ins[b].len())
+            .map(|p| self.input_type(b, p))
+            .collect()
     }
 }
 
@@ -80,7 +82,11 @@ pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
     let mut c = Checker {
         graph,
         src,
-        types: graph.blocks.iter().map(|b| b.block.typetag_name()).collect(),
+        types: graph
+            .blocks
+            .iter()
+            .map(|b| b.block.typetag_name())
+            .collect(),
         ins: graph.blocks.iter().map(|b| b.block.inputs()).collect(),
         outs: Vec::new(),
         feeds: Vec::new(),
@@ -117,7 +123,9 @@ pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
                     walk.join(", ")
                 ),
             )
-            .with_help("break the loop with a `Delay` (or any block whose output is not feedthrough)"),
+            .with_help(
+                "break the loop with a `Delay` (or any block whose output is not feedthrough)",
+            ),
         );
     }
     let log = resolve_log(&mut c);
@@ -159,7 +167,10 @@ fn check_top_level(c: &mut Checker<'_>) {
         if g.blocks[..i].iter().any(|o| o.name == b.name) {
             c.problems.push(c.src.at_line(
                 c.src.block_line(&b.name),
-                format!("duplicate block name `{}`: every block needs its own name", b.name),
+                format!(
+                    "duplicate block name `{}`: every block needs its own name",
+                    b.name
+                ),
             ));
         }
         if b.name.is_empty() || b.name.contains(['.', '[', ']', '"']) {
@@ -208,7 +219,10 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
         if to.range.is_some() {
             fail(
                 c,
-                format!("the destination `{}` selects components; a wire feeds a whole input", w.to),
+                format!(
+                    "the destination `{}` selects components; a wire feeds a whole input",
+                    w.to
+                ),
                 Some("select on the source side: (\"a.y[0]\", \"b.u\")".into()),
             );
             ok = false;
@@ -222,7 +236,11 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
                     let names = c.graph.blocks.iter().map(|b| b.name.as_str());
                     let help = closest(e.block, names).map(|n| format!("did you mean `{n}`?"));
                     let all = Checker::port_list(c.graph.blocks.iter().map(|b| b.name.clone()));
-                    fail(c, format!("unknown block `{}` (the blocks are: {all})", e.block), help);
+                    fail(
+                        c,
+                        format!("unknown block `{}` (the blocks are: {all})", e.block),
+                        help,
+                    );
                 }
             }
         }
@@ -235,26 +253,43 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
             let outs = Checker::port_list(c.outs[sb].iter().map(|p| p.name.clone()));
             let is_input = c.ins[sb].iter().any(|p| p.name == from.port);
             let help = if is_input {
-                Some(format!("`{}` is an input; a wire goes from an output to an input", from.port))
+                Some(format!(
+                    "`{}` is an input; a wire goes from an output to an input",
+                    from.port
+                ))
             } else {
                 closest(from.port, c.outs[sb].iter().map(|p| p.name.as_str()))
                     .map(|n| format!("did you mean `{}.{n}`?", from.block))
             };
             let label = c.label(sb);
-            fail(c, format!("{label} has no output `{}`; its outputs are: {outs}", from.port), help);
+            fail(
+                c,
+                format!(
+                    "{label} has no output `{}`; its outputs are: {outs}",
+                    from.port
+                ),
+                help,
+            );
         }
         let dp = c.ins[db].iter().position(|p| p.name == to.port);
         if dp.is_none() {
             let ins = Checker::port_list(c.ins[db].iter().map(|p| p.name.clone()));
             let is_output = c.outs[db].iter().any(|p| p.name == to.port);
             let help = if is_output {
-                Some(format!("`{}` is an output; a wire goes from an output to an input", to.port))
+                Some(format!(
+                    "`{}` is an output; a wire goes from an output to an input",
+                    to.port
+                ))
             } else {
                 closest(to.port, c.ins[db].iter().map(|p| p.name.as_str()))
                     .map(|n| format!("did you mean `{}.{n}`?", to.block))
             };
             let label = c.label(db);
-            fail(c, format!("{label} has no input `{}`; its inputs are: {ins}", to.port), help);
+            fail(
+                c,
+                format!("{label} has no input `{}`; its inputs are: {ins}", to.port),
+                help,
+            );
         }
         let (Some(sp), Some(dp)) = (sp, dp) else {
             ok = false;
@@ -266,7 +301,10 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
             let at = pline.map(|l| format!(" (line {l})")).unwrap_or_default();
             fail(
                 c,
-                format!("input `{}` is fed twice: by `{}`{at} and by `{}`", w.to, pw.from, w.from),
+                format!(
+                    "input `{}` is fed twice: by `{}`{at} and by `{}`",
+                    w.to, pw.from, w.from
+                ),
                 Some("an input takes exactly one wire; add the signals with a `Sum` block".into()),
             );
             ok = false;
@@ -343,7 +381,9 @@ fn check_types(c: &mut Checker<'_>, wiring_ok: bool) {
                 ));
                 continue;
             }
-            let Some(got) = c.input_type(b, p) else { continue };
+            let Some(got) = c.input_type(b, p) else {
+                continue;
+            };
             let decl = &c.ins[b][p];
             if let Some(d) = decl.dim
                 && d != got.dim
@@ -434,7 +474,10 @@ fn resolve_log(c: &mut Checker<'_>) -> LogSpec {
                     let label = c.label(b);
                     c.problems.push(c.src.at_line(
                         line,
-                        format!("log: {label} has no output `{}`; its outputs are: {outs}", e.port),
+                        format!(
+                            "log: {label} has no output `{}`; its outputs are: {outs}",
+                            e.port
+                        ),
                     ));
                     continue;
                 };
@@ -443,7 +486,10 @@ fn resolve_log(c: &mut Checker<'_>) -> LogSpec {
                 {
                     c.problems.push(c.src.at_line(
                         line,
-                        format!("log: `{s}` selects beyond the {} components of the signal", sig.dim),
+                        format!(
+                            "log: `{s}` selects beyond the {} components of the signal",
+                            sig.dim
+                        ),
                     ));
                     continue;
                 }
@@ -525,7 +571,12 @@ fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadError> {
         let (a, e) = range.map_or((a, e), |(ra, re)| (a + ra, a + re));
         let base = range.map_or(0, |r| r.0);
         for i in 0..(e - a) {
-            columns.push(format!("{}.{}[{}]", g.blocks[b].name, c.outs[b][p].name, base + i));
+            columns.push(format!(
+                "{}.{}[{}]",
+                g.blocks[b].name,
+                c.outs[b][p].name,
+                base + i
+            ));
         }
         recorded.push((out_start[b] + a, out_start[b] + e));
     }

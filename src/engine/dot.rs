@@ -42,7 +42,10 @@ impl Graph {
             ));
         }
         for w in &self.wires {
-            let (Ok(f), Ok(t)) = (super::endpoint::parse(&w.from), super::endpoint::parse(&w.to)) else {
+            let (Ok(f), Ok(t)) = (
+                super::endpoint::parse(&w.from),
+                super::endpoint::parse(&w.to),
+            ) else {
                 continue;
             };
             let feedthrough = self

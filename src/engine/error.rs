@@ -91,7 +91,11 @@ impl fmt::Display for LoadError {
             writeln!(f, "{p}")?;
         }
         let n = self.problems.len();
-        let file = self.problems.first().map(|p| p.file.as_str()).unwrap_or("graph");
+        let file = self
+            .problems
+            .first()
+            .map(|p| p.file.as_str())
+            .unwrap_or("graph");
         write!(
             f,
             "{n} problem{} found in {file}",
@@ -112,7 +116,7 @@ pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
             best = Some((d, c));
         }
     }
-    best.filter(|(d, c)| *d <= (c.len().max(word.len()) / 3).max(1))
+    best.filter(|(d, c)| *d <= (c.len().max(word.len()) / 3).max(1) && *d < word.len().max(c.len()))
         .map(|(_, c)| c)
 }
 
@@ -140,5 +144,6 @@ mod tests {
         assert_eq!(closest("lamda", ["lambda", "order"]), Some("lambda"));
         assert_eq!(closest("lambda_A", ["lambda_a", "r_a"]), Some("lambda_a"));
         assert_eq!(closest("xyz", ["lambda", "order"]), None);
+        assert_eq!(closest("h", ["a", "g"]), None);
     }
 }

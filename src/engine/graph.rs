@@ -154,6 +154,7 @@ impl Graph {
             text: Some(text.to_string()),
         };
         let raw: GraphFile = ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
             .from_str(text)
             .map_err(|e| LoadError::single(super::parse::syntax_problem(&source, &e)))?;
         Ok(Graph {

@@ -19,8 +19,7 @@ mod simulation;
 mod source;
 
 pub use block::{
-    Block, BlockClone, BlockInfo, Cycle, Fault, ParamProblem, PortProblem, Setup,
-    registered_blocks,
+    Block, BlockClone, BlockInfo, Cycle, Fault, ParamProblem, PortProblem, Setup, registered_blocks,
 };
 pub use error::{LoadError, Problem, closest};
 pub use graph::{Graph, NamedBlock, Wire};

@@ -1,13 +1,14 @@
 //! `--set BLOCK.PARAM=RON_VALUE`: changing any parameter of any block
-//! through serde, with no per-block code. The block is serialised to a RON
-//! value, the parameter replaced, and the block deserialised again, so every
-//! check of a graph file applies to the new value as well.
+//! through serde, with no per-block code. The block is serialised to RON,
+//! the parameter's value replaced in that text, and the block deserialised
+//! again, so every check of a graph file applies to the new value as well.
+//! (The text is patched rather than a `ron::Value` tree because `Value`
+//! forgets the names of unit enum variants such as `kind: Position`.)
 
 use super::block::Block;
 use super::error::{LoadError, Problem, closest};
 use super::graph::Graph;
-use ron::Value;
-use serde::Deserialize;
+use serde::de::DeserializeSeed as _;
 
 impl Graph {
     /// Sets parameter `path` (`block.param`, or `block.model.param` for a
@@ -23,25 +24,31 @@ impl Graph {
     /// ```
     pub fn set(&mut self, path: &str, value: &str) -> Result<(), LoadError> {
         let file = self.source.file.clone();
-        let err = |msg: String| LoadError::single(Problem::new(&file, format!("--set {path}={value}: {msg}")));
+        let err = |msg: String| {
+            LoadError::single(Problem::new(&file, format!("--set {path}={value}: {msg}")))
+        };
         let Some((name, param)) = path.split_once('.') else {
             return Err(err("the path must be `block.param`".into()));
         };
         let Some(slot) = self.blocks.iter_mut().find(|b| b.name == name) else {
             let names: Vec<&str> = self.blocks.iter().map(|b| b.name.as_str()).collect();
-            let mut e = err(format!("unknown block `{name}` (the blocks are: {})", names.join(", ")));
+            let mut e = err(format!(
+                "unknown block `{name}` (the blocks are: {})",
+                names.join(", ")
+            ));
             if let Some(c) = closest(name, names.iter().copied()) {
                 e.problems[0].help = Some(format!("did you mean `{c}`?"));
             }
             return Err(e);
         };
-        let text = ron::to_string(&slot.block).map_err(|e| err(format!("cannot serialise the block: {e}")))?;
-        let mut tree: Value =
-            ron::from_str(&text).map_err(|e| err(format!("cannot read the block back: {e}")))?;
-        let new: Value = ron::from_str(value)
-            .map_err(|e| err(format!("the value is not valid RON: {}", e.code)))?;
+        let mut text = ron::to_string(&slot.block)
+            .map_err(|e| err(format!("cannot serialise the block: {e}")))?;
+        let new_value = match ron::from_str::<ron::Value>(value) {
+            Ok(v) => v,
+            Err(e) => return Err(err(format!("the value is not valid RON: {}", e.code))),
+        };
         let type_name = slot.block.typetag_name();
-        let target = find(&mut tree, param).map_err(|(seg, keys)| {
+        let (a, b) = value_span(&text, param).map_err(|(seg, keys)| {
             let mut e = err(format!(
                 "block `{name}` ({type_name}) has no parameter `{seg}`; its parameters are: {}",
                 keys.join(", ")
@@ -51,51 +58,133 @@ impl Graph {
             }
             e
         })?;
-        *target = new;
-        let block = Box::<dyn Block>::deserialize(tree)
-            .map_err(|e| err(format!("bad value for `{param}` of block `{name}` ({type_name}): {e}")))?;
+        let old = text[a..b].to_string();
+        if let Ok(old_value) = ron::from_str::<ron::Value>(&old) {
+            let (was, now) = (shape(&old_value), shape(&new_value));
+            if was != now && !(was == "a number" && now == "an integer") {
+                return Err(err(format!(
+                    "`{param}` of block `{name}` ({type_name}) takes {was} (it is `{old}`), got {now}"
+                )));
+            }
+        }
+        text.replace_range(a..b, value);
+        let options = ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+        let block: Box<dyn Block> = ron::Deserializer::from_str_with_options(&text, &options)
+            .map_err(|e| err(format!("the value is not valid RON: {e}")))
+            .and_then(|mut de| {
+                std::marker::PhantomData::<Box<dyn Block>>
+                    .deserialize(&mut de)
+                    .map_err(|e| {
+                        err(format!(
+                            "bad value for `{param}` of block `{name}` ({type_name}): {e}"
+                        ))
+                    })
+            })?;
         slot.block = block;
         Ok(())
     }
 }
 
-fn keys(v: &Value) -> Vec<String> {
+/// What kind of RON value `v` is, in words.
+fn shape(v: &ron::Value) -> &'static str {
+    use ron::Value;
     match v {
-        Value::Map(m) => m
-            .iter()
-            .filter_map(|(k, _)| match k {
-                Value::String(s) => Some(s.clone()),
-                _ => None,
-            })
-            .collect(),
-        _ => Vec::new(),
+        Value::Bool(_) => "a boolean",
+        Value::Char(_) => "a character",
+        Value::Map(_) => "a map or struct",
+        Value::Number(n) if !matches!(n, ron::Number::F64(_) | ron::Number::F32(_)) => "an integer",
+        Value::Number(_) => "a number",
+        Value::Option(_) => "an option",
+        Value::String(_) => "a string",
+        Value::Bytes(_) => "bytes",
+        Value::Seq(_) => "a list",
+        Value::Unit => "a name",
     }
 }
 
-/// The value at a dotted path, stepping through one-entry type tags
-/// (`{"Gain": (...)}`, `{"CoupledSprings": (...)}`) transparently.
-fn find<'v>(v: &'v mut Value, path: &str) -> Result<&'v mut Value, (String, Vec<String>)> {
-    let mut cur = v;
+/// Byte span of the value at dotted `path` in compact RON `text` (as
+/// `ron::to_string` writes it), stepping through one-entry type tags
+/// (`{"Gain":(...)}`, `{"CoupledSprings":(...)}`) transparently. On failure:
+/// the path segment not found and the names available there.
+fn value_span(text: &str, path: &str) -> Result<(usize, usize), (String, Vec<String>)> {
+    let b = text.as_bytes();
+    let mut span = (0, skip_value(b, 0));
     for seg in path.split('.') {
-        cur = step(cur, seg)?;
-    }
-    Ok(cur)
-}
-
-fn step<'v>(v: &'v mut Value, seg: &str) -> Result<&'v mut Value, (String, Vec<String>)> {
-    let key = Value::String(seg.to_string());
-    let ks = keys(v);
-    let Value::Map(m) = v else {
-        return Err((seg.to_string(), ks));
-    };
-    if ks.iter().any(|k| k == seg) {
-        return m.get_mut(&key).ok_or((seg.to_string(), ks));
-    }
-    if m.len() == 1 {
-        let inner = m.values_mut().next().ok_or_else(|| (seg.to_string(), Vec::new()))?;
-        if matches!(inner, Value::Map(_)) {
-            return step(inner, seg);
+        loop {
+            let entries = entries(b, span.0);
+            if let Some(e) = entries.iter().find(|e| e.0 == seg) {
+                span = (e.1, e.2);
+                break;
+            }
+            // a one-entry map is a type tag: look inside it
+            if b.get(span.0) == Some(&b'{') && entries.len() == 1 {
+                span = (entries[0].1, entries[0].2);
+                continue;
+            }
+            return Err((seg.to_string(), entries.into_iter().map(|e| e.0).collect()));
         }
     }
-    Err((seg.to_string(), ks))
+    Ok(span)
+}
+
+/// The entries of the struct `( name: v, ...)` or map `{"k": v, ...}`
+/// starting at `open`: `(name, value start, value end)`.
+fn entries(b: &[u8], open: usize) -> Vec<(String, usize, usize)> {
+    let mut out = Vec::new();
+    let (Some(&o), true) = (b.get(open), true) else {
+        return out;
+    };
+    let close = match o {
+        b'(' => b')',
+        b'{' => b'}',
+        _ => return out,
+    };
+    let mut i = open + 1;
+    while i < b.len() && b[i] != close {
+        let key_end = skip_value(b, i);
+        let key = String::from_utf8_lossy(&b[i..key_end])
+            .trim_matches('"')
+            .to_string();
+        if b.get(key_end) != Some(&b':') {
+            return Vec::new(); // a tuple or a list: no names
+        }
+        let v = key_end + 1;
+        let v_end = skip_value(b, v);
+        out.push((key, v, v_end));
+        i = v_end;
+        if b.get(i) == Some(&b',') {
+            i += 1;
+        }
+    }
+    out
+}
+
+/// The end of the value (or key) starting at `i`.
+fn skip_value(b: &[u8], mut i: usize) -> usize {
+    let mut depth = 0usize;
+    while i < b.len() {
+        match b[i] {
+            b'"' => {
+                i += 1;
+                while i < b.len() && b[i] != b'"' {
+                    i += if b[i] == b'\\' { 2 } else { 1 };
+                }
+            }
+            b'(' | b'[' | b'{' => depth += 1,
+            b')' | b']' | b'}' => {
+                if depth == 0 {
+                    return i;
+                }
+                depth -= 1;
+                if depth == 0 {
+                    return i + 1;
+                }
+            }
+            b',' | b':' if depth == 0 => return i,
+            _ => {}
+        }
+        i += 1;
+    }
+    i
 }

@@ -8,62 +8,99 @@ use ron::error::{Error as RonError, SpannedError};
 /// The problem for a RON error of `source`.
 pub fn syntax_problem(source: &Source, err: &SpannedError) -> Problem {
     let (line, column) = token_start(source, err.span.start.line, err.span.start.col);
-    let message = match &err.code {
-        RonError::NoSuchStructField { .. }
-        | RonError::MissingStructField { .. }
-        | RonError::DuplicateStructField { .. }
-        | RonError::NoSuchEnumVariant { .. }
-        | RonError::Message(_) => describe(&err.code),
-        other => format!("syntax error: {}", describe(other)),
+    let text = err.code.to_string();
+    let block = source.block_before(line);
+    let within = block
+        .as_ref()
+        .map(|(name, ty)| format!("block `{name}` ({ty}): "))
+        .unwrap_or_default();
+    let (message, help) = if let Some((found, expected)) = named_and_expected(&text, "field") {
+        (
+            format!(
+                "{within}unknown parameter `{found}`; the parameters are: {}",
+                expected.join(", ")
+            ),
+            did_you_mean(&found, &expected),
+        )
+    } else if let Some((found, expected)) = named_and_expected(&text, "enum variant") {
+        let what = if expected.iter().any(|e| e == "Constant") {
+            "block type"
+        } else if expected.iter().any(|e| e == "Arm3") {
+            "model type"
+        } else {
+            "variant"
+        };
+        (
+            format!(
+                "{}unknown {what} `{found}`; the known ones are: {}",
+                if what == "block type" {
+                    block
+                        .as_ref()
+                        .map(|(n, _)| format!("block `{n}`: "))
+                        .unwrap_or_default()
+                } else {
+                    within.clone()
+                },
+                expected.join(", ")
+            ),
+            did_you_mean(&found, &expected),
+        )
+    } else if let Some(field) = missing_field(&text) {
+        (
+            format!("{within}missing parameter `{field}`"),
+            Some(format!(
+                "add `{field}: ...` (see `fpiac blocks` for an example)"
+            )),
+        )
+    } else {
+        let m = match &err.code {
+            RonError::Message(_) => format!("{within}{text}"),
+            // a syntax error sits between blocks as often as inside one
+            _ => format!("syntax error: {text}"),
+        };
+        (m, hint(&err.code))
     };
     let mut p = source.at(line, column, message);
-    p.help = hint(&err.code);
+    p.help = help;
     p
 }
 
-fn describe(code: &RonError) -> String {
-    let text = code.to_string();
-    // typetag reports unknown block types as "unknown variant"; say what it is.
-    if let Some(rest) = text.strip_prefix("unknown variant ") {
-        return format!("unknown block or model type {rest}");
+fn did_you_mean(found: &str, expected: &[String]) -> Option<String> {
+    closest(found, expected.iter().map(String::as_str)).map(|c| format!("did you mean `{c}`?"))
+}
+
+/// From "Unexpected <what> named `X`, expected one of `a`, `b`" (the form
+/// ron and serde give, also through typetag): `X` and the expected names.
+fn named_and_expected(text: &str, what: &str) -> Option<(String, Vec<String>)> {
+    let rest = text.split_once(&format!("{what} named `"))?.1;
+    let (found, rest) = rest.split_once('`')?;
+    let expected = rest
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect();
+    Some((found.to_string(), expected))
+}
+
+fn missing_field(text: &str) -> Option<String> {
+    let rest = text.split_once("field `")?.1;
+    if !text.contains("missing") && !text.contains("Missing") {
+        return None;
     }
-    text
+    Some(rest.split_once('`')?.0.to_string())
 }
 
 fn hint(code: &RonError) -> Option<String> {
     match code {
-        RonError::NoSuchStructField {
-            expected, found, ..
-        } => closest(found, expected.iter().copied()).map(|c| format!("did you mean `{c}`?")),
-        RonError::NoSuchEnumVariant {
-            expected, found, ..
-        } => closest(found, expected.iter().copied()).map(|c| format!("did you mean `{c}`?")),
-        RonError::MissingStructField { field, .. } => {
-            Some(format!("add `{field}: ...` to the parameters"))
-        }
         RonError::ExpectedMapColon | RonError::ExpectedComma => {
             Some("entries of lists and maps are separated by commas".into())
         }
-        RonError::ExpectedDifferentStructName { .. } | RonError::ExpectedMapEnd => None,
-        RonError::Message(m) if m.starts_with("unknown variant") => {
-            let (found, expected) = split_unknown_variant(m)?;
-            let c = closest(&found, expected.iter().map(String::as_str))?;
-            Some(format!("did you mean `{c}`?"))
-        }
-        RonError::Message(m) if m.contains("expected a map") || m.contains("Expected opening `{`") => {
-            Some("a block is written {\"Type\": (param: value, ...)}".into())
-        }
         RonError::ExpectedMap => Some("a block is written {\"Type\": (param: value, ...)}".into()),
+        RonError::ExpectedOption => Some("write the value itself, or `None`".into()),
+        RonError::Eof => Some("a bracket or parenthesis is not closed".into()),
         _ => None,
     }
-}
-
-/// From "unknown variant `X`, expected one of `A`, `B`", the found name and
-/// the expected names.
-fn split_unknown_variant(m: &str) -> Option<(String, Vec<String>)> {
-    let mut parts = m.split('`').skip(1).step_by(2).map(str::to_string);
-    let found = parts.next()?;
-    Some((found, parts.collect()))
 }
 
 /// RON spans start at the whitespace before the bad token: move to the

@@ -100,7 +100,10 @@ pub(crate) fn algebraic_loops(
 pub(crate) fn order(n: usize, outs: &[Vec<OutputPort>], feeds: &[Vec<Option<Feed>>]) -> Vec<usize> {
     let g = dependencies(outs, feeds);
     let mut indegree: Vec<usize> = (0..n)
-        .map(|b| g.edges_directed(NodeIndex::new(b), petgraph::Incoming).count())
+        .map(|b| {
+            g.edges_directed(NodeIndex::new(b), petgraph::Incoming)
+                .count()
+        })
         .collect();
     let mut ready: BinaryHeap<Reverse<usize>> =
         (0..n).filter(|&b| indegree[b] == 0).map(Reverse).collect();

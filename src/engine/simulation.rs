@@ -156,7 +156,10 @@ impl Simulation {
 
     /// Names and types of the blocks, in graph order.
     pub fn blocks(&self) -> impl Iterator<Item = (&str, &'static str)> {
-        self.names.iter().map(String::as_str).zip(self.types.iter().copied())
+        self.names
+            .iter()
+            .map(String::as_str)
+            .zip(self.types.iter().copied())
     }
 
     /// Turns recording on or off (on by default). Off, runs keep no signals.

@@ -59,7 +59,9 @@ impl Source {
         while let Some(i) = text[from..].find(&quoted) {
             let at = from + i;
             let rest = text[at + quoted.len()..].trim_start();
-            if rest.starts_with(':') {
+            if let Some(rest) = rest.strip_prefix(':')
+                && rest.trim_start().starts_with('{')
+            {
                 return Some(at);
             }
             from = at + quoted.len();
@@ -105,6 +107,37 @@ impl Source {
         None
     }
 
+    /// The block (name and type) whose definition encloses line `line`,
+    /// found in the text alone (for errors raised while parsing).
+    /// The whole line counts, so that an error on a block's type name
+    /// (`"b": {"Gainn": ...}`) names block `b`.
+    pub fn block_before(&self, line: usize) -> Option<(String, String)> {
+        let text = self.text.as_deref()?;
+        let offset: usize = text.split_inclusive('\n').take(line).map(str::len).sum();
+        let head = &text[..offset.min(text.len())];
+        let start = find_word_followed_by(head, 0, "blocks", ':')?;
+        // the last `"name": {"Type"` before the position
+        let mut found = None;
+        let mut at = start;
+        while let Some(i) = head[at..].find('"') {
+            let open = at + i;
+            let Some(len) = head[open + 1..].find('"') else {
+                break;
+            };
+            let name = &head[open + 1..open + 1 + len];
+            let rest = head[open + 2 + len..].trim_start();
+            if let Some(rest) = rest.strip_prefix(':')
+                && let Some(rest) = rest.trim_start().strip_prefix('{')
+                && let Some(rest) = rest.trim_start().strip_prefix('"')
+                && let Some(end) = rest.find('"')
+            {
+                found = Some((name.to_string(), rest[..end].to_string()));
+            }
+            at = open + 2 + len;
+        }
+        found
+    }
+
     /// The line of the signal `signal` in the `log` list.
     pub fn log_line(&self, signal: &str) -> Option<usize> {
         let text = self.text.as_deref()?;
@@ -130,7 +163,9 @@ fn next_block_offset(text: &str, start: usize) -> Option<usize> {
     while i < bytes.len() {
         if bytes[i] == b'"' {
             let close = text[i + 1..].find('"')? + i + 1;
-            if text[close + 1..].trim_start().starts_with(':') {
+            if let Some(rest) = text[close + 1..].trim_start().strip_prefix(':')
+                && rest.trim_start().starts_with('{')
+            {
                 return Some(i);
             }
             i = close + 1;

@@ -2,8 +2,8 @@
 
 use crate::blocks::{check_finite, check_vector, derivative_signal};
 use crate::engine::{
-    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem,
-    Setup, Signal,
+    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Setup,
+    Signal,
 };
 use serde::{Deserialize, Serialize};
 
@@ -186,4 +186,3 @@ crate::register_block!(
     "Eqs. 10, 17: (lambda + d/dt)^n q_s = lambda^n q_o, Euler-discretised (SPEC 4.2)",
     || Box::new(ChainFilter::new(4, 1000.0, vec![1.0, 2.5]))
 );
-

@@ -74,7 +74,10 @@ impl Block for GaussianNoise {
         if self.sigma < 0.0 {
             p.push(ParamProblem::new(
                 "sigma",
-                format!("a standard deviation cannot be negative, got {}", self.sigma),
+                format!(
+                    "a standard deviation cannot be negative, got {}",
+                    self.sigma
+                ),
             ));
         }
         p
@@ -91,7 +94,11 @@ impl Block for GaussianNoise {
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let y = y.get_mut(0);
         for ((y, u), z) in y.iter_mut().zip(u.get(0)).zip(&self.current) {
-            *y = if self.sigma == 0.0 { *u } else { u + self.sigma * z };
+            *y = if self.sigma == 0.0 {
+                *u
+            } else {
+                u + self.sigma * z
+            };
         }
         Ok(())
     }

@@ -77,6 +77,8 @@ impl Block for Delay {
     }
 }
 
-crate::register_block!(Delay, "unit delay y(k) = u(k-1), y(0) = initial (SPEC 4.8)", || {
-    Box::new(Delay::new(vec![0.0]))
-});
+crate::register_block!(
+    Delay,
+    "unit delay y(k) = u(k-1), y(0) = initial (SPEC 4.8)",
+    || { Box::new(Delay::new(vec![0.0])) }
+);

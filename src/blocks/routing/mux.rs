@@ -40,7 +40,10 @@ impl Block for Mux {
                 if let Some((i, s)) = v.iter().enumerate().find(|(_, s)| s.kind != v[0].kind) {
                     return Err(PortProblem::new(
                         format!("u{i}"),
-                        format!("is a {} signal but `u0` is a {} signal: a mux joins signals of one kind", s.kind, v[0].kind),
+                        format!(
+                            "is a {} signal but `u0` is a {} signal: a mux joins signals of one kind",
+                            s.kind, v[0].kind
+                        ),
                     ));
                 }
                 Some(Signal::new(v.iter().map(|s| s.dim).sum(), v[0].kind))
@@ -72,4 +75,6 @@ impl Block for Mux {
     }
 }
 
-crate::register_block!(Mux, "y = [u0; u1; ...] (SPEC 4.8)", || Box::new(Mux::new(2)));
+crate::register_block!(Mux, "y = [u0; u1; ...] (SPEC 4.8)", || Box::new(Mux::new(
+    2
+)));

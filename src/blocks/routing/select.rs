@@ -50,7 +50,10 @@ impl Block for Select {
     }
     fn check_parameters(&self) -> Vec<ParamProblem> {
         if self.indices.is_empty() {
-            vec![ParamProblem::new("indices", "must pick at least one component")]
+            vec![ParamProblem::new(
+                "indices",
+                "must pick at least one component",
+            )]
         } else {
             Vec::new()
         }
@@ -68,6 +71,6 @@ impl Block for Select {
     }
 }
 
-crate::register_block!(Select, "y_j = u[indices[j]] (SPEC 4.8)", || Box::new(Select::new(
-    vec![0, 2]
-)));
+crate::register_block!(Select, "y_j = u[indices[j]] (SPEC 4.8)", || Box::new(
+    Select::new(vec![0, 2])
+));

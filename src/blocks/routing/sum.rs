@@ -41,23 +41,26 @@ impl Block for Sum {
             {
                 return Err(PortProblem::new(
                     format!("u{i}"),
-                    format!("is {s} but the first input is {f}: a sum adds signals of one kind and dimension"),
+                    format!(
+                        "is {s} but the first input is {f}: a sum adds signals of one kind and dimension"
+                    ),
                 ));
             }
         }
-        let all_known = inputs.iter().all(Option::is_some);
-        Ok(vec![OutputPort::feedthrough(
-            "y",
-            if all_known { first } else { None },
-        )])
+        // every input has the type of the output: one known input is enough
+        Ok(vec![OutputPort::feedthrough("y", first)])
     }
     fn check_parameters(&self) -> Vec<ParamProblem> {
         let mut p = Vec::new();
         if self.signs.is_empty() {
             p.push(ParamProblem::new("signs", "must have one entry per input"));
         }
-        crate::blocks::check_vector("signs", &self.signs, &mut p);
-        p.dedup();
+        if let Some(x) = self.signs.iter().find(|x| !x.is_finite()) {
+            p.push(ParamProblem::new(
+                "signs",
+                format!("must be finite, got {x}"),
+            ));
+        }
         p
     }
     fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
@@ -76,6 +79,6 @@ impl Block for Sum {
     }
 }
 
-crate::register_block!(Sum, "y = sum_i signs[i] u_i (SPEC 4.8)", || Box::new(Sum::new(vec![
-    1.0, -1.0
-])));
+crate::register_block!(Sum, "y = sum_i signs[i] u_i (SPEC 4.8)", || Box::new(
+    Sum::new(vec![1.0, -1.0])
+));

@@ -58,6 +58,6 @@ impl Block for Constant {
     }
 }
 
-crate::register_block!(Constant, "constant trajectory q = value (SPEC 4.1)", || Box::new(
-    Constant::new(vec![0.0, -0.3])
-));
+crate::register_block!(Constant, "constant trajectory q = value (SPEC 4.1)", || {
+    Box::new(Constant::new(vec![0.0, -0.3]))
+});

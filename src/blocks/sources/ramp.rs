@@ -80,6 +80,8 @@ impl Block for Ramp {
     }
 }
 
-crate::register_block!(Ramp, "ramp trajectory q = offset + rate t (SPEC 4.1)", || Box::new(
-    Ramp::new(vec![1.0, 0.0], vec![0.0, -0.3])
-));
+crate::register_block!(
+    Ramp,
+    "ramp trajectory q = offset + rate t (SPEC 4.1)",
+    || Box::new(Ramp::new(vec![1.0, 0.0], vec![0.0, -0.3]))
+);

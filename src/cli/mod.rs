@@ -1,0 +1,151 @@
+//! Command-line parsing and the subcommands.
+
+mod blocks;
+mod run;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use fpiac::engine::{Graph, LoadError};
+use std::path::PathBuf;
+
+/// Exit code of invalid input (graph file, parameters, paths).
+pub const EXIT_INPUT: i32 = 2;
+/// Exit code of a run-time fault (the signals so far are written).
+pub const EXIT_FAULT: i32 = 3;
+
+#[derive(Parser)]
+#[command(
+    name = "fpiac",
+    version,
+    about = "Fixed-point-iteration adaptive control as typed block graphs"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Options shared by the commands that load a graph.
+#[derive(clap::Args)]
+struct GraphArgs {
+    /// The RON graph file.
+    graph: PathBuf,
+    /// Set a parameter: BLOCK.PARAM=RON_VALUE (repeatable), e.g.
+    /// `--set deformation.adaptive=false` or `--set desired.a=5.0`.
+    #[arg(long = "set", value_name = "BLOCK.PARAM=VALUE")]
+    set: Vec<String>,
+    /// Override the simulated duration (s).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Override the cycle time (s).
+    #[arg(long)]
+    dt: Option<f64>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum LogChoice {
+    /// Record nothing (fastest).
+    None,
+    /// Record every output of every block.
+    All,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a graph and write its signals as CSV.
+    Run {
+        #[command(flatten)]
+        graph: GraphArgs,
+        /// Output folder (default `out/<graph name>`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Which signals to record (default: the graph's `log`, or all).
+        #[arg(long, value_enum)]
+        log: Option<LogChoice>,
+    },
+    /// Check a graph and print its schedule.
+    Check {
+        #[command(flatten)]
+        graph: GraphArgs,
+    },
+    /// Print a graph in Graphviz DOT syntax.
+    Dot {
+        #[command(flatten)]
+        graph: GraphArgs,
+    },
+    /// List every registered block type with its parameters and ports.
+    Blocks,
+}
+
+/// Loads the graph and applies `--set`, `--duration` and `--dt`.
+fn load(args: &GraphArgs) -> Result<Graph, LoadError> {
+    let mut g = Graph::load(&args.graph)?;
+    let mut problems = Vec::new();
+    for s in &args.set {
+        let Some((path, value)) = s.split_once('=') else {
+            problems.push(
+                fpiac::engine::Problem::new(
+                    &g.source.file,
+                    format!("--set {s}: expected BLOCK.PARAM=VALUE"),
+                )
+                .with_help("for example `--set deformation.lambda_a=0.5`"),
+            );
+            continue;
+        };
+        if let Err(e) = g.set(path.trim(), value.trim()) {
+            problems.extend(e.problems);
+        }
+    }
+    if let Some(d) = args.duration {
+        g.duration = d;
+    }
+    if let Some(dt) = args.dt {
+        g.dt = dt;
+    }
+    if problems.is_empty() {
+        Ok(g)
+    } else {
+        Err(LoadError { problems })
+    }
+}
+
+/// Runs the command line; returns the exit code.
+pub fn main() -> i32 {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run { graph, out, log } => run::run(&graph, out, log),
+        Command::Check { graph } => match load(&graph).and_then(|g| g.build()) {
+            Ok(sim) => {
+                println!(
+                    "{}: ok ({} blocks, {} cycles of {} s)",
+                    sim.name(),
+                    sim.schedule().len(),
+                    sim.cycles(),
+                    sim.dt()
+                );
+                let types: std::collections::HashMap<&str, &str> = sim.blocks().collect();
+                println!("schedule (outputs computed in this order each cycle):");
+                for (i, b) in sim.schedule().iter().enumerate() {
+                    println!("  {:>3}. {b} ({})", i + 1, types[b]);
+                }
+                0
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                EXIT_INPUT
+            }
+        },
+        Command::Dot { graph } => match load(&graph) {
+            Ok(g) => {
+                print!("{}", g.to_dot());
+                0
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                EXIT_INPUT
+            }
+        },
+        Command::Blocks => {
+            blocks::list();
+            0
+        }
+    }
+}

@@ -1,0 +1,142 @@
+//! Every load-time error class with its exact message.
+
+use super::load_error;
+
+#[test]
+fn syntax_error_names_file_line_column_and_line() {
+    assert_eq!(
+        load_error("syntax_missing_comma"),
+        "error: tests/engine/graphs/syntax_missing_comma.ron:7:9: syntax error: Expected comma
+   |
+ 7 |         \"b\": {\"Gain\": (k: 2.0)},
+   |         ^
+  help: entries of lists and maps are separated by commas
+1 problem found in tests/engine/graphs/syntax_missing_comma.ron"
+    );
+}
+
+#[test]
+fn unknown_block_type_lists_the_known_ones() {
+    let e = load_error("unknown_type");
+    assert!(
+        e.starts_with(
+            "error: tests/engine/graphs/unknown_type.ron:7:16: block `b`: unknown block type `Gainn`; the known ones are: "
+        ),
+        "{e}"
+    );
+    for known in ["Constant", "Gain", "ChainFilter", "Delay", "TanhSine"] {
+        assert!(
+            e.contains(&format!(" {known},")) || e.contains(&format!(" {known}\n")),
+            "{known} in {e}"
+        );
+    }
+    assert!(e.contains("\n  help: did you mean `Gain`?\n"), "{e}");
+}
+
+#[test]
+fn misspelt_parameter_suggests_the_right_one() {
+    assert_eq!(
+        load_error("misspelt_param"),
+        "error: tests/engine/graphs/misspelt_param.ron:7:41: block `f` (ChainFilter): unknown parameter `lamda`; the parameters are: order, lambda, initial
+   |
+ 7 |         \"f\": {\"ChainFilter\": (order: 2, lamda: 10.0, initial: [0.0])},
+   |                                         ^
+  help: did you mean `lambda`?
+1 problem found in tests/engine/graphs/misspelt_param.ron"
+    );
+}
+
+#[test]
+fn wire_to_unknown_port_or_block_lists_what_exists() {
+    assert_eq!(
+        load_error("wire_errors"),
+        "error: tests/engine/graphs/wire_errors.ron:10: wire (\"a.qq\", \"g.u\"): block `a` (Constant) has no output `qq`; its outputs are: q, qd, qdd, qddd
+    |
+ 10 |         (\"a.qq\", \"g.u\"),
+  help: did you mean `a.q`?
+error: tests/engine/graphs/wire_errors.ron:11: wire (\"a.q\", \"h.u\"): unknown block `h` (the blocks are: a, g)
+    |
+ 11 |         (\"a.q\", \"h.u\"),
+error: tests/engine/graphs/wire_errors.ron:7: block `g` (Gain): input `g.u` is not connected
+   |
+ 7 |         \"g\": {\"Gain\": (k: 2.0)},
+  help: add a wire (\"<block>.<output>\", \"g.u\")
+3 problems found in tests/engine/graphs/wire_errors.ron"
+    );
+}
+
+#[test]
+fn dimension_and_kind_mismatch_name_both_ends() {
+    assert_eq!(
+        load_error("type_mismatch"),
+        "error: tests/engine/graphs/type_mismatch.ron:12: wire (\"a.q\", \"f.u\"): dimension mismatch: `a.q` has 2 components but `f.u` takes 1
+    |
+ 12 |         (\"a.q\", \"f.u\"),
+error: tests/engine/graphs/type_mismatch.ron:13: wire (\"force.q\", \"d.u\"): kind mismatch: `force.q` is a force signal but `d.u` takes a position signal
+    |
+ 13 |         (\"force.q\", \"d.u\"),
+2 problems found in tests/engine/graphs/type_mismatch.ron"
+    );
+}
+
+#[test]
+fn input_fed_twice_and_input_unconnected() {
+    assert_eq!(
+        load_error("unconnected_and_twice"),
+        "error: tests/engine/graphs/unconnected_and_twice.ron:12: wire (\"b.q\", \"s.u0\"): input `s.u0` is fed twice: by `a.q` (line 11) and by `b.q`
+    |
+ 12 |         (\"b.q\", \"s.u0\"),
+  help: an input takes exactly one wire; add the signals with a `Sum` block
+error: tests/engine/graphs/unconnected_and_twice.ron:8: block `s` (Sum): input `s.u1` is not connected
+   |
+ 8 |         \"s\": {\"Sum\": (signs: [1.0, 1.0])},
+  help: add a wire (\"<block>.<output>\", \"s.u1\")
+2 problems found in tests/engine/graphs/unconnected_and_twice.ron"
+    );
+}
+
+#[test]
+fn invalid_values_are_all_reported() {
+    assert_eq!(
+        load_error("bad_values"),
+        "error: tests/engine/graphs/bad_values.ron:3: `dt` must be a positive, finite number of seconds, got 0
+   |
+ 3 |     dt: 0.0,
+  help: the paper's cycle time is `dt: 0.001`
+error: tests/engine/graphs/bad_values.ron:4: `duration` must be a positive, finite number of seconds, got -1
+   |
+ 4 |     duration: -1.0,
+  help: for example `duration: 10.0`
+error: tests/engine/graphs/bad_values.ron:7: block `f` (ChainFilter): parameter `lambda`: must be positive (a non-positive cut-off makes the filter unstable), got -5
+   |
+ 7 |         \"f\": {\"ChainFilter\": (order: 3, lambda: -5.0, initial: [0.0])},
+3 problems found in tests/engine/graphs/bad_values.ron"
+    );
+}
+
+#[test]
+fn algebraic_loop_is_walked_port_by_port() {
+    assert_eq!(
+        load_error("algebraic_loop"),
+        "error: tests/engine/graphs/algebraic_loop.ron:14: algebraic loop: sum.y -> half.u, half.y -> sum.u1 (every output on this loop is direct feedthrough)
+    |
+ 14 |         (\"sum.y\", \"half.u\"),
+  help: break the loop with a `Delay` (or any block whose output is not feedthrough)
+1 problem found in tests/engine/graphs/algebraic_loop.ron"
+    );
+}
+
+#[test]
+fn a_missing_file_is_an_error_not_a_panic() {
+    let e = load_error("does_not_exist");
+    assert!(
+        e.starts_with(
+            "error: tests/engine/graphs/does_not_exist.ron: cannot read the graph file: "
+        ),
+        "{e}"
+    );
+    assert!(
+        e.contains("help: check the path; bundled graphs are in `graphs/`"),
+        "{e}"
+    );
+}

@@ -1,0 +1,94 @@
+//! The builder API gives the same graph as the RON file, and a graph can be
+//! reset and run again.
+
+use fpiac::blocks::{ChainFilter, Delay, Gain, GaussianNoise, Sine, Sum};
+use fpiac::engine::Graph;
+
+/// `graphs/demo_filtered_sine.ron`, built in code.
+fn demo_in_code() -> Graph {
+    let mut g = Graph::new("demo_filtered_sine", 0.001, 2.0);
+    g.add("source", Sine::new(vec![1.0], vec![std::f64::consts::TAU]))
+        .add("noise", GaussianNoise::new(0.05, 7))
+        .add("filter", ChainFilter::new(2, 50.0, vec![0.0]))
+        .add("error", Sum::new(vec![1.0, -1.0]))
+        .add("gain", Gain::new(0.2))
+        .add("next", Sum::new(vec![1.0, 1.0]))
+        .add("delay", Delay::new(vec![0.0]))
+        .connect("source.q", "noise.u")
+        .connect("noise.y", "filter.u")
+        .connect("filter.q", "error.u0")
+        .connect("delay.y", "error.u1")
+        .connect("error.y", "gain.u")
+        .connect("delay.y", "next.u0")
+        .connect("gain.y", "next.u1")
+        .connect("next.y", "delay.u")
+        .record(["source.q", "noise.y", "filter.q", "filter.qd", "delay.y"]);
+    g
+}
+
+#[test]
+fn code_built_graph_equals_the_ron_file() {
+    let mut from_file = Graph::load("graphs/demo_filtered_sine.ron")
+        .unwrap()
+        .build()
+        .unwrap();
+    let mut from_code = demo_in_code().build().unwrap();
+    from_file.run().unwrap();
+    from_code.run().unwrap();
+    assert_eq!(from_file.log().columns(), from_code.log().columns());
+    assert_eq!(from_file.log().rows(), 2000);
+    assert_eq!(from_file.log(), from_code.log(), "bit-identical signals");
+}
+
+#[test]
+fn reset_runs_again_identically() {
+    let mut sim = demo_in_code().build().unwrap();
+    sim.run().unwrap();
+    let first = sim.log().clone();
+    sim.reset();
+    assert_eq!(sim.cycle(), 0);
+    assert_eq!(sim.log().rows(), 0);
+    sim.run().unwrap();
+    assert_eq!(&first, sim.log());
+}
+
+#[test]
+fn block_order_in_the_file_does_not_change_the_signals() {
+    let text = std::fs::read_to_string("graphs/demo_filtered_sine.ron").unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let start = lines
+        .iter()
+        .position(|l| l.contains("\"source\":"))
+        .unwrap();
+    let mut shuffled: Vec<&str> = lines.clone();
+    shuffled[start..start + 7].reverse();
+    let a = Graph::from_ron(&text, "a.ron").unwrap();
+    let b = Graph::from_ron(&shuffled.join("\n"), "b.ron").unwrap();
+    assert_ne!(a.blocks[0].name, b.blocks[0].name);
+    let (mut a, mut b) = (a.build().unwrap(), b.build().unwrap());
+    a.run().unwrap();
+    b.run().unwrap();
+    assert_eq!(a.log(), b.log());
+}
+
+#[test]
+fn wires_can_select_components() {
+    let mut g = Graph::new("sel", 0.1, 0.2);
+    g.add("s", fpiac::blocks::Constant::new(vec![1.0, 2.0, 3.0]))
+        .add("g", Gain::new(10.0))
+        .add("h", Gain::new(1.0))
+        .connect("s.q[1..3]", "g.u")
+        .connect("s.q[0]", "h.u")
+        .record(["g.y", "h.y", "s.q[2]"]);
+    let mut sim = g.build().unwrap();
+    sim.run().unwrap();
+    assert_eq!(
+        sim.log().columns(),
+        ["g.y[0]", "g.y[1]", "h.y[0]", "s.q[2]"]
+    );
+    assert_eq!(sim.log().row(1), [0.1, 20.0, 30.0, 1.0, 3.0]);
+    let mut bad = g.clone();
+    bad.connect("s.q[3]", "x.u");
+    let e = bad.build().unwrap_err().to_string();
+    assert!(e.contains("unknown block `x`"), "{e}");
+}

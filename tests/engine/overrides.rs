@@ -1,0 +1,79 @@
+//! `--set` on any parameter through serde.
+
+use fpiac::engine::Graph;
+
+fn demo() -> Graph {
+    Graph::load("graphs/demo_filtered_sine.ron").unwrap()
+}
+
+#[test]
+fn set_changes_a_parameter() {
+    let mut g = demo();
+    g.set("gain.k", "0.5").unwrap();
+    g.set("noise.sigma", "0").unwrap();
+    g.set("source.amplitude", "[2.0]").unwrap();
+    let text = ron::to_string(&g.block("gain").unwrap()).unwrap();
+    assert_eq!(text, "{\"Gain\":(k:0.5)}");
+    let mut sim = g.build().unwrap();
+    sim.run().unwrap();
+    let q = sim.log().column("source.q[0]").unwrap();
+    let y = sim.log().column("noise.y[0]").unwrap();
+    assert_eq!(q, y, "sigma = 0 is an exact pass-through");
+    assert!(q.iter().any(|v| *v > 1.9));
+}
+
+#[test]
+fn set_errors_are_clear() {
+    let cases = [
+        (
+            "gain.kk",
+            "1",
+            "error: graphs/demo_filtered_sine.ron: --set gain.kk=1: block `gain` (Gain) has no parameter `kk`; its parameters are: k\n  help: did you mean `k`?",
+        ),
+        (
+            "gainn.k",
+            "1",
+            "error: graphs/demo_filtered_sine.ron: --set gainn.k=1: unknown block `gainn` (the blocks are: source, noise, filter, error, gain, next, delay)\n  help: did you mean `gain`?",
+        ),
+        (
+            "filter.order",
+            "1.5",
+            "error: graphs/demo_filtered_sine.ron: --set filter.order=1.5: `order` of block `filter` (ChainFilter) takes an integer (it is `2`), got a number",
+        ),
+        (
+            "gain.k",
+            "[1",
+            "error: graphs/demo_filtered_sine.ron: --set gain.k=[1: the value is not valid RON: Expected comma",
+        ),
+        (
+            "source.amplitude",
+            "1.0",
+            "error: graphs/demo_filtered_sine.ron: --set source.amplitude=1.0: `amplitude` of block `source` (Sine) takes a list (it is `[1.0]`), got a number",
+        ),
+        (
+            "source.kind",
+            "Forcee",
+            "error: graphs/demo_filtered_sine.ron: --set source.kind=Forcee: bad value for `kind` of block `source` (Sine): Unexpected enum variant named `Forcee`, expected one of `Position`, `Velocity`, `Acceleration`, `Jerk`, `Force`, `Angle`, or `Scalar` instead",
+        ),
+        (
+            "gain",
+            "1",
+            "error: graphs/demo_filtered_sine.ron: --set gain=1: the path must be `block.param`",
+        ),
+    ];
+    for (path, value, expect) in cases {
+        let e = demo().set(path, value).unwrap_err();
+        assert_eq!(e.problems[0].to_string(), expect);
+    }
+}
+
+#[test]
+fn a_set_value_goes_through_the_same_checks() {
+    let mut g = demo();
+    g.set("filter.lambda", "-1.0").unwrap();
+    let e = g.build().unwrap_err().to_string();
+    assert!(
+        e.contains("block `filter` (ChainFilter): parameter `lambda`: must be positive"),
+        "{e}"
+    );
+}
