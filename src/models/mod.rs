@@ -1,1 +1,112 @@
-//! Mechanical models (SPEC §4.4).
+//! Mechanical models (SPEC §4.4), shared by plants and by the controller's
+//! model blocks.
+//!
+//! A model of `n` degrees of freedom gives the mass matrix `M(q)` (symmetric
+//! positive definite) and the bias `h(q, qd)` of
+//!
+//! ```text
+//! M(q) qdd + h(q, qd) = tau
+//! ```
+//!
+//! The same model code serves the *exact* plant and the *approximate*
+//! controller model; only the parameter values differ. Models are
+//! `Box<dyn Model>` in graph files, externally tagged with `typetag`:
+//! `model: {"Arm3": (l2: 1.0, l3: 2.0, m2: 10.0, m3: 20.0, g: 9.81, theta: 50.0)}`.
+//! A crate outside fpiac adds a model by implementing [`Model`] with
+//! `#[typetag::serde]`.
+//!
+//! - [`Arm3`]: the 3-DOF arm of Eq. 8 (Table 1).
+//! - [`CoupledSprings`]: the coupled non-linear springs of Eqs. 11-14 (Table 3).
+
+mod arm3;
+mod coupled_springs;
+
+pub use arm3::Arm3;
+pub use coupled_springs::{CoupledSprings, spring_force, spring_stiffness};
+
+use crate::engine::ParamProblem;
+use nalgebra::DMatrix;
+use std::fmt;
+
+/// A point `(q, qd)` outside a model's domain (a spring length `<= 0`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DomainError {
+    /// What is outside the domain, with its value.
+    pub message: String,
+}
+
+impl DomainError {
+    /// A domain error with the given message.
+    pub fn new(message: impl Into<String>) -> Self {
+        DomainError {
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for DomainError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for DomainError {}
+
+/// A mechanical model `M(q) qdd + h(q, qd) = tau` of [`Model::dof`] degrees
+/// of freedom.
+///
+/// The evaluation methods write into buffers of the right size (allocated by
+/// the caller once) and must not allocate on success.
+#[typetag::serde]
+pub trait Model: ModelClone + fmt::Debug + Send + Sync {
+    /// Number of degrees of freedom `n`.
+    fn dof(&self) -> usize;
+
+    /// Checks parameter values (positive masses and lengths, finite values).
+    /// Parameter names are the model's own (`m1`); blocks holding a model
+    /// prefix them with `model.`.
+    fn check_parameters(&self) -> Vec<ParamProblem>;
+
+    /// Writes the mass matrix `M(q)` into `m` (`n x n`; every entry is
+    /// written). `q` has `n` components.
+    fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError>;
+
+    /// Writes the bias `h(q, qd)` (Coriolis, centrifugal, gravity, spring
+    /// and damping terms) into `h` (`n` components).
+    fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError>;
+}
+
+/// Cloning of boxed models (blocks holding a model are cloned).
+pub trait ModelClone {
+    /// A boxed copy of this model.
+    fn clone_box(&self) -> Box<dyn Model>;
+}
+
+impl<T: Model + Clone + 'static> ModelClone for T {
+    fn clone_box(&self) -> Box<dyn Model> {
+        Box::new(self.clone())
+    }
+}
+
+impl Clone for Box<dyn Model> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+/// Problems for a model parameter that must be finite and positive.
+pub(crate) fn check_positive(name: &str, v: f64, what: &str, problems: &mut Vec<ParamProblem>) {
+    if !v.is_finite() || v <= 0.0 {
+        problems.push(ParamProblem::new(
+            name,
+            format!("must be positive and finite ({what}), got {v}"),
+        ));
+    }
+}
+
+/// A problem for a model parameter that must be finite.
+pub(crate) fn check_finite(name: &str, v: f64, problems: &mut Vec<ParamProblem>) {
+    if !v.is_finite() {
+        problems.push(ParamProblem::new(name, format!("must be finite, got {v}")));
+    }
+}

@@ -1,0 +1,162 @@
+//! `Arm3`: the 3-DOF arm of Eq. 8.
+
+use super::{DomainError, Model, check_finite, check_positive};
+use crate::engine::ParamProblem;
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+/// The 3-DOF arm (Eq. 8, SPEC §4.4; parameters of Table 1): a base rotating
+/// about the vertical axis (`q1`, moment of inertia `Theta`) carrying two
+/// links of lengths `L2`, `L3` and masses `m2`, `m3` (`q2`, `q3`, in the
+/// vertical plane). With `c2 = cos q2`, `s2 = sin q2`, `c3`, `s3` likewise,
+/// `c23 = cos(q2+q3)`, `s23 = sin(q2+q3)`:
+///
+/// ```text
+/// M11 = Theta + m2 L2^2 c2^2/4 + m3 L3^2 c23^2/4 + m3 L2^2 c2^2 + m3 L2 L3 c23 c2/2
+/// M22 = m2 L2^2/4 + m3 L3^2/4 + m3 L2^2 + m3 L3 L2 c3/2
+/// M23 = M32 = m3 L3^2/4 + m3 L3 L2 c3/4
+/// M33 = m3 L3^2/4
+/// M12 = M21 = M13 = M31 = 0
+/// h1 = [ -m2 L2^2 c2 s2 qd2/2 - m3 L3^2 c23 s23 (qd2+qd3)/2 - 2 m3 L2^2 c2 s2 qd2
+///        - m3 L2 L3 s23 c2 (qd2+qd3)/2 - m3 L2 L3 c23 s2 qd2/2 ] qd1
+/// h2 = -m3 L3 L2 s3 qd3 qd2/2 - m3 L3 L2 s3 qd3^2/4
+///      + [ m2 L2^2 c2 s2/4 + m3 L3^2 c23 s23/4 + m3 L2^2 c2 s2
+///          + m3 L2 L3 s23 c2/4 + m3 L2 L3 c23 s2/4 ] qd1^2
+///      + m2 L2 g c2/2 + m3 g L2 c2 + m3 L3 g c23/2
+/// h3 = [ m3 L3^2 c23 s23/4 + m3 L3 L2 s23 c2/4 ] qd1^2 + m3 L3 L2 s3 qd2^2/4
+///      + m3 g L3 c23/2
+/// ```
+///
+/// These are the Euler-Lagrange equations of the kinetic energy
+/// `qd^T M qd / 2` and the potential `m2 g L2 s2/2 + m3 g (L2 s2 + L3 s23/2)`.
+/// Coordinates in rad, forces in N m. The model has no domain restriction.
+///
+/// Serialised as `Arm3(l2, l3, m2, m3, g, theta)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Arm3 {
+    /// Length of link 2, `L2` (m).
+    pub l2: f64,
+    /// Length of link 3, `L3` (m).
+    pub l3: f64,
+    /// Mass of link 2, `m2` (kg).
+    pub m2: f64,
+    /// Mass of link 3, `m3` (kg).
+    pub m3: f64,
+    /// Gravitational acceleration `g` (m/s^2).
+    pub g: f64,
+    /// Moment of inertia of the base about the vertical axis, `Theta`
+    /// (kg m^2).
+    pub theta: f64,
+}
+
+impl Arm3 {
+    /// The exact parameters of Table 1: `L2 = 1`, `L3 = 2`, `m2 = 10`,
+    /// `m3 = 20`, `g = 9.81`, `Theta = 50`.
+    pub fn exact() -> Self {
+        Arm3 {
+            l2: 1.0,
+            l3: 2.0,
+            m2: 10.0,
+            m3: 20.0,
+            g: 9.81,
+            theta: 50.0,
+        }
+    }
+
+    /// The approximate parameters of Table 1: `m2 = 15`, `m3 = 25`,
+    /// `Theta = 60`, the rest as [`Arm3::exact`].
+    pub fn approximate() -> Self {
+        Arm3 {
+            m2: 15.0,
+            m3: 25.0,
+            theta: 60.0,
+            ..Arm3::exact()
+        }
+    }
+}
+
+#[typetag::serde]
+impl Model for Arm3 {
+    fn dof(&self) -> usize {
+        3
+    }
+
+    fn check_parameters(&self) -> Vec<ParamProblem> {
+        let mut p = Vec::new();
+        check_positive("l2", self.l2, "a link length", &mut p);
+        check_positive("l3", self.l3, "a link length", &mut p);
+        check_positive("m2", self.m2, "a mass", &mut p);
+        check_positive("m3", self.m3, "a mass", &mut p);
+        check_finite("g", self.g, &mut p);
+        check_positive(
+            "theta",
+            self.theta,
+            "a moment of inertia: M11 = Theta at c2 = c23 = 0",
+            &mut p,
+        );
+        p
+    }
+
+    fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
+        let Arm3 {
+            l2,
+            l3,
+            m2,
+            m3,
+            theta,
+            ..
+        } = *self;
+        let c2 = q[1].cos();
+        let c3 = q[2].cos();
+        let c23 = (q[1] + q[2]).cos();
+        m.fill(0.0);
+        m[(0, 0)] = theta
+            + m2 * l2 * l2 * c2 * c2 / 4.0
+            + m3 * l3 * l3 * c23 * c23 / 4.0
+            + m3 * l2 * l2 * c2 * c2
+            + m3 * l2 * l3 * c23 * c2 / 2.0;
+        m[(1, 1)] = m2 * l2 * l2 / 4.0 + m3 * l3 * l3 / 4.0 + m3 * l2 * l2 + m3 * l3 * l2 * c3 / 2.0;
+        let m23 = m3 * l3 * l3 / 4.0 + m3 * l3 * l2 * c3 / 4.0;
+        m[(1, 2)] = m23;
+        m[(2, 1)] = m23;
+        m[(2, 2)] = m3 * l3 * l3 / 4.0;
+        Ok(())
+    }
+
+    fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
+        let Arm3 {
+            l2,
+            l3,
+            m2,
+            m3,
+            g,
+            ..
+        } = *self;
+        let (s2, c2) = q[1].sin_cos();
+        let s3 = q[2].sin();
+        let (s23, c23) = (q[1] + q[2]).sin_cos();
+        let (qd1, qd2, qd3) = (qd[0], qd[1], qd[2]);
+        h[0] = (-m2 * l2 * l2 * c2 * s2 * qd2 / 2.0
+            - m3 * l3 * l3 * c23 * s23 * (qd2 + qd3) / 2.0
+            - 2.0 * m3 * l2 * l2 * c2 * s2 * qd2
+            - m3 * l2 * l3 * s23 * c2 * (qd2 + qd3) / 2.0
+            - m3 * l2 * l3 * c23 * s2 * qd2 / 2.0)
+            * qd1;
+        h[1] = -m3 * l3 * l2 * s3 * qd3 * qd2 / 2.0 - m3 * l3 * l2 * s3 * qd3 * qd3 / 4.0
+            + (m2 * l2 * l2 * c2 * s2 / 4.0
+                + m3 * l3 * l3 * c23 * s23 / 4.0
+                + m3 * l2 * l2 * c2 * s2
+                + m3 * l2 * l3 * s23 * c2 / 4.0
+                + m3 * l2 * l3 * c23 * s2 / 4.0)
+                * qd1
+                * qd1
+            + m2 * l2 * g * c2 / 2.0
+            + m3 * g * l2 * c2
+            + m3 * l3 * g * c23 / 2.0;
+        h[2] = (m3 * l3 * l3 * c23 * s23 / 4.0 + m3 * l3 * l2 * s23 * c2 / 4.0) * qd1 * qd1
+            + m3 * l3 * l2 * s3 * qd2 * qd2 / 4.0
+            + m3 * g * l3 * c23 / 2.0;
+        Ok(())
+    }
+}
