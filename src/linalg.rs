@@ -58,7 +58,11 @@ impl std::error::Error for Singular {}
 pub fn solve_in_place(a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
     let n = a.nrows();
     assert_eq!(a.ncols(), n, "solve_in_place: the matrix must be square");
-    assert_eq!(b.len(), n, "solve_in_place: right-hand side of wrong length");
+    assert_eq!(
+        b.len(),
+        n,
+        "solve_in_place: right-hand side of wrong length"
+    );
     if a.iter().any(|x| !x.is_finite()) {
         return Err(Singular {
             pivot: 0,
@@ -166,7 +170,9 @@ mod tests {
         let n = 7;
         let mut s = 12345_u64;
         let mut next = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         let a = DMatrix::from_fn(n, n, |_, _| next());
@@ -196,13 +202,19 @@ mod tests {
         assert!((b[0] - 1.0).abs() < 1e-14 && (b[1] - 0.5).abs() < 1e-14);
         // a pivot 1e-13 times the largest entry is singular
         let mut a = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 1e-13]);
-        assert_eq!(solve_in_place(&mut a, &mut [1.0, 1.0]).unwrap_err().pivot, 1);
+        assert_eq!(
+            solve_in_place(&mut a, &mut [1.0, 1.0]).unwrap_err().pivot,
+            1
+        );
     }
 
     #[test]
     fn zero_and_nan_matrices_are_singular() {
         let mut z = DMatrix::zeros(2, 2);
-        assert_eq!(solve_in_place(&mut z, &mut [1.0, 1.0]).unwrap_err().pivot, 0);
+        assert_eq!(
+            solve_in_place(&mut z, &mut [1.0, 1.0]).unwrap_err().pivot,
+            0
+        );
         let mut a = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, f64::NAN, 1.0]);
         let e = solve_in_place(&mut a, &mut [1.0, 1.0]).unwrap_err();
         assert!(e.value.is_nan());

@@ -116,7 +116,8 @@ impl Model for Arm3 {
             + m3 * l3 * l3 * c23 * c23 / 4.0
             + m3 * l2 * l2 * c2 * c2
             + m3 * l2 * l3 * c23 * c2 / 2.0;
-        m[(1, 1)] = m2 * l2 * l2 / 4.0 + m3 * l3 * l3 / 4.0 + m3 * l2 * l2 + m3 * l3 * l2 * c3 / 2.0;
+        m[(1, 1)] =
+            m2 * l2 * l2 / 4.0 + m3 * l3 * l3 / 4.0 + m3 * l2 * l2 + m3 * l3 * l2 * c3 / 2.0;
         let m23 = m3 * l3 * l3 / 4.0 + m3 * l3 * l2 * c3 / 4.0;
         m[(1, 2)] = m23;
         m[(2, 1)] = m23;
@@ -126,12 +127,7 @@ impl Model for Arm3 {
 
     fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
         let Arm3 {
-            l2,
-            l3,
-            m2,
-            m3,
-            g,
-            ..
+            l2, l3, m2, m3, g, ..
         } = *self;
         let (s2, c2) = q[1].sin_cos();
         let s3 = q[2].sin();

@@ -110,3 +110,37 @@ pub(crate) fn check_finite(name: &str, v: f64, problems: &mut Vec<ParamProblem>)
         problems.push(ParamProblem::new(name, format!("must be finite, got {v}")));
     }
 }
+
+/// The model's parameter problems, with names prefixed `model.` (as a block
+/// holding the model in its `model` parameter reports them).
+pub(crate) fn check_model(model: &dyn Model, problems: &mut Vec<ParamProblem>) {
+    for p in model.check_parameters() {
+        problems.push(ParamProblem::new(format!("model.{}", p.param), p.message));
+    }
+}
+
+/// Problems for a list of 0-based coordinate indices of a model of `n`
+/// degrees of freedom: each must be below `n` and none repeated.
+pub(crate) fn check_indices(
+    name: &str,
+    indices: &[usize],
+    n: usize,
+    problems: &mut Vec<ParamProblem>,
+) {
+    for (i, &c) in indices.iter().enumerate() {
+        if c >= n {
+            problems.push(ParamProblem::new(
+                name,
+                format!(
+                    "index {c} is out of range: the model has {n} coordinates, 0 to {} (indices are 0-based)",
+                    n.saturating_sub(1)
+                ),
+            ));
+        } else if indices[..i].contains(&c) {
+            problems.push(ParamProblem::new(
+                name,
+                format!("index {c} appears more than once"),
+            ));
+        }
+    }
+}

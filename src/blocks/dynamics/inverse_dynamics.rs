@@ -1,0 +1,239 @@
+//! `InverseDynamics`: the model's equations solved for forces and free
+//! accelerations, given some prescribed accelerations.
+
+use crate::engine::{
+    Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
+    Setup, Signal,
+};
+use crate::linalg::solve_in_place;
+use crate::models::{Model, check_indices, check_model};
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+/// Inverse dynamics with prescribed and actuated sets (SPEC §4.6; the
+/// paper's "Approximate Model" and "Approximate Reference Model" boxes).
+///
+/// With a model `M(q) qdd + h(q, qd) = B u` of `n` coordinates (usually with
+/// the *approximate* parameters), the accelerations of the coordinates `P`
+/// (`prescribed`) are given and the forces act on the coordinates `A`
+/// (`actuated`; `B` puts `u[j]` on coordinate `A[j]`). The unknowns are the
+/// `n - |P|` free accelerations `qdd_F` (coordinates `F`, not in `P`, in
+/// increasing order) and the `|A|` forces `u`, so the `n` equations are
+/// square exactly when `|A| = |P|` (checked at load time). The block solves
+///
+/// ```text
+/// [ M[:, F]   -B ] [ qdd_F ]  =  -h - M[:, P] qdd_P
+///                  [   u   ]
+/// ```
+///
+/// by Gaussian elimination with partial pivoting
+/// ([`crate::linalg::solve_in_place`]). A singular system (the actuated
+/// forces cannot produce the prescribed accelerations), a domain error of
+/// the model or a non-finite input is a [`Fault`], never a `NaN`.
+///
+/// The paper's instances:
+///
+/// - Fig. 5 (corrupted arm, `Q3 = 0`): arm model, `P = [0, 2]`,
+///   `A = [0, 1]`. This is exactly the paper's four steps: `Q3 = 0` and
+///   `qdd3` give `qdd2` (Eq. 8c, `M32 qdd2 + M33 qdd3 + h3 = 0`), then Eq. 8b
+///   gives `Q2`, Eq. 8a gives `Q1`.
+/// - Fig. 3 (fully actuated arm): `P = A = [0, 1, 2]` gives `Q = M qdd + h`.
+/// - Fig. 13 "Approximate Reference Model": springs model, `P = [0]`,
+///   `A = [0]` gives Eq. 14a solved for `Q1`:
+///   `Q1 = m1 (qdd1 - g) - F1 + F2`, and `qdd_free = qdd2 = g + F2/m2`.
+///
+/// - Parameters: `model` (a [`Model`]), `prescribed` (`P`, 0-based, distinct,
+///   at least one), `actuated` (`A`, 0-based, distinct, `|A| = |P|`).
+/// - Inputs: `q` (position, `n`), `qd` (velocity, `n`), `qdd` (acceleration,
+///   `|P|`: the prescribed accelerations in the order of `P`).
+/// - Outputs: `u` (force, `|A|`, in the order of `A`) and, when `n > |P|`,
+///   `qdd_free` (acceleration, `n - |P|`, in increasing coordinate order);
+///   both feedthrough.
+/// - State: none (scratch space only).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InverseDynamics {
+    /// The model, usually with approximate parameters.
+    pub model: Box<dyn Model>,
+    /// Indices `P` (0-based) of the prescribed accelerations.
+    pub prescribed: Vec<usize>,
+    /// Indices `A` (0-based) of the actuated coordinates.
+    pub actuated: Vec<usize>,
+    #[serde(skip)]
+    free: Vec<usize>,
+    #[serde(skip)]
+    m: DMatrix<f64>,
+    #[serde(skip)]
+    a: DMatrix<f64>,
+    #[serde(skip)]
+    h: Vec<f64>,
+    #[serde(skip)]
+    x: Vec<f64>,
+}
+
+impl InverseDynamics {
+    /// Inverse dynamics of `model` with prescribed accelerations on the
+    /// coordinates `prescribed` and forces on the coordinates `actuated`.
+    pub fn new(model: Box<dyn Model>, prescribed: Vec<usize>, actuated: Vec<usize>) -> Self {
+        InverseDynamics {
+            model,
+            prescribed,
+            actuated,
+            free: Vec::new(),
+            m: DMatrix::zeros(0, 0),
+            a: DMatrix::zeros(0, 0),
+            h: Vec::new(),
+            x: Vec::new(),
+        }
+    }
+
+    /// The free coordinates `F` (not prescribed), in increasing order.
+    pub fn free_coordinates(&self) -> Vec<usize> {
+        (0..self.model.dof())
+            .filter(|i| !self.prescribed.contains(i))
+            .collect()
+    }
+}
+
+fn plural(n: usize, word: &str) -> String {
+    if n == 1 {
+        format!("{n} {word}")
+    } else {
+        format!("{n} {word}s")
+    }
+}
+
+fn check_inputs(name: &str, v: &[f64]) -> Result<(), Fault> {
+    match v.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(Fault::new(format!(
+            "input {name}[{i}] = {} is not finite",
+            v[i]
+        ))),
+    }
+}
+
+#[typetag::serde]
+impl Block for InverseDynamics {
+    fn inputs(&self) -> Vec<InputPort> {
+        let n = self.model.dof();
+        vec![
+            InputPort::typed("q", Signal::new(n, Kind::Position)),
+            InputPort::typed("qd", Signal::new(n, Kind::Velocity)),
+            InputPort::typed(
+                "qdd",
+                Signal::new(self.prescribed.len(), Kind::Acceleration),
+            ),
+        ]
+    }
+
+    fn outputs(&self, _: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem> {
+        let n = self.model.dof();
+        let mut out = vec![OutputPort::feedthrough(
+            "u",
+            Some(Signal::new(self.actuated.len(), Kind::Force)),
+        )];
+        if n > self.prescribed.len() {
+            out.push(OutputPort::feedthrough(
+                "qdd_free",
+                Some(Signal::new(n - self.prescribed.len(), Kind::Acceleration)),
+            ));
+        }
+        Ok(out)
+    }
+
+    fn check_parameters(&self) -> Vec<ParamProblem> {
+        let mut p = Vec::new();
+        let n = self.model.dof();
+        check_model(self.model.as_ref(), &mut p);
+        if self.prescribed.is_empty() {
+            p.push(ParamProblem::new(
+                "prescribed",
+                "must name at least one coordinate (with none prescribed there is no force to compute)",
+            ));
+        }
+        check_indices("prescribed", &self.prescribed, n, &mut p);
+        check_indices("actuated", &self.actuated, n, &mut p);
+        let (na, np) = (self.actuated.len(), self.prescribed.len());
+        if na != np {
+            p.push(ParamProblem::new(
+                "actuated",
+                format!(
+                    "{} but {}: the {n} equations need |A| = |P| unknown forces \
+                     ({n} - {np} free accelerations + {na} forces = {} unknowns)",
+                    plural(na, "actuated force"),
+                    plural(np, "prescribed acceleration"),
+                    (n + na).saturating_sub(np),
+                ),
+            ));
+        }
+        p
+    }
+
+    fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
+        let n = self.model.dof();
+        self.free = self.free_coordinates();
+        self.m = DMatrix::zeros(n, n);
+        self.a = DMatrix::zeros(n, n);
+        self.h = vec![0.0; n];
+        self.x = vec![0.0; n];
+        Ok(())
+    }
+
+    fn reset(&mut self) {}
+
+    fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        let (q, qd, qdd_p) = (u.get(0), u.get(1), u.get(2));
+        check_inputs("q", q)?;
+        check_inputs("qd", qd)?;
+        check_inputs("qdd", qdd_p)?;
+        self.model
+            .mass_matrix(q, &mut self.m)
+            .map_err(|e| Fault::new(e.message))?;
+        self.model
+            .bias(q, qd, &mut self.h)
+            .map_err(|e| Fault::new(e.message))?;
+        let n = self.h.len();
+        let nf = self.free.len();
+        // right-hand side: -h - M[:, P] qdd_P
+        for r in 0..n {
+            let mut s = -self.h[r];
+            for (&c, &v) in self.prescribed.iter().zip(qdd_p) {
+                s -= self.m[(r, c)] * v;
+            }
+            self.x[r] = s;
+        }
+        // columns: M[:, F], then -e_a for every actuated coordinate
+        self.a.fill(0.0);
+        for (j, &c) in self.free.iter().enumerate() {
+            for r in 0..n {
+                self.a[(r, j)] = self.m[(r, c)];
+            }
+        }
+        for (j, &a) in self.actuated.iter().enumerate() {
+            self.a[(a, nf + j)] = -1.0;
+        }
+        solve_in_place(&mut self.a, &mut self.x).map_err(|e| {
+            Fault::new(format!(
+                "M qdd + h = B u cannot be solved for the free accelerations of coordinates \
+                 {:?} and the forces on coordinates {:?} at q = {q:?}: {e}",
+                self.free, self.actuated
+            ))
+        })?;
+        y.get_mut(0).copy_from_slice(&self.x[nf..]);
+        if nf > 0 {
+            y.get_mut(1).copy_from_slice(&self.x[..nf]);
+        }
+        Ok(())
+    }
+}
+
+crate::register_block!(
+    InverseDynamics,
+    "M qdd + h = B u solved for u and the free accelerations, given qdd of P (SPEC 4.6; Figs. 3, 5, 13)",
+    || Box::new(InverseDynamics::new(
+        Box::new(crate::models::Arm3::approximate()),
+        vec![0, 2],
+        vec![0, 1],
+    ))
+);
