@@ -22,9 +22,11 @@ use serde::{Deserialize, Serialize};
 /// The two formulas are given as the references state them and differ for
 /// `h < 0` in the `x` term: rewritten, SISO is
 /// `x+ = x + B_c tanh(A_c h) (x + K_c)` while MIMO of dimension 1 would be
-/// `x+ = x + B_c tanh(A_c |h|) x + B_c tanh(A_c h) K_c`. Both leave `x`
-/// unchanged exactly when the response equals the desired value (the
-/// fixed point); the MIMO threshold is `|h| > 0` (no tolerance: `e` is well
+/// `x+ = x + B_c tanh(A_c |h|) x + B_c tanh(A_c h) K_c`. The block evaluates
+/// SISO in the rewritten form, which is the same law but returns `x`
+/// exactly at `h = 0`. Both leave `x`
+/// unchanged when the response equals the desired value (the fixed
+/// point); the MIMO threshold is `|h| > 0` (no tolerance: `e` is well
 /// defined for every non-zero `h`, and `Bt -> 0` as `h -> 0`, so the law is
 /// continuous there). For SISO, near a fixed point `x*` of a response
 /// function `f`, the step is a contraction when
@@ -95,8 +97,10 @@ impl Block for Rfpt {
         let (x, p, r) = (u.get(DESIRED), u.get(PREVIOUS), u.get(RESPONSE));
         let out = y.get_mut(DEFORMED);
         if x.len() == 1 {
-            let t = 1.0 + self.b_c * (self.a_c * (r[0] - x[0])).tanh();
-            out[0] = (self.k_c + p[0]) * t - self.k_c;
+            // (K_c + x)(1 + B_c tanh(A_c h)) - K_c, rearranged so that h = 0
+            // gives x exactly (no round-off from adding and removing K_c)
+            let bt = self.b_c * (self.a_c * (r[0] - x[0])).tanh();
+            out[0] = p[0] + bt * (self.k_c + p[0]);
         } else {
             let h = common::norm(r.iter().zip(x).map(|(r, x)| r - x));
             if h > 0.0 {
