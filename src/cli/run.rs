@@ -77,7 +77,7 @@ pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>) -> i3
                 (Some(p), k) => eprintln!(
                     "  note: the signals of cycles 0..{} (t <= {} s) were written to `{p}`",
                     k - 1,
-                    (k - 1) as f64 * sim.dt()
+                    fpiac::engine::round_time((k - 1) as f64 * sim.dt())
                 ),
                 (None, _) => {
                     eprintln!("  note: recording was off (`--log none`): no signals written")

@@ -27,7 +27,7 @@ pub use log::{SignalLog, write_atomically, write_number};
 pub use port::{InputPort, Inputs, OutputPort, Outputs};
 pub use probe::Probe;
 pub use signal::{Kind, Signal};
-pub use simulation::{RunFault, Simulation};
+pub use simulation::{RunFault, Simulation, round_time};
 pub use source::Source;
 
 impl Graph {

@@ -54,12 +54,22 @@ impl fmt::Display for RunFault {
         write!(
             f,
             "run-time fault in block `{}` ({}) at cycle {} (t = {} s): {}",
-            self.block, self.block_type, self.cycle, self.time, self.message
+            self.block,
+            self.block_type,
+            self.cycle,
+            round_time(self.time),
+            self.message
         )
     }
 }
 
 impl std::error::Error for RunFault {}
+
+/// `t` rounded to 1e-9 s, so that `k*dt` prints as `0.071`, not
+/// `0.07100000000000001`.
+pub fn round_time(t: f64) -> f64 {
+    (t * 1e9).round() / 1e9
+}
 
 /// A compiled graph, ready to run.
 ///

@@ -1,0 +1,80 @@
+//! The paper's simulations: golden files of every figure configuration
+//! (`golden.rs`) and the paper's claims as assertions on measured signals
+//! (`claims.rs`).
+
+mod claims;
+mod golden;
+
+use fpiac::engine::{Graph, RunFault, SignalLog};
+
+/// A figure configuration: a graph file plus `--set` overrides.
+pub struct Config {
+    /// Name of the golden file (`tests/golden/<name>.csv`).
+    pub name: &'static str,
+    /// The graph under `graphs/`.
+    pub graph: &'static str,
+    /// `BLOCK.PARAM=VALUE` overrides, as on the command line.
+    pub set: &'static [&'static str],
+}
+
+const FIG13: &str = "fig13_springs_affine";
+const FIG26: &str = "fig26_springs_complex";
+const FIG05: &str = "fig05_corrupted_arm";
+const OFF: &str = "deformation.adaptive=false";
+const LAMBDA8: [&str; 2] = ["kinematic_q1.poles=[8.0]", "kinematic_q3.poles=[8.0,8.0,8.0]"];
+
+/// Every simulation of the paper (and Figs. 1 and 3, which it only draws).
+pub const CONFIGS: &[Config] = &[
+    Config { name: "fig01", graph: "fig01_fpiac_arm", set: &[] },
+    Config { name: "fig03", graph: "fig03_fpi_mrac_arm", set: &[] },
+    Config { name: "fig06_07_lambda4", graph: FIG05, set: &[] },
+    Config { name: "fig08_09_lambda8", graph: FIG05, set: &LAMBDA8 },
+    Config { name: "fig10_11_noise", graph: FIG05, set: &["noise.sigma=1e-5"] },
+    Config { name: "fig14_a7_nonadaptive", graph: FIG13, set: &[OFF] },
+    Config { name: "fig15_17_a7", graph: FIG13, set: &[] },
+    Config { name: "fig18_20_a5", graph: FIG13, set: &["desired.a=5.0"] },
+    Config { name: "fig18_20_a5_nonadaptive", graph: FIG13, set: &["desired.a=5.0", OFF] },
+    Config { name: "fig21_23_a04", graph: FIG13, set: &["desired.a=0.4"] },
+    Config { name: "fig21_23_a04_nonadaptive", graph: FIG13, set: &["desired.a=0.4", OFF] },
+    Config { name: "fig24_noise_nonadaptive", graph: FIG13, set: &["noise.sigma=1e-6", OFF] },
+    Config { name: "fig25_noise", graph: FIG13, set: &["noise.sigma=1e-6"] },
+    Config { name: "fig27_29_complex", graph: FIG26, set: &[] },
+    Config { name: "fig27_29_complex_nonadaptive", graph: FIG26, set: &[OFF] },
+    Config { name: "fig30_complex_noise", graph: FIG26, set: &["noise.sigma=1e-6"] },
+];
+
+/// Loads `graphs/<graph>.ron` with the overrides `set`.
+pub fn graph(graph: &str, set: &[&str]) -> Graph {
+    let mut g = Graph::load(format!("graphs/{graph}.ron")).unwrap();
+    for s in set {
+        let (path, value) = s.split_once('=').unwrap();
+        g.set(path, value).unwrap();
+    }
+    g
+}
+
+/// Runs a configuration to its end (or its fault) and returns the log.
+pub fn run(graph_name: &str, set: &[&str]) -> (SignalLog, Option<RunFault>) {
+    let mut sim = graph(graph_name, set).build().unwrap();
+    let fault = sim.run().err();
+    (sim.log().clone(), fault)
+}
+
+/// Column `name` restricted to `t0 <= t < t1`.
+pub fn window(log: &SignalLog, name: &str, t0: f64, t1: f64) -> Vec<f64> {
+    let t = log.time();
+    let v = log
+        .column(name)
+        .unwrap_or_else(|| panic!("no column {name}"));
+    t.iter()
+        .zip(v)
+        .filter(|(t, _)| **t >= t0 - 1e-9 && **t < t1 - 1e-9)
+        .map(|(_, v)| v)
+        .collect()
+}
+
+/// `(min, max)` of a slice.
+pub fn range(v: &[f64]) -> (f64, f64) {
+    v.iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)))
+}
