@@ -312,3 +312,24 @@ fn springs_jerk_inverse_faults_and_parameters() {
     let b: Box<dyn Block> = ron::from_str(text).unwrap();
     assert!(b.check_parameters().is_empty());
 }
+
+#[test]
+fn registered_examples_are_valid() {
+    for name in [
+        "AffineModel",
+        "InverseDynamics",
+        "Plant",
+        "SpringsJerkInverse",
+    ] {
+        let info = fpiac::engine::registered_blocks()
+            .into_iter()
+            .find(|b| b.name == name)
+            .unwrap_or_else(|| panic!("{name} is not registered"));
+        let example = (info.example)();
+        assert!(example.check_parameters().is_empty(), "{name}");
+        assert!(
+            info.summary.contains("Eq.") || info.summary.contains("SPEC"),
+            "{name}"
+        );
+    }
+}
