@@ -200,7 +200,7 @@ fn eq9a_by_hand() {
     let y = p
         .step(&[&[1.0, -2.0], &[0.5, 0.25], &[0.75, -1.0]])
         .unwrap();
-    assert_eq!(y[0], vec![0.5 + 4.0 * 0.25, 0.25 + 4.0 * -1.0]);
+    assert_eq!(y[0], vec![0.5 + 4.0 * 0.25, 0.25 - 4.0 * 1.0]);
     // no state: the same inputs give the same output later
     let y = p
         .step(&[&[1.0, -2.0], &[0.5, 0.25], &[0.75, -1.0]])
