@@ -19,13 +19,9 @@ pub mod plant;
 pub mod routing;
 pub mod sources;
 
-#[allow(unused_imports)] // until the modules below have items
 pub use deformation::*;
-#[allow(unused_imports)]
 pub use dynamics::*;
-#[allow(unused_imports)]
 pub use kinematic::*;
-#[allow(unused_imports)]
 pub use plant::*;
 
 pub use measurement::{BackwardDifference, ChainFilter, GaussianNoise};

@@ -1,1 +1,208 @@
-//! claims
+//! The paper's claims (SPEC §6) as assertions on measured signals. The
+//! measured numbers are in `docs/REPRODUCTION.md`; the bounds here are the
+//! paper's ("about") ranges with the slack stated at each assertion.
+
+use super::{range, run, window};
+use fpiac::engine::SignalLog;
+
+const FIG13: &str = "fig13_springs_affine";
+const FIG26: &str = "fig26_springs_complex";
+const FIG05: &str = "fig05_corrupted_arm";
+const OFF: &str = "deformation.adaptive=false";
+
+/// RMS of `nominal - plant.q[1]` (the springs' tracking error) for t >= 3 s.
+fn springs_rms_error(log: &SignalLog) -> f64 {
+    let n = window(log, "nominal.q[0]", 3.0, f64::INFINITY);
+    let q = window(log, "plant.q[1]", 3.0, f64::INFINITY);
+    (n.iter().zip(&q).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / n.len() as f64).sqrt()
+}
+
+/// Largest steady-state (10 s <= t < 20 s) errors of qd1 and q3 on the
+/// corrupted arm.
+fn arm_errors(log: &SignalLog) -> (f64, f64) {
+    let qd1 = window(log, "plant.qd[0]", 10.0, 20.0);
+    let q3 = window(log, "plant.q[2]", 10.0, 20.0);
+    (
+        qd1.iter().map(|v| (v - 1.0).abs()).fold(0.0, f64::max),
+        q3.iter().map(|v| (v + 0.3).abs()).fold(0.0, f64::max),
+    )
+}
+
+/// Mean absolute change of a signal from cycle to cycle, t >= 3 s: how
+/// hectic it is.
+fn jitter(log: &SignalLog, name: &str) -> f64 {
+    let v = window(log, name, 3.0, f64::INFINITY);
+    v.windows(2).map(|w| (w[1] - w[0]).abs()).sum::<f64>() / (v.len() - 1) as f64
+}
+
+#[test]
+fn fig13_forces_after_the_transient_are_the_papers_ranges() {
+    // paper: affine force about [-120, -30] N, applied force about [-120, 5] N
+    // after the transient; allowed: 10 N beyond either end
+    for a in ["desired.a=7.0", "desired.a=5.0"] {
+        let (log, fault) = run(FIG13, &[a]);
+        assert!(fault.is_none());
+        let (lo, hi) = range(&window(&log, "desired.u[0]", 3.0, 10.0));
+        assert!(
+            lo >= -130.0 && hi <= -20.0,
+            "{a}: affine force [{lo}, {hi}]"
+        );
+        assert!(
+            lo <= -110.0 && hi >= -40.0,
+            "{a}: affine force [{lo}, {hi}] too narrow"
+        );
+        let (lo, hi) = range(&window(&log, "deformation.deformed[0]", 3.0, 10.0));
+        assert!(
+            lo >= -130.0 && hi <= 15.0,
+            "{a}: applied force [{lo}, {hi}]"
+        );
+        assert!(
+            lo <= -110.0 && hi >= -5.0,
+            "{a}: applied force [{lo}, {hi}] too narrow"
+        );
+    }
+}
+
+#[test]
+fn fig13_adaptivity_narrows_the_first_second_force_range() {
+    // paper, A = 7: [-4000, 4500] N without, [-3000, 2500] N with adaptivity
+    for a in ["desired.a=7.0", "desired.a=5.0"] {
+        let (with, _) = run(FIG13, &[a]);
+        let (without, _) = run(FIG13, &[a, OFF]);
+        let (l1, h1) = range(&window(&with, "deformation.deformed[0]", 0.0, 1.0));
+        let (l0, h0) = range(&window(&without, "deformation.deformed[0]", 0.0, 1.0));
+        assert!(
+            h1 - l1 < 0.85 * (h0 - l0),
+            "{a}: with [{l1}, {h1}], without [{l0}, {h0}]"
+        );
+        assert!(l1 > l0 && h1 < h0, "{a}: both ends narrower");
+    }
+}
+
+#[test]
+fn fig13_negative_and_too_small_a_diverge_with_a_runtime_error() {
+    for a in ["desired.a=-1.0", "desired.a=0.1"] {
+        let (log, fault) = run(FIG13, &[a]);
+        let fault = fault.unwrap_or_else(|| panic!("{a} did not diverge"));
+        assert_eq!(fault.block, "plant", "{a}");
+        assert!(
+            fault
+                .message
+                .contains("is not positive: the logarithmic spring (Eq. 11) is undefined"),
+            "{a}: {fault}"
+        );
+        // the plant fails in its update: the outputs of the faulty cycle were
+        // computed and recorded, the state was not advanced
+        assert_eq!(
+            log.rows(),
+            fault.cycle + 1,
+            "{a}: every computed cycle is kept"
+        );
+        for r in 0..log.rows() {
+            assert!(
+                log.row(r).iter().all(|v| v.is_finite()),
+                "{a}: no NaN in row {r}"
+            );
+        }
+    }
+}
+
+#[test]
+fn fig13_small_a_is_hectic_but_tracks_slightly_better_with_adaptivity() {
+    let (with, _) = run(FIG13, &["desired.a=0.4"]);
+    let (without, _) = run(FIG13, &["desired.a=0.4", OFF]);
+    let (e1, e0) = (springs_rms_error(&with), springs_rms_error(&without));
+    assert!(e1 < e0, "rms error with {e1}, without {e0}");
+    let (j1, j0) = (
+        jitter(&with, "deformation.deformed[0]"),
+        jitter(&without, "deformation.deformed[0]"),
+    );
+    assert!(j1 > 1.5 * j0, "force jitter with {j1}, without {j0}");
+    // and the MRAC illusion: affine and response forces stay close
+    let d = window(&with, "desired.u[0]", 3.0, 10.0);
+    let r = window(&with, "response.u[0]", 3.0, 10.0);
+    let f = window(&with, "deformation.deformed[0]", 3.0, 10.0);
+    let gap = |a: &[f64], b: &[f64]| {
+        a.iter().zip(b).map(|(x, y)| (x - y).abs()).sum::<f64>() / a.len() as f64
+    };
+    assert!(
+        gap(&d, &r) < 0.5 * gap(&d, &f),
+        "illusion gap {} vs {}",
+        gap(&d, &r),
+        gap(&d, &f)
+    );
+}
+
+#[test]
+fn fig13_noise_makes_the_force_chaotic_but_keeps_tracking() {
+    let (clean, _) = run(FIG13, &[]);
+    let (noisy, fault) = run(FIG13, &["noise.sigma=1e-6"]);
+    assert!(fault.is_none());
+    let (jc, jn) = (
+        jitter(&clean, "deformation.deformed[0]"),
+        jitter(&noisy, "deformation.deformed[0]"),
+    );
+    assert!(jn > 100.0 * jc, "force jitter clean {jc}, noisy {jn}");
+    let (ec, en) = (springs_rms_error(&clean), springs_rms_error(&noisy));
+    assert!(en < 1.1 * ec, "rms tracking error clean {ec}, noisy {en}");
+}
+
+#[test]
+fn fig26_complex_model_tracks_like_the_affine_one() {
+    let (affine, _) = run(FIG13, &[]);
+    let (complex, fault) = run(FIG26, &[]);
+    assert!(fault.is_none());
+    let (ea, ec) = (springs_rms_error(&affine), springs_rms_error(&complex));
+    assert!(
+        ec < 2.0 * ea && ea < 2.0 * ec,
+        "rms affine {ea}, complex {ec}"
+    );
+}
+
+#[test]
+fn fig26_complex_model_with_noise_has_a_noisy_reference_force() {
+    // The paper: with noise the complex model gives no clear MRAC illusion,
+    // its reference forces being very noisy. Measured here: the desired
+    // force of Eq. 19 jumps by hundreds of N per cycle under 1e-6 m noise
+    // (against below 1 N without), yet the run stays bounded.
+    let (clean, _) = run(FIG26, &[]);
+    let (noisy, fault) = run(FIG26, &["noise.sigma=1e-6"]);
+    assert!(fault.is_none());
+    let (jc, jn) = (
+        jitter(&clean, "desired.u[0]"),
+        jitter(&noisy, "desired.u[0]"),
+    );
+    assert!(
+        jc < 1.0 && jn > 100.0,
+        "desired force jitter clean {jc}, noisy {jn}"
+    );
+}
+
+#[test]
+fn fig05_adaptivity_is_essential_and_larger_lambda_is_better() {
+    let (l4, _) = run(FIG05, &[]);
+    let (off, _) = run(FIG05, &[OFF]);
+    let (l8, _) = run(
+        FIG05,
+        &[
+            "kinematic_q1.poles=[8.0]",
+            "kinematic_q3.poles=[8.0,8.0,8.0]",
+        ],
+    );
+    let (a, n, b) = (arm_errors(&l4), arm_errors(&off), arm_errors(&l8));
+    assert!(n.0 > 10.0 * a.0, "qd1 error with {} without {}", a.0, n.0);
+    assert!(n.1 > 10.0 * a.1, "q3 error with {} without {}", a.1, n.1);
+    assert!(b.0 < a.0 && b.1 < a.1, "Lambda 8 {b:?} vs Lambda 4 {a:?}");
+}
+
+#[test]
+fn fig05_tolerates_noise_of_1e5_rad() {
+    let (clean, _) = run(FIG05, &[]);
+    let (noisy, fault) = run(FIG05, &["noise.sigma=1e-5"]);
+    assert!(fault.is_none());
+    let (c, n) = (arm_errors(&clean), arm_errors(&noisy));
+    assert!(
+        n.0 < 2.0 * c.0 && n.1 < 2.0 * c.1,
+        "clean {c:?} noisy {n:?}"
+    );
+}

@@ -62,7 +62,9 @@ fn table(log: &SignalLog) -> (Vec<String>, Vec<Vec<f64>>) {
         .step_by(STRIDE)
         .map(|r| {
             let row = log.row(r);
-            std::iter::once(row[0]).chain(keep.iter().map(|&i| row[i])).collect()
+            std::iter::once(row[0])
+                .chain(keep.iter().map(|&i| row[i]))
+                .collect()
         })
         .collect();
     (header, rows)
@@ -104,16 +106,24 @@ fn compare(
     actual: &(Vec<String>, Vec<Vec<f64>>),
 ) -> Result<(), String> {
     if golden.0 != actual.0 {
-        return Err(format!("columns differ:\n golden {:?}\n actual {:?}", golden.0, actual.0));
+        return Err(format!(
+            "columns differ:\n golden {:?}\n actual {:?}",
+            golden.0, actual.0
+        ));
     }
     if golden.1.len() != actual.1.len() {
-        return Err(format!("{} rows, golden has {}", actual.1.len(), golden.1.len()));
+        return Err(format!(
+            "{} rows, golden has {}",
+            actual.1.len(),
+            golden.1.len()
+        ));
     }
     for (r, (g, a)) in golden.1.iter().zip(&actual.1).enumerate() {
         for (c, (gv, av)) in g.iter().zip(a).enumerate() {
             let name = &golden.0[c];
             let tol = tolerance(name) + 1e-9 * gv.abs();
-            if !((gv - av).abs() <= tol) {
+            let within = (gv - av).abs() <= tol; // false for NaN too
+            if !within {
                 return Err(format!(
                     "column {name}, row {r} (t = {}): {av} differs from the golden {gv} by more than {tol:e}",
                     g[0]
@@ -153,15 +163,26 @@ fn a_perturbed_signal_fails_the_comparison() {
     let (log, _) = run("fig13_springs_affine", &[]);
     let golden = table(&log);
     assert_eq!(compare(&golden, &golden), Ok(()));
-    let force = golden.0.iter().position(|c| c == "deformation.deformed[0]").unwrap();
+    let force = golden
+        .0
+        .iter()
+        .position(|c| c == "deformation.deformed[0]")
+        .unwrap();
     let mut bad = golden.clone();
     bad.1[500][force] += 1e-5;
     let e = compare(&golden, &bad).unwrap_err();
-    assert!(e.starts_with("column deformation.deformed[0], row 500 (t = 5): "), "{e}");
+    assert!(
+        e.starts_with("column deformation.deformed[0], row 500 (t = 5): "),
+        "{e}"
+    );
     let q = golden.0.iter().position(|c| c == "plant.q[1]").unwrap();
     let mut bad = golden.clone();
     bad.1[10][q] *= 1.0 + 1e-8;
-    assert!(compare(&golden, &bad).unwrap_err().starts_with("column plant.q[1], row 10 "));
+    assert!(
+        compare(&golden, &bad)
+            .unwrap_err()
+            .starts_with("column plant.q[1], row 10 ")
+    );
     // round trip through the file format is exact
     assert_eq!(from_csv(&to_csv(&golden.0, &golden.1)), golden);
 }

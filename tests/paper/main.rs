@@ -21,26 +21,93 @@ const FIG13: &str = "fig13_springs_affine";
 const FIG26: &str = "fig26_springs_complex";
 const FIG05: &str = "fig05_corrupted_arm";
 const OFF: &str = "deformation.adaptive=false";
-const LAMBDA8: [&str; 2] = ["kinematic_q1.poles=[8.0]", "kinematic_q3.poles=[8.0,8.0,8.0]"];
+const LAMBDA8: [&str; 2] = [
+    "kinematic_q1.poles=[8.0]",
+    "kinematic_q3.poles=[8.0,8.0,8.0]",
+];
 
 /// Every simulation of the paper (and Figs. 1 and 3, which it only draws).
 pub const CONFIGS: &[Config] = &[
-    Config { name: "fig01", graph: "fig01_fpiac_arm", set: &[] },
-    Config { name: "fig03", graph: "fig03_fpi_mrac_arm", set: &[] },
-    Config { name: "fig06_07_lambda4", graph: FIG05, set: &[] },
-    Config { name: "fig08_09_lambda8", graph: FIG05, set: &LAMBDA8 },
-    Config { name: "fig10_11_noise", graph: FIG05, set: &["noise.sigma=1e-5"] },
-    Config { name: "fig14_a7_nonadaptive", graph: FIG13, set: &[OFF] },
-    Config { name: "fig15_17_a7", graph: FIG13, set: &[] },
-    Config { name: "fig18_20_a5", graph: FIG13, set: &["desired.a=5.0"] },
-    Config { name: "fig18_20_a5_nonadaptive", graph: FIG13, set: &["desired.a=5.0", OFF] },
-    Config { name: "fig21_23_a04", graph: FIG13, set: &["desired.a=0.4"] },
-    Config { name: "fig21_23_a04_nonadaptive", graph: FIG13, set: &["desired.a=0.4", OFF] },
-    Config { name: "fig24_noise_nonadaptive", graph: FIG13, set: &["noise.sigma=1e-6", OFF] },
-    Config { name: "fig25_noise", graph: FIG13, set: &["noise.sigma=1e-6"] },
-    Config { name: "fig27_29_complex", graph: FIG26, set: &[] },
-    Config { name: "fig27_29_complex_nonadaptive", graph: FIG26, set: &[OFF] },
-    Config { name: "fig30_complex_noise", graph: FIG26, set: &["noise.sigma=1e-6"] },
+    Config {
+        name: "fig01",
+        graph: "fig01_fpiac_arm",
+        set: &[],
+    },
+    Config {
+        name: "fig03",
+        graph: "fig03_fpi_mrac_arm",
+        set: &[],
+    },
+    Config {
+        name: "fig06_07_lambda4",
+        graph: FIG05,
+        set: &[],
+    },
+    Config {
+        name: "fig08_09_lambda8",
+        graph: FIG05,
+        set: &LAMBDA8,
+    },
+    Config {
+        name: "fig10_11_noise",
+        graph: FIG05,
+        set: &["noise.sigma=1e-5"],
+    },
+    Config {
+        name: "fig14_a7_nonadaptive",
+        graph: FIG13,
+        set: &[OFF],
+    },
+    Config {
+        name: "fig15_17_a7",
+        graph: FIG13,
+        set: &[],
+    },
+    Config {
+        name: "fig18_20_a5",
+        graph: FIG13,
+        set: &["desired.a=5.0"],
+    },
+    Config {
+        name: "fig18_20_a5_nonadaptive",
+        graph: FIG13,
+        set: &["desired.a=5.0", OFF],
+    },
+    Config {
+        name: "fig21_23_a04",
+        graph: FIG13,
+        set: &["desired.a=0.4"],
+    },
+    Config {
+        name: "fig21_23_a04_nonadaptive",
+        graph: FIG13,
+        set: &["desired.a=0.4", OFF],
+    },
+    Config {
+        name: "fig24_noise_nonadaptive",
+        graph: FIG13,
+        set: &["noise.sigma=1e-6", OFF],
+    },
+    Config {
+        name: "fig25_noise",
+        graph: FIG13,
+        set: &["noise.sigma=1e-6"],
+    },
+    Config {
+        name: "fig27_29_complex",
+        graph: FIG26,
+        set: &[],
+    },
+    Config {
+        name: "fig27_29_complex_nonadaptive",
+        graph: FIG26,
+        set: &[OFF],
+    },
+    Config {
+        name: "fig30_complex_noise",
+        graph: FIG26,
+        set: &["noise.sigma=1e-6"],
+    },
 ];
 
 /// Loads `graphs/<graph>.ron` with the overrides `set`.
@@ -76,5 +143,7 @@ pub fn window(log: &SignalLog, name: &str, t0: f64, t1: f64) -> Vec<f64> {
 /// `(min, max)` of a slice.
 pub fn range(v: &[f64]) -> (f64, f64) {
     v.iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(*x), b.max(*x))
+        })
 }
