@@ -12,6 +12,10 @@
 //! - [`blocks`]: the blocks, one file each, grouped by kind.
 //! - [`models`]: mechanical models shared by plants and controller models.
 #![deny(missing_docs)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 pub mod blocks;
 pub mod engine;
