@@ -1,6 +1,7 @@
 //! Command-line parsing and the subcommands.
 
 mod blocks;
+mod interrupt;
 mod run;
 
 use clap::{Parser, Subcommand, ValueEnum};

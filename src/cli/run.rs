@@ -1,5 +1,6 @@
 //! `fpiac run`: run a graph, write its signals, print a summary.
 
+use super::interrupt::{self, EXIT_INTERRUPTED, Stop};
 use super::{EXIT_FAULT, EXIT_INPUT, GraphArgs, LogChoice, load};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -34,7 +35,7 @@ pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>) -> i3
         return EXIT_INPUT;
     }
     let start = Instant::now();
-    let result = sim.run();
+    let result = interrupt::run(&mut sim);
     let wall = start.elapsed().as_secs_f64();
     let cycles = sim.cycle();
     let csv = dir.join("signals.csv");
@@ -67,12 +68,24 @@ pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>) -> i3
             }
             0
         }
-        Err(fault) => {
-            eprintln!("error: {fault}");
+        Err(stop) => {
+            let code = match stop {
+                Stop::Fault(fault) => {
+                    eprintln!("error: {fault}");
+                    EXIT_FAULT
+                }
+                Stop::Interrupted => {
+                    eprintln!(
+                        "interrupted at cycle {cycles} (t = {} s)",
+                        fpiac::engine::round_time(cycles as f64 * sim.dt())
+                    );
+                    EXIT_INTERRUPTED
+                }
+            };
             println!("{summary} (stopped)");
-            match (written, cycles) {
+            match (written, sim.log().rows()) {
                 (Some(p), 0) => {
-                    eprintln!("  note: no cycle completed; `{p}` holds the header only")
+                    eprintln!("  note: no cycle was recorded; `{p}` holds the header only")
                 }
                 (Some(p), k) => eprintln!(
                     "  note: the signals of cycles 0..{} (t <= {} s) were written to `{p}`",
@@ -83,7 +96,7 @@ pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>) -> i3
                     eprintln!("  note: recording was off (`--log none`): no signals written")
                 }
             }
-            EXIT_FAULT
+            code
         }
     }
 }

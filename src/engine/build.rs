@@ -31,6 +31,10 @@ struct Checker<'g> {
     outs: Vec<Vec<OutputPort>>,
     feeds: Vec<Vec<Option<Feed>>>,
     problems: Vec<Problem>,
+    /// Blocks with invalid parameters: their ports are not asked for (a
+    /// `Mux` of 10^12 inputs must not allocate them) and wires to them are
+    /// not checked.
+    broken: Vec<bool>,
 }
 
 impl Checker<'_> {
@@ -87,14 +91,21 @@ pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
             .iter()
             .map(|b| b.block.typetag_name())
             .collect(),
-        ins: graph.blocks.iter().map(|b| b.block.inputs()).collect(),
+        ins: Vec::new(),
         outs: Vec::new(),
         feeds: Vec::new(),
         problems: Vec::new(),
+        broken: vec![false; graph.blocks.len()],
     };
     check_top_level(&mut c);
     check_parameters(&mut c);
     for b in 0..graph.blocks.len() {
+        if c.broken[b] {
+            c.ins.push(Vec::new());
+            c.outs.push(Vec::new());
+            continue;
+        }
+        c.ins.push(graph.blocks[b].block.inputs());
         let unknown = vec![None; c.ins[b].len()];
         let outs = match graph.blocks[b].block.outputs(&unknown) {
             Ok(o) => o,
@@ -156,6 +167,14 @@ fn check_top_level(c: &mut Checker<'_>) {
             );
         }
     }
+    if let Some(b) = g.divergence_bound
+        && (b.is_nan() || b <= 0.0)
+    {
+        c.problems.push(c.src.at_line(
+            c.src.field_line("divergence_bound"),
+            format!("`divergence_bound` must be positive, got {b}"),
+        ));
+    }
     if g.blocks.is_empty() {
         c.problems.push(
             c.src
@@ -188,6 +207,7 @@ fn check_top_level(c: &mut Checker<'_>) {
 fn check_parameters(c: &mut Checker<'_>) {
     for (b, nb) in c.graph.blocks.iter().enumerate() {
         for p in nb.block.check_parameters() {
+            c.broken[b] = true;
             let line = c.src.param_line(&nb.name, &p.param);
             let msg = format!("{}: parameter `{}`: {}", c.label(b), p.param, p.message);
             c.problems.push(c.src.at_line(line, msg));
@@ -248,6 +268,10 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
             ok = false;
             continue;
         };
+        if c.broken[sb] || c.broken[db] {
+            ok = false; // reported as a parameter problem already
+            continue;
+        }
         let sp = c.outs[sb].iter().position(|p| p.name == from.port);
         if sp.is_none() {
             let outs = Checker::port_list(c.outs[sb].iter().map(|p| p.name.clone()));
@@ -340,6 +364,9 @@ fn infer_types(c: &mut Checker<'_>) {
     loop {
         let mut changed = false;
         for b in 0..c.ins.len() {
+            if c.broken[b] {
+                continue;
+            }
             let it = c.input_types(b);
             if let Ok(outs) = c.graph.blocks[b].block.outputs(&it)
                 && outs != c.outs[b]
@@ -414,6 +441,9 @@ fn check_types(c: &mut Checker<'_>, wiring_ok: bool) {
     }
     // blocks' own checks of their input types, and outputs left unknown
     for b in 0..c.ins.len() {
+        if c.broken[b] {
+            continue;
+        }
         let it = c.input_types(b);
         match c.graph.blocks[b].block.outputs(&it) {
             Err(PortProblem { port, message }) => {
@@ -459,6 +489,9 @@ fn resolve_log(c: &mut Checker<'_>) -> LogSpec {
                         continue;
                     }
                 };
+                if c.find_block(e.block).is_some_and(|b| c.broken[b]) {
+                    continue;
+                }
                 let Some(b) = c.find_block(e.block) else {
                     let help = closest(e.block, c.graph.blocks.iter().map(|b| b.name.as_str()))
                         .map(|n| format!("did you mean `{n}`?"));
@@ -586,7 +619,7 @@ fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadError> {
         .iter()
         .map(|o| o.iter().map(|p| p.name.clone()).collect())
         .collect();
-    Ok(Simulation::new(
+    let mut sim = Simulation::new(
         g.name.clone(),
         g.dt,
         g.cycles(),
@@ -599,5 +632,7 @@ fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadError> {
         offset,
         columns,
         recorded,
-    ))
+    );
+    sim.set_divergence_bound(g.divergence_bound);
+    Ok(sim)
 }

@@ -64,6 +64,9 @@ pub struct Graph {
     pub wires: Vec<Wire>,
     /// The signals to record (`"block.port"`); `None` records every output.
     pub log: Option<Vec<String>>,
+    /// Divergence bound: a run stops with a fault when any output's absolute
+    /// value reaches it. `None`: only non-finite values stop a run.
+    pub divergence_bound: Option<f64>,
     /// Where the graph came from, for error messages.
     pub source: Source,
 }
@@ -78,6 +81,7 @@ impl Graph {
             blocks: Vec::new(),
             wires: Vec::new(),
             log: None,
+            divergence_bound: None,
             source: Source::code(),
         }
     }
@@ -168,6 +172,7 @@ impl Graph {
                 .map(|(from, to)| Wire { from, to })
                 .collect(),
             log: raw.log,
+            divergence_bound: raw.divergence_bound,
             source,
         })
     }
@@ -185,6 +190,8 @@ struct GraphFile {
     wires: Vec<(String, String)>,
     #[serde(default)]
     log: Option<Vec<String>>,
+    #[serde(default)]
+    divergence_bound: Option<f64>,
 }
 
 /// The `blocks` map, in file order, rejecting duplicate names.

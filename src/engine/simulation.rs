@@ -100,6 +100,7 @@ pub struct Simulation {
     recorded: Vec<(usize, usize)>,
     log: SignalLog,
     recording: bool,
+    limit: f64,
 }
 
 impl Simulation {
@@ -134,6 +135,7 @@ impl Simulation {
             recorded,
             log,
             recording: true,
+            limit: f64::INFINITY,
         };
         sim.reset();
         sim
@@ -177,6 +179,12 @@ impl Simulation {
         self.recording = on;
     }
 
+    /// Stops runs with a fault when an output's absolute value reaches
+    /// `bound` (`None`: only non-finite values stop a run).
+    pub fn set_divergence_bound(&mut self, bound: Option<f64>) {
+        self.limit = bound.unwrap_or(f64::INFINITY);
+    }
+
     /// The recorded signals.
     pub fn log(&self) -> &SignalLog {
         &self.log
@@ -216,7 +224,9 @@ impl Simulation {
             if let Err(f) = res {
                 return Err(self.fault(b, &cycle, f.message));
             }
-            if let Some(i) = self.signals[o0..o1].iter().position(|v| !v.is_finite()) {
+            // one comparison catches NaN, infinities and the bound
+            let limit = self.limit;
+            if let Some(i) = self.signals[o0..o1].iter().position(|v| !(v.abs() < limit)) {
                 let msg = self.non_finite(b, i, self.signals[o0 + i]);
                 return Err(self.fault(b, &cycle, msg));
             }
@@ -263,9 +273,16 @@ impl Simulation {
             .unwrap_or(0);
         let comp = i - io.out_ranges.get(p).map_or(0, |r| r.0);
         let port = self.ports[b].get(p).map_or("?", String::as_str);
-        format!(
-            "output `{}.{port}[{comp}]` is {v} (the controller or the plant diverged)",
-            self.names[b]
-        )
+        if v.is_finite() {
+            format!(
+                "output `{}.{port}[{comp}]` = {v:e} reached the divergence bound {:e} (the controller or the plant diverged)",
+                self.names[b], self.limit
+            )
+        } else {
+            format!(
+                "output `{}.{port}[{comp}]` is {v} (the controller or the plant diverged)",
+                self.names[b]
+            )
+        }
     }
 }

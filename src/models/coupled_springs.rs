@@ -187,6 +187,11 @@ impl Model for CoupledSprings {
         2
     }
 
+    /// Both springs at rest length: `q = [L1, L1 + L2]`.
+    fn reference_state(&self) -> Vec<f64> {
+        vec![self.l1, self.l1 + self.l2]
+    }
+
     fn check_parameters(&self) -> Vec<ParamProblem> {
         let mut p = Vec::new();
         check_positive("l1", self.l1, "a rest length", &mut p);

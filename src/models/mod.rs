@@ -74,6 +74,13 @@ pub trait Model: ModelClone + fmt::Debug + Send + Sync {
     /// Writes the bias `h(q, qd)` (Coriolis, centrifugal, gravity, spring
     /// and damping terms) into `h` (`n` components).
     fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError>;
+
+    /// A configuration inside the model's domain, where load-time checks
+    /// evaluate the mass matrix (for instance whether a choice of prescribed
+    /// and actuated coordinates can be solved for). Default: `q = 0`.
+    fn reference_state(&self) -> Vec<f64> {
+        vec![0.0; self.dof()]
+    }
 }
 
 /// Cloning of boxed models (blocks holding a model are cloned).

@@ -183,16 +183,46 @@ fn bad_indices_and_model_parameters_are_named() {
 }
 
 #[test]
-fn singular_system_is_a_fault_not_a_nan() {
+fn structurally_singular_sets_are_rejected_at_load_time() {
     // springs, P = [q1], A = [q2]: the force on q2 cannot fix qdd1 (Eq. 14a
-    // has neither unknown), so the system is structurally singular
-    let mut id = inverse(Box::new(CoupledSprings::approximate()), vec![0], vec![1]);
-    let e = id.output(&[&[1.0, 2.5], &[0.0, 0.0], &[1.0]]).unwrap_err();
+    // has neither unknown), so the system is singular in every state
+    let id = InverseDynamics::new(Box::new(CoupledSprings::approximate()), vec![0], vec![1]);
+    let p = id.check_parameters();
+    assert_eq!(p.len(), 1);
+    assert_eq!(p[0].param, "actuated");
     assert_eq!(
-        e.message,
-        "M qdd + h = B u cannot be solved for the free accelerations of coordinates [1] and the \
-         forces on coordinates [1] at q = [1.0, 2.5]: singular matrix: pivot 1 is 0e0, below \
-         2.5e-12 (1e-12 times the largest entry)"
+        p[0].message,
+        "forces on coordinates [1] cannot produce the prescribed accelerations of [0]: M qdd + h = B u \
+         is singular for the unknowns (free accelerations [1], forces [1]) at the reference state q = [0.8, 2.1]"
+    );
+}
+
+#[test]
+fn singular_system_at_run_time_is_a_fault_not_a_nan() {
+    // the corrupted arm's sets P = [q1, q3], A = [q1, q2] need M32 != 0 to
+    // find qdd2 from the Q3 = 0 equation; with L2 = 2, L3 = 1,
+    // M32 = m3 L3^2/4 + m3 L3 L2 cos(q3)/4 vanishes at q3 = 2 pi / 3
+    let arm = Arm3 {
+        l2: 2.0,
+        l3: 1.0,
+        ..Arm3::approximate()
+    };
+    let mut id = inverse(Box::new(arm), vec![0, 2], vec![0, 1]);
+    let q3 = 2.0 * std::f64::consts::PI / 3.0;
+    assert!(
+        id.output(&[&[0.0, 0.3, 0.0], &[0.0; 3], &[1.0, 1.0]])
+            .is_ok()
+    );
+    let e = id
+        .output(&[&[0.0, 0.3, q3], &[0.0; 3], &[1.0, 1.0]])
+        .unwrap_err();
+    assert!(
+        e.message.starts_with(
+            "M qdd + h = B u cannot be solved for the free accelerations of coordinates [1] and the \
+             forces on coordinates [0, 1] at q = [0.0, 0.3, 2.0943951023931953]: singular matrix: pivot 2 is "
+        ),
+        "{}",
+        e.message
     );
 }
 

@@ -111,7 +111,7 @@ fn filter_parameter_problems() {
     assert_eq!(
         m,
         [
-            "order: must be at least 1 (the paper uses 3 for the arm, 4 for the springs)",
+            "order: must be from 1 to 16 (the paper uses 3 for the arm, 4 for the springs), got 0",
             "lambda: must be positive (a non-positive cut-off makes the filter unstable), got -1",
             "initial: must have at least one component"
         ]

@@ -95,6 +95,21 @@ impl InverseDynamics {
     }
 }
 
+/// The unknowns' matrix: the columns `M[:, F]`, then `-e_a` for every
+/// actuated coordinate `a`.
+fn system_matrix(m: &DMatrix<f64>, free: &[usize], actuated: &[usize], a: &mut DMatrix<f64>) {
+    let n = m.nrows();
+    a.fill(0.0);
+    for (j, &c) in free.iter().enumerate() {
+        for r in 0..n {
+            a[(r, j)] = m[(r, c)];
+        }
+    }
+    for (j, &c) in actuated.iter().enumerate() {
+        a[(c, free.len() + j)] = -1.0;
+    }
+}
+
 fn plural(n: usize, word: &str) -> String {
     if n == 1 {
         format!("{n} {word}")
@@ -167,6 +182,28 @@ impl Block for InverseDynamics {
                 ),
             ));
         }
+        if p.is_empty() {
+            // solvable at all? evaluate the system at the model's reference state
+            let q = self.model.reference_state();
+            let mut m = DMatrix::zeros(n, n);
+            let mut a = DMatrix::zeros(n, n);
+            let mut b = vec![1.0; n];
+            let free = self.free_coordinates();
+            if self.model.mass_matrix(&q, &mut m).is_ok() {
+                system_matrix(&m, &free, &self.actuated, &mut a);
+                if solve_in_place(&mut a, &mut b).is_err() {
+                    p.push(ParamProblem::new(
+                        "actuated",
+                        format!(
+                            "forces on coordinates {:?} cannot produce the prescribed accelerations of {:?}: \
+                             M qdd + h = B u is singular for the unknowns (free accelerations {free:?}, forces {:?}) \
+                             at the reference state q = {q:?}",
+                            self.actuated, self.prescribed, self.actuated
+                        ),
+                    ));
+                }
+            }
+        }
         p
     }
 
@@ -203,16 +240,7 @@ impl Block for InverseDynamics {
             }
             self.x[r] = s;
         }
-        // columns: M[:, F], then -e_a for every actuated coordinate
-        self.a.fill(0.0);
-        for (j, &c) in self.free.iter().enumerate() {
-            for r in 0..n {
-                self.a[(r, j)] = self.m[(r, c)];
-            }
-        }
-        for (j, &a) in self.actuated.iter().enumerate() {
-            self.a[(a, nf + j)] = -1.0;
-        }
+        system_matrix(&self.m, &self.free, &self.actuated, &mut self.a);
         solve_in_place(&mut self.a, &mut self.x).map_err(|e| {
             Fault::new(format!(
                 "M qdd + h = B u cannot be solved for the free accelerations of coordinates \

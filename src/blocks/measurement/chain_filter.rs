@@ -50,6 +50,10 @@ pub struct ChainFilter {
     dt: f64,
 }
 
+/// The highest order of a chain filter (its coefficients grow as
+/// `lambda^n`).
+pub const MAX_ORDER: usize = 16;
+
 /// Output port names of a filter of order `n`.
 fn port_name(j: usize) -> String {
     match j {
@@ -117,10 +121,13 @@ impl Block for ChainFilter {
     }
     fn check_parameters(&self) -> Vec<ParamProblem> {
         let mut p = Vec::new();
-        if self.order == 0 {
+        if self.order == 0 || self.order > MAX_ORDER {
             p.push(ParamProblem::new(
                 "order",
-                "must be at least 1 (the paper uses 3 for the arm, 4 for the springs)",
+                format!(
+                    "must be from 1 to {MAX_ORDER} (the paper uses 3 for the arm, 4 for the springs), got {}",
+                    self.order
+                ),
             ));
         }
         check_finite("lambda", self.lambda, &mut p);

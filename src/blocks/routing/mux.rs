@@ -26,6 +26,9 @@ impl Mux {
     }
 }
 
+/// The largest number of inputs of a mux.
+pub const MAX_INPUTS: usize = 1024;
+
 #[typetag::serde]
 impl Block for Mux {
     fn inputs(&self) -> Vec<InputPort> {
@@ -53,8 +56,11 @@ impl Block for Mux {
         Ok(vec![OutputPort::feedthrough("y", s)])
     }
     fn check_parameters(&self) -> Vec<ParamProblem> {
-        if self.inputs == 0 {
-            vec![ParamProblem::new("inputs", "must be at least 1")]
+        if self.inputs == 0 || self.inputs > MAX_INPUTS {
+            vec![ParamProblem::new(
+                "inputs",
+                format!("must be from 1 to {MAX_INPUTS}, got {}", self.inputs),
+            )]
         } else {
             Vec::new()
         }
