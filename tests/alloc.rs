@@ -41,8 +41,14 @@ fn allocations_while_running(path: &str) -> (usize, usize) {
     (recorded, silent)
 }
 
+/// One test only: the counter is global, and tests run on parallel threads.
 #[test]
 fn cycle_loop_does_not_allocate() {
+    // the counter counts
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let v = std::hint::black_box(vec![1u8; 10]);
+    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before);
+    drop(v);
     // Every graph under graphs/ runs without a single allocation.
     let mut graphs: Vec<_> = std::fs::read_dir("graphs")
         .unwrap()
@@ -56,12 +62,4 @@ fn cycle_loop_does_not_allocate() {
         assert_eq!(recorded, 0, "{}: allocations while recording", g.display());
         assert_eq!(silent, 0, "{}: allocations without recording", g.display());
     }
-}
-
-#[test]
-fn the_counter_counts() {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    let v = std::hint::black_box(vec![1u8; 10]);
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before);
-    drop(v);
 }

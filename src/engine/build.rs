@@ -35,6 +35,8 @@ struct Checker<'g> {
     /// `Mux` of 10^12 inputs must not allocate them) and wires to them are
     /// not checked.
     broken: Vec<bool>,
+    /// Inputs fed by a wire from a broken block: connected, type unknown.
+    fed_by_broken: Vec<Vec<bool>>,
 }
 
 impl Checker<'_> {
@@ -96,6 +98,7 @@ pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
         feeds: Vec::new(),
         problems: Vec::new(),
         broken: vec![false; graph.blocks.len()],
+        fed_by_broken: Vec::new(),
     };
     check_top_level(&mut c);
     check_parameters(&mut c);
@@ -118,6 +121,7 @@ pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
         c.outs.push(outs);
     }
     c.feeds = c.ins.iter().map(|i| vec![None; i.len()]).collect();
+    c.fed_by_broken = c.ins.iter().map(|i| vec![false; i.len()]).collect();
     let wiring_ok = resolve_wires(&mut c);
     infer_types(&mut c);
     check_types(&mut c, wiring_ok);
@@ -269,7 +273,13 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
             continue;
         };
         if c.broken[sb] || c.broken[db] {
-            ok = false; // reported as a parameter problem already
+            // reported as a parameter problem already
+            if !c.broken[db]
+                && let Some(dp) = c.ins[db].iter().position(|p| p.name == to.port)
+            {
+                c.fed_by_broken[db][dp] = true;
+            }
+            ok = false;
             continue;
         }
         let sp = c.outs[sb].iter().position(|p| p.name == from.port);
@@ -343,7 +353,7 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
     }
     for b in 0..c.ins.len() {
         for p in 0..c.ins[b].len() {
-            if c.feeds[b][p].is_none() {
+            if c.feeds[b][p].is_none() && !c.fed_by_broken[b][p] {
                 let port = format!("{}.{}", c.name(b), c.ins[b][p].name);
                 let label = c.label(b);
                 let line = c.src.block_line(c.name(b));

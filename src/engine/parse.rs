@@ -14,7 +14,14 @@ pub fn syntax_problem(source: &Source, err: &SpannedError) -> Problem {
         .as_ref()
         .map(|(name, ty)| format!("block `{name}` ({ty}): "))
         .unwrap_or_default();
-    let (message, help) = if let Some((found, expected)) = named_and_expected(&text, "field") {
+    let (message, help) = if let Some(field) = missing_field(&text) {
+        (
+            format!("{within}missing parameter `{field}`"),
+            Some(format!(
+                "add `{field}: ...` (see `fpiac blocks` for an example)"
+            )),
+        )
+    } else if let Some((found, expected)) = named_and_expected(&text, "field") {
         (
             format!(
                 "{within}unknown parameter `{found}`; the parameters are: {}",
@@ -58,7 +65,7 @@ pub fn syntax_problem(source: &Source, err: &SpannedError) -> Problem {
             // a syntax error sits between blocks as often as inside one
             _ => format!("syntax error: {text}"),
         };
-        (m, hint(&err.code))
+        (m, hint(&err.code).or_else(|| hint_from_text(&text)))
     };
     let mut p = source.at(line, column, message);
     p.help = help;
@@ -67,6 +74,21 @@ pub fn syntax_problem(source: &Source, err: &SpannedError) -> Problem {
 
 fn did_you_mean(found: &str, expected: &[String]) -> Option<String> {
     closest(found, expected.iter().map(String::as_str)).map(|c| format!("did you mean `{c}`?"))
+}
+
+/// Hints for errors that reach us as text only (through typetag).
+fn hint_from_text(text: &str) -> Option<String> {
+    if text.contains("Expected comma") {
+        Some("entries are separated by commas; or is a bracket not closed?".into())
+    } else if text.contains("Expected float") || text.contains("Expected integer") {
+        Some("write a number, like `2.5` or `1e-3` (integers without a point)".into())
+    } else if text.contains("Expected boolean") {
+        Some("write `true` or `false`".into())
+    } else if text.contains("Expected array") || text.contains("Expected sequence") {
+        Some("a vector is a list: `[1.0, 2.0]`".into())
+    } else {
+        None
+    }
 }
 
 /// From "Unexpected <what> named `X`, expected one of `a`, `b`" (the form
@@ -83,11 +105,13 @@ fn named_and_expected(text: &str, what: &str) -> Option<(String, Vec<String>)> {
     Some((found.to_string(), expected))
 }
 
+/// From "Unexpected missing field named `X` in `Y`" (ron) or "missing
+/// field `X`" (serde): `X`.
 fn missing_field(text: &str) -> Option<String> {
-    let rest = text.split_once("field `")?.1;
-    if !text.contains("missing") && !text.contains("Missing") {
-        return None;
-    }
+    let rest = text
+        .split_once("missing field named `")
+        .or_else(|| text.split_once("missing field `"))?
+        .1;
     Some(rest.split_once('`')?.0.to_string())
 }
 

@@ -224,9 +224,12 @@ impl Simulation {
             if let Err(f) = res {
                 return Err(self.fault(b, &cycle, f.message));
             }
-            // one comparison catches NaN, infinities and the bound
+            // catches NaN, infinities (the default limit) and the bound
             let limit = self.limit;
-            if let Some(i) = self.signals[o0..o1].iter().position(|v| !(v.abs() < limit)) {
+            if let Some(i) = self.signals[o0..o1]
+                .iter()
+                .position(|v| v.is_nan() || v.abs() >= limit)
+            {
                 let msg = self.non_finite(b, i, self.signals[o0 + i]);
                 return Err(self.fault(b, &cycle, msg));
             }
