@@ -140,3 +140,40 @@ fn backward_difference_by_hand() {
     .unwrap_err();
     assert_eq!(e, "input `u`: a jerk signal has no named derivative");
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// For positive `lambda` (with the Euler step inside its stability
+        /// region, `0 < lambda*dt < 2`; all the paper's settings have
+        /// `lambda*dt <= 1`) the filter's response to a constant input stays
+        /// bounded and settles on `[u, 0, ..., 0]`.
+        #[test]
+        fn filter_is_stable_for_positive_lambda(
+            order in 1usize..=6,
+            lambda in 1.0f64..2000.0,
+            step in 0.05f64..1.5,
+            q0 in -10.0f64..10.0,
+            u in -10.0f64..10.0,
+        ) {
+            let dt = step / lambda;
+            let mut f = Probe::new(ChainFilter::new(order, lambda, vec![q0]), &[pos(1)], dt).unwrap();
+            // the error decays like k^(n-1) |1 - lambda dt|^k
+            let r = (1.0 - step).abs();
+            let cycles = ((40.0 + 10.0 * order as f64) / -r.ln().min(-1e-3)).ceil() as usize;
+            let scale = 1.0 + q0.abs() + u.abs();
+            for _ in 0..cycles.min(200_000) {
+                let y = f.step(&[&[u]]).unwrap();
+                prop_assert!(y[0][0].abs() < 1e6 * scale, "bounded");
+            }
+            prop_assert!((f.block.z[0] - u).abs() < 1e-6 * scale, "z0 = {} for u = {u}", f.block.z[0]);
+            for (j, z) in f.block.z.iter().enumerate().skip(1) {
+                prop_assert!(z.abs() < 1e-6 * scale * lambda.powi(j as i32), "z{j} = {z}");
+            }
+        }
+    }
+}

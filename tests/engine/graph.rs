@@ -92,3 +92,38 @@ fn wires_can_select_components() {
     let e = bad.build().unwrap_err().to_string();
     assert!(e.contains("unknown block `x`"), "{e}");
 }
+
+mod properties {
+    use fpiac::engine::Graph;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(12))]
+
+        /// Listing the blocks of a graph in any order gives the same signals,
+        /// bit for bit: the schedule depends on the wiring only (ties are
+        /// broken by a deterministic order) and every block's state is its own.
+        #[test]
+        fn signals_do_not_depend_on_block_order(
+            keys in proptest::collection::vec(any::<u32>(), 10),
+            file in prop::sample::select(vec![
+                "graphs/fig13_springs_affine.ron",
+                "graphs/fig05_corrupted_arm.ron",
+                "graphs/fig26_springs_complex.ron",
+            ]),
+        ) {
+            let mut g = Graph::load(file).unwrap();
+            g.duration = 0.5;
+            let mut shuffled = g.clone();
+            let mut order: Vec<usize> = (0..shuffled.blocks.len()).collect();
+            order.sort_by_key(|&i| keys[i % keys.len()].wrapping_mul(i as u32 + 1));
+            shuffled.blocks = order.iter().map(|&i| g.blocks[i].clone()).collect();
+            let (mut a, mut b) = (g.build().unwrap(), shuffled.build().unwrap());
+            a.run().unwrap();
+            b.run().unwrap();
+            for c in a.log().columns() {
+                prop_assert_eq!(a.log().column(c), b.log().column(c), "{}", c);
+            }
+        }
+    }
+}

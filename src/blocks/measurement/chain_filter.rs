@@ -100,18 +100,8 @@ impl Block for ChainFilter {
         vec![InputPort::any("u").with_dim(self.initial.len())]
     }
     fn outputs(&self, inputs: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem> {
+        // derivatives past `jerk` have no named kind: they are `scalar`
         let kind = inputs[0].map(|s| s.kind);
-        if let Some(k) = kind
-            && k.nth_derivative(self.order.saturating_sub(1)).is_none()
-        {
-            return Err(PortProblem::new(
-                "u",
-                format!(
-                    "a {k} signal has no {} derivatives to estimate",
-                    self.order - 1
-                ),
-            ));
-        }
         Ok((0..self.order)
             .map(|j| {
                 let s = kind.map(|k| derivative_signal(self.initial.len(), k, j));
