@@ -2,6 +2,7 @@
 //! small graph file under `tests/engine/graphs/`.
 
 mod errors;
+mod external_block;
 mod feedback;
 mod graph;
 mod log;
