@@ -11,6 +11,8 @@
 //!   it knows nothing about any particular block.
 //! - [`blocks`]: the blocks, one file each, grouped by kind.
 //! - [`models`]: mechanical models shared by plants and controller models.
+//! - [`plot`]: figure panels (PNG, SVG) from recorded signals.
+//! - [`sweep`]: parameter sweeps, their metrics, shards and stability maps.
 #![deny(missing_docs)]
 #![cfg_attr(
     not(test),
@@ -21,7 +23,9 @@ pub mod blocks;
 pub mod engine;
 pub mod linalg;
 pub mod models;
+pub mod plot;
 pub mod rng;
+pub mod sweep;
 
 #[doc(hidden)]
 pub use inventory;

@@ -1,7 +1,10 @@
 //! Command-line parsing and the subcommands.
 
 mod blocks;
+mod figures;
+mod plots;
 mod run;
+mod sweep;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use fpiac::engine::{Graph, LoadError};
@@ -60,7 +63,14 @@ enum Command {
         /// Which signals to record (default: the graph's `log`, or all).
         #[arg(long, value_enum)]
         log: Option<LogChoice>,
+        /// Also draw the graph's `plots` panels (PNG and SVG) in the output folder.
+        #[arg(long)]
+        plots: bool,
     },
+    /// Run a graph over a grid of parameters, in parallel; write sweep.csv.
+    Sweep(sweep::SweepArgs),
+    /// Regenerate every figure panel and both stability maps (docs/figures).
+
     /// Check a graph and print its schedule.
     Check {
         #[command(flatten)]
@@ -77,9 +87,14 @@ enum Command {
 
 /// Loads the graph and applies `--set`, `--duration` and `--dt`.
 fn load(args: &GraphArgs) -> Result<Graph, LoadError> {
+    load_with(args, &args.set)
+}
+
+/// [`load`] with the given `--set` list instead of the arguments' own.
+fn load_with(args: &GraphArgs, sets: &[String]) -> Result<Graph, LoadError> {
     let mut g = Graph::load(&args.graph)?;
     let mut problems = Vec::new();
-    for s in &args.set {
+    for s in sets {
         let Some((path, value)) = s.split_once('=') else {
             problems.push(
                 fpiac::engine::Problem::new(
@@ -111,7 +126,14 @@ fn load(args: &GraphArgs) -> Result<Graph, LoadError> {
 pub fn main() -> i32 {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { graph, out, log } => run::run(&graph, out, log),
+        Command::Run {
+            graph,
+            out,
+            log,
+            plots,
+        } => run::run(&graph, out, log, plots),
+        Command::Sweep(args) => sweep::main(args),
+
         Command::Check { graph } => match load(&graph).and_then(|g| g.build()) {
             Ok(sim) => {
                 println!(

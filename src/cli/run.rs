@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 /// Runs the graph; returns the exit code.
-pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>) -> i32 {
+pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>, plots: bool) -> i32 {
     let mut graph = match load(args) {
         Ok(g) => g,
         Err(e) => {
@@ -15,6 +15,16 @@ pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>) -> i3
     };
     if matches!(log, Some(LogChoice::All)) {
         graph.log = None;
+    }
+    if plots {
+        if matches!(log, Some(LogChoice::None)) {
+            eprintln!("error: `--plots` needs recorded signals: drop `--log none`");
+            return EXIT_INPUT;
+        }
+        if let Err(e) = super::plots::prepare(&mut graph) {
+            eprintln!("{e}");
+            return EXIT_INPUT;
+        }
     }
     let mut sim = match graph.build() {
         Ok(s) => s,
@@ -49,6 +59,16 @@ pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>) -> i3
     } else {
         None
     };
+    if plots {
+        match fpiac::plot::write_panels(&graph.plots, sim.log(), &dir, &super::plots::FORMATS, None)
+        {
+            Ok(files) => println!("plots: {} files in {}", files.len(), dir.display()),
+            Err(e) => {
+                eprintln!("error: {}: {e}", graph.source.file);
+                return EXIT_INPUT;
+            }
+        }
+    }
     let rate = if wall > 0.0 {
         cycles as f64 / wall
     } else {

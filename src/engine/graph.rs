@@ -64,6 +64,10 @@ pub struct Graph {
     pub wires: Vec<Wire>,
     /// The signals to record (`"block.port"`); `None` records every output.
     pub log: Option<Vec<String>>,
+    /// Figure panels drawn from a run (`fpiac run --plots`).
+    pub plots: Vec<crate::plot::PlotSpec>,
+    /// Which signals sweep metrics use; `None`: the SPEC §8 defaults.
+    pub metrics: Option<crate::sweep::MetricsSpec>,
     /// Where the graph came from, for error messages.
     pub source: Source,
 }
@@ -78,6 +82,8 @@ impl Graph {
             blocks: Vec::new(),
             wires: Vec::new(),
             log: None,
+            plots: Vec::new(),
+            metrics: None,
             source: Source::code(),
         }
     }
@@ -168,6 +174,8 @@ impl Graph {
                 .map(|(from, to)| Wire { from, to })
                 .collect(),
             log: raw.log,
+            plots: raw.plots,
+            metrics: raw.metrics,
             source,
         })
     }
@@ -185,6 +193,10 @@ struct GraphFile {
     wires: Vec<(String, String)>,
     #[serde(default)]
     log: Option<Vec<String>>,
+    #[serde(default)]
+    plots: Vec<crate::plot::PlotSpec>,
+    #[serde(default)]
+    metrics: Option<crate::sweep::MetricsSpec>,
 }
 
 /// The `blocks` map, in file order, rejecting duplicate names.

@@ -1,0 +1,61 @@
+//! `--plots`: checking a graph's `plots` section before a run and making
+//! sure its signals are recorded.
+
+use fpiac::engine::{Graph, LoadError, Problem};
+use fpiac::plot::Format;
+
+/// The formats `fpiac run --plots` writes.
+pub const FORMATS: [Format; 2] = [Format::Png, Format::Svg];
+
+/// The line of `file: "<name>"` of a plot in the graph's text.
+fn plot_line(graph: &Graph, name: &str) -> Option<usize> {
+    let text = graph.source.text.as_deref()?;
+    let at = text.find(&format!("\"{name}\""))?;
+    Some(text[..at].matches('\n').count() + 1)
+}
+
+/// Checks the `plots` section against every signal the graph has, and adds
+/// the plotted signals to a restricted `log`. Errors name the plot and list
+/// the graph's columns.
+pub fn prepare(graph: &mut Graph) -> Result<(), LoadError> {
+    if graph.plots.is_empty() {
+        return Err(LoadError::single(
+            Problem::new(&graph.source.file, "`--plots`: the graph has no `plots` section")
+                .with_help("add `plots: [(file: ..., title: ..., signals: [...], y_label: ...)]`; see `fpiac::plot::PlotSpec`"),
+        ));
+    }
+    let mut all = graph.clone();
+    all.log = None;
+    let sim = all.build()?;
+    let columns = sim.log().columns();
+    let mut problems = Vec::new();
+    for p in &graph.plots {
+        if let Err(m) = p.lines(columns) {
+            problems.push(graph.source.at_line(plot_line(graph, &p.file), m));
+        }
+        if let Some(i) = graph.plots.iter().position(|q| q.file == p.file)
+            && !std::ptr::eq(&graph.plots[i], p)
+            && !problems
+                .iter()
+                .any(|q: &Problem| q.message.contains("twice"))
+        {
+            problems.push(graph.source.at_line(
+                plot_line(graph, &p.file),
+                format!("plot `{}`: the file name is used twice", p.file),
+            ));
+        }
+    }
+    if !problems.is_empty() {
+        return Err(LoadError { problems });
+    }
+    if let Some(log) = &mut graph.log {
+        for p in &graph.plots {
+            for s in &p.signals {
+                if !log.contains(s) {
+                    log.push(s.clone());
+                }
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,344 @@
+//! `fpiac sweep`: run a graph over a grid of parameters in parallel, write
+//! `sweep.csv`, optionally a stability map; `fpiac sweep merge` joins the
+//! outputs of shards.
+
+use super::{EXIT_INPUT, GraphArgs, load_with};
+use clap::Subcommand;
+use fpiac::plot::Format;
+use fpiac::sweep::{Axis, Grid, MapSpec, Shard, SweepOptions, SweepTable, render_map};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// `fpiac sweep` arguments.
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    command: Option<SweepCommand>,
+    /// The RON graph file.
+    #[arg(required = true)]
+    graph: Option<PathBuf>,
+    /// A grid axis (repeatable; the runs are the Cartesian product):
+    /// `BLOCK.PARAM=START:STOP:COUNT` (COUNT evenly spaced values, both ends
+    /// included), `BLOCK.PARAM=[V1,V2,...]` (RON values), or a variable
+    /// `NAME=...` used as `{NAME}` in `--set` values.
+    #[arg(long = "grid", value_name = "NAME=VALUES", required = true)]
+    grid: Vec<String>,
+    /// Set a parameter for every run: BLOCK.PARAM=RON_VALUE (repeatable);
+    /// `{NAME}` in the value is replaced by the grid variable NAME.
+    #[arg(long = "set", value_name = "BLOCK.PARAM=VALUE")]
+    set: Vec<String>,
+    /// Override the simulated duration (s).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Override the cycle time (s).
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Tracking error metrics ignore t < SETTLE (s).
+    #[arg(long, default_value_t = 3.0)]
+    settle: f64,
+    /// Output folder (default `out/<graph name>/sweep`).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Run only slice I of N (0-based): the grid indices i with i % N == I.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+    /// Number of threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    #[command(flatten)]
+    map: MapArgs,
+}
+
+/// `--map` and `--metric`.
+#[derive(clap::Args)]
+struct MapArgs {
+    /// Draw a stability map (PNG, SVG) over two swept axes: `--map X,Y`.
+    #[arg(long, value_name = "X,Y")]
+    map: Option<String>,
+    /// The metric of the map: rms_error, max_error, max_force,
+    /// max_force_settled or final_angle.
+    #[arg(long, default_value = "rms_error")]
+    metric: String,
+}
+
+#[derive(Subcommand)]
+enum SweepCommand {
+    /// Join the sweep.csv files of shards into one (sorted by grid index).
+    Merge {
+        /// The shard files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// The merged file.
+        #[arg(long)]
+        out: PathBuf,
+        #[command(flatten)]
+        map: MapArgs,
+    },
+}
+
+/// A sweep to run, from the command line or from `fpiac figures`.
+pub struct Job<'a> {
+    /// Graph file and fixed overrides.
+    pub graph: GraphArgs,
+    /// `--grid` axes.
+    pub grid: &'a [String],
+    /// Settings.
+    pub opts: SweepOptions,
+    /// Output folder (None: `out/<graph>/sweep`).
+    pub out: Option<PathBuf>,
+    /// Threads (None: rayon's default).
+    pub threads: Option<usize>,
+    /// `(X, Y, metric)` of a map.
+    pub map: Option<(String, String, String)>,
+    /// Title of the map (default: the graph's name).
+    pub title: Option<String>,
+    /// Formats of the map.
+    pub formats: &'a [Format],
+}
+
+fn progress_bar() -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let pb = ProgressBar::new(0);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{elapsed_precise} [{bar:40}] {pos}/{len} runs, {per_sec}, ETA {eta}",
+    ) {
+        pb.set_style(style.progress_chars("=> "));
+    }
+    pb
+}
+
+fn parse_map(text: &str, metric: &str) -> Result<(String, String, String), String> {
+    match text.split_once(',') {
+        Some((x, y)) if !x.trim().is_empty() && !y.trim().is_empty() => {
+            Ok((x.trim().into(), y.trim().into(), metric.into()))
+        }
+        _ => Err(format!("--map {text}: expected X,Y (two swept axes)")),
+    }
+}
+
+/// Runs a sweep job; returns the exit code.
+pub fn run_job(job: &Job<'_>) -> i32 {
+    let axes: Result<Vec<Axis>, String> = job.grid.iter().map(|g| Axis::parse(g)).collect();
+    let (grid, plain) = match axes.and_then(|a| Grid::new(a, &job.graph.set)) {
+        Ok(g) => g,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_INPUT;
+        }
+    };
+    let graph = match load_with(&job.graph, &plain) {
+        Ok(g) => g,
+        Err(e) => {
+            eprintln!("{e}");
+            return EXIT_INPUT;
+        }
+    };
+    if job.map.is_some() && job.opts.shard.is_some() {
+        eprintln!(
+            "error: --map needs the whole grid: draw it after `fpiac sweep merge ... --map X,Y`"
+        );
+        return EXIT_INPUT;
+    }
+    let dir = job
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&graph.name).join("sweep"));
+    if let Err(e) = std::fs::create_dir_all(&dir) {
+        eprintln!(
+            "error: cannot create the output folder `{}`: {e}",
+            dir.display()
+        );
+        return EXIT_INPUT;
+    }
+    let pb = progress_bar();
+    let start = Instant::now();
+    let result = match job.threads {
+        Some(n) => match rayon::ThreadPoolBuilder::new().num_threads(n).build() {
+            Ok(pool) => pool.install(|| fpiac::sweep::run(&graph, &grid, &job.opts, &pb)),
+            Err(e) => {
+                eprintln!("error: --threads {n}: {e}");
+                return EXIT_INPUT;
+            }
+        },
+        None => fpiac::sweep::run(&graph, &grid, &job.opts, &pb),
+    };
+    pb.finish_and_clear();
+    let table = match result {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("{e}");
+            return EXIT_INPUT;
+        }
+    };
+    let wall = start.elapsed().as_secs_f64();
+    let file = match job.opts.shard {
+        Some(s) => format!("sweep-shard-{}-of-{}.csv", s.index, s.count),
+        None => "sweep.csv".to_string(),
+    };
+    let path = dir.join(file);
+    if let Err(e) = fpiac::engine::write_atomically(&path, table.to_csv().as_bytes()) {
+        eprintln!("error: cannot write `{}`: {e}", path.display());
+        return EXIT_INPUT;
+    }
+    let status = table.column("status").unwrap_or(0);
+    let ok = table.rows.iter().filter(|r| r[status] == "ok").count();
+    let threads = job.threads.unwrap_or_else(rayon::current_num_threads);
+    println!(
+        "{}: {} runs ({ok} ok, {} stopped or invalid) in {wall:.2} s wall on {threads} threads",
+        graph.name,
+        table.rows.len(),
+        table.rows.len() - ok
+    );
+    println!("sweep: {}", path.display());
+    match &job.map {
+        Some(m) => {
+            let title = job.title.clone().unwrap_or_else(|| graph.name.clone());
+            draw_map(&table, m, &title, &dir, job.formats)
+        }
+        None => 0,
+    }
+}
+
+fn draw_map(
+    table: &SweepTable,
+    (x, y, metric): &(String, String, String),
+    title: &str,
+    dir: &Path,
+    formats: &[Format],
+) -> i32 {
+    let spec = MapSpec {
+        x: x.clone(),
+        y: y.clone(),
+        metric: metric.clone(),
+        title: title.to_string(),
+        size: (800, 560),
+    };
+    let file = format!("map_{metric}");
+    match render_map(table, &spec, dir, &file, formats) {
+        Ok(files) => {
+            for f in files {
+                println!("map: {}", f.display());
+            }
+            0
+        }
+        Err(m) => {
+            eprintln!("error: {m}");
+            EXIT_INPUT
+        }
+    }
+}
+
+fn merge(files: &[PathBuf], out: &Path, map: &MapArgs) -> i32 {
+    let mut tables = Vec::new();
+    for f in files {
+        let name = f.display().to_string();
+        let parsed = std::fs::read_to_string(f)
+            .map_err(|e| format!("{name}: cannot read: {e}"))
+            .and_then(|t| SweepTable::from_csv(&t, &name));
+        match parsed {
+            Ok(t) => tables.push((name, t)),
+            Err(m) => {
+                eprintln!("error: {m}");
+                return EXIT_INPUT;
+            }
+        }
+    }
+    let (table, missing) = match SweepTable::merge(tables) {
+        Ok(t) => t,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_INPUT;
+        }
+    };
+    if !missing.is_empty() {
+        let shown: Vec<String> = missing.iter().take(10).map(usize::to_string).collect();
+        eprintln!(
+            "warning: {} grid indices are missing (a shard not given or not finished): {}{}",
+            missing.len(),
+            shown.join(", "),
+            if missing.len() > 10 { ", ..." } else { "" }
+        );
+    }
+    if let Err(e) = fpiac::engine::write_atomically(out, table.to_csv().as_bytes()) {
+        eprintln!("error: cannot write `{}`: {e}", out.display());
+        return EXIT_INPUT;
+    }
+    println!("merged {} rows into {}", table.rows.len(), out.display());
+    match &map.map {
+        Some(text) => match parse_map(text, &map.metric) {
+            Ok(m) => {
+                let dir = out.parent().filter(|p| !p.as_os_str().is_empty());
+                draw_map(
+                    &table,
+                    &m,
+                    "sweep",
+                    dir.unwrap_or(Path::new(".")),
+                    &[Format::Png, Format::Svg],
+                )
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                EXIT_INPUT
+            }
+        },
+        None => 0,
+    }
+}
+
+/// `fpiac sweep`; returns the exit code.
+pub fn main(args: SweepArgs) -> i32 {
+    if let Some(SweepCommand::Merge { files, out, map }) = &args.command {
+        return merge(files, out, map);
+    }
+    let Some(graph) = args.graph else {
+        eprintln!("error: give a graph file (or `fpiac sweep merge ...`)");
+        return EXIT_INPUT;
+    };
+    let shard = match args.shard.as_deref().map(Shard::parse).transpose() {
+        Ok(s) => s,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_INPUT;
+        }
+    };
+    let map = match args
+        .map
+        .map
+        .as_deref()
+        .map(|m| parse_map(m, &args.map.metric))
+        .transpose()
+    {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_INPUT;
+        }
+    };
+    if !(args.settle.is_finite() && args.settle >= 0.0) {
+        eprintln!("error: --settle {}: must be a time >= 0 (s)", args.settle);
+        return EXIT_INPUT;
+    }
+    run_job(&Job {
+        graph: GraphArgs {
+            graph,
+            set: args.set,
+            duration: args.duration,
+            dt: args.dt,
+        },
+        grid: &args.grid,
+        opts: SweepOptions {
+            settle: args.settle,
+            shard,
+        },
+        out: args.out,
+        threads: args.threads,
+        map,
+        title: None,
+        formats: &[Format::Png, Format::Svg],
+    })
+}

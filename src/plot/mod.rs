@@ -1,0 +1,12 @@
+//! Figure panels: the `plots` section of a graph file ([`PlotSpec`]) drawn
+//! from a run's [`SignalLog`](crate::engine::SignalLog) into PNG and SVG
+//! files with plotters, using an embedded DejaVu Sans font (no system
+//! library is needed).
+
+mod draw;
+mod font;
+mod spec;
+
+pub use draw::{Format, draw_rgb, write_panel, write_panels};
+pub use font::{FONT, ensure_font};
+pub use spec::{DEFAULT_SIZE, Line, PlotSpec, matching_columns};

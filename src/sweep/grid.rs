@@ -1,0 +1,275 @@
+//! The sweep grid: axes (`--grid NAME=START:STOP:COUNT` or
+//! `--grid NAME=[V1,V2,...]`), templated overrides (`--set
+//! PATH=...{NAME}...`), their Cartesian product and its shards.
+//!
+//! An axis named by a parameter path (`desired.a`) sets that parameter. An
+//! axis named by a plain word (`Lambda`) is a variable: every `--set` whose
+//! value contains `{Lambda}` gets it substituted, which lets one axis set
+//! several parameters, of different shapes:
+//!
+//! ```text
+//! --grid Lambda=2:12:6 --set 'kinematic_q1.poles=[{Lambda}]' \
+//!                      --set 'kinematic_q3.poles=[{Lambda},{Lambda},{Lambda}]'
+//! ```
+
+use crate::engine::{Graph, LoadError};
+
+/// One axis: its name and its values, as RON text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// A parameter path `block.param` or a variable name.
+    pub name: String,
+    /// The values, in RON syntax (`0.4`, `[8.0]`, `false`).
+    pub values: Vec<String>,
+}
+
+fn syntax(spec: &str) -> String {
+    format!(
+        "--grid {spec}: expected NAME=START:STOP:COUNT (COUNT evenly spaced numbers, both ends included) or NAME=[V1,V2,...] (a RON list)"
+    )
+}
+
+impl Axis {
+    /// Parses `NAME=START:STOP:COUNT` or `NAME=[V1,V2,...]`.
+    ///
+    /// ```
+    /// use fpiac::sweep::Axis;
+    /// let a = Axis::parse("desired.a=1:2:3").unwrap();
+    /// assert_eq!(a.values, ["1.0", "1.5", "2.0"]);
+    /// let b = Axis::parse("kinematic_q1.poles=[[4.0], [8.0]]").unwrap();
+    /// assert_eq!(b.values, ["[4.0]", "[8.0]"]);
+    /// ```
+    pub fn parse(spec: &str) -> Result<Axis, String> {
+        let Some((name, values)) = spec.split_once('=') else {
+            return Err(syntax(spec));
+        };
+        let (name, values) = (name.trim(), values.trim());
+        let valid_name = !name.is_empty()
+            && name
+                .split('.')
+                .all(|w| !w.is_empty() && w.chars().all(|c| c.is_alphanumeric() || c == '_'));
+        if !valid_name {
+            return Err(format!(
+                "--grid {spec}: `{name}` is neither a parameter path `block.param` nor a variable name"
+            ));
+        }
+        let values = if values.starts_with('[') {
+            list(values).map_err(|m| format!("--grid {spec}: {m}"))?
+        } else {
+            range(values).map_err(|m| format!("--grid {spec}: {m}"))?
+        };
+        Ok(Axis {
+            name: name.to_string(),
+            values,
+        })
+    }
+
+    /// Whether the axis sets a parameter directly (its name has a dot).
+    pub fn is_parameter(&self) -> bool {
+        self.name.contains('.')
+    }
+}
+
+/// `START:STOP:COUNT` as RON numbers.
+fn range(text: &str) -> Result<Vec<String>, String> {
+    let parts: Vec<&str> = text.split(':').map(str::trim).collect();
+    let [start, stop, count] = parts[..] else {
+        return Err(format!(
+            "bad range `{text}`: a range is START:STOP:COUNT (three fields separated by `:`), a list is [V1,V2,...]"
+        ));
+    };
+    let num = |what: &str, s: &str| -> Result<f64, String> {
+        match s.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(format!(
+                "bad range `{text}`: {what} `{s}` is not a finite number"
+            )),
+        }
+    };
+    let (a, b) = (num("START", start)?, num("STOP", stop)?);
+    let n: usize = match count.parse() {
+        Ok(n) if n >= 1 => n,
+        _ => {
+            return Err(format!(
+                "bad range `{text}`: COUNT `{count}` must be a whole number >= 1"
+            ));
+        }
+    };
+    if n == 1 && a != b {
+        return Err(format!(
+            "bad range `{text}`: COUNT = 1 needs START = STOP (or give a list [V])"
+        ));
+    }
+    Ok((0..n)
+        .map(|i| {
+            let v = if i + 1 == n {
+                b
+            } else {
+                a + (b - a) * i as f64 / (n - 1) as f64
+            };
+            format_number(v)
+        })
+        .collect())
+}
+
+/// A number as RON text, rounded to 12 significant digits so that
+/// `0.1 + 0.2` prints as `0.3` (`7.0`, `0.45`, `1e-6`).
+pub fn format_number(v: f64) -> String {
+    let r: f64 = format!("{v:.11e}").parse().unwrap_or(v);
+    let r = if r == 0.0 { 0.0 } else { r };
+    format!("{r:?}")
+}
+
+/// The top-level elements of a RON list `[a, b, ...]`, as text.
+fn list(text: &str) -> Result<Vec<String>, String> {
+    let inner = text
+        .strip_prefix('[')
+        .and_then(|t| t.strip_suffix(']'))
+        .ok_or_else(|| format!("bad list `{text}`: it must end with `]`"))?;
+    let mut out = Vec::new();
+    let (mut depth, mut start, mut quoted) = (0i32, 0usize, false);
+    let bytes = inner.as_bytes();
+    for (i, &c) in bytes.iter().enumerate() {
+        match c {
+            b'"' => quoted = !quoted,
+            b'[' | b'(' | b'{' if !quoted => depth += 1,
+            b']' | b')' | b'}' if !quoted => depth -= 1,
+            b',' if !quoted && depth == 0 => {
+                out.push(inner[start..i].trim().to_string());
+                start = i + 1;
+            }
+            _ => {}
+        }
+        if depth < 0 {
+            return Err(format!("bad list `{text}`: unbalanced brackets"));
+        }
+    }
+    if depth != 0 || quoted {
+        return Err(format!("bad list `{text}`: unbalanced brackets or quotes"));
+    }
+    let last = inner[start..].trim();
+    if !last.is_empty() {
+        out.push(last.to_string());
+    }
+    if out.is_empty() || out.iter().any(String::is_empty) {
+        return Err(format!("bad list `{text}`: empty value"));
+    }
+    Ok(out)
+}
+
+/// The slice `index` of `count` of a grid: the points whose grid index `i`
+/// has `i % count == index` (0-based: `0/2` and `1/2` are the two halves).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// Which slice, from 0.
+    pub index: usize,
+    /// How many slices.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Parses `I/N` (0-based `I < N`).
+    pub fn parse(text: &str) -> Result<Shard, String> {
+        let bad = || {
+            format!("--shard {text}: expected I/N with 0 <= I < N (0-based), e.g. `0/4` ... `3/4`")
+        };
+        let (i, n) = text.split_once('/').ok_or_else(bad)?;
+        let (index, count): (usize, usize) = (
+            i.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// Whether grid index `i` belongs to this shard.
+    pub fn contains(&self, i: usize) -> bool {
+        i % self.count == self.index
+    }
+}
+
+/// The Cartesian product of the axes, first axis slowest, plus templated
+/// overrides.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Grid {
+    /// The axes, in command-line order.
+    pub axes: Vec<Axis>,
+    /// `(path, value with {NAME} placeholders)`.
+    pub templates: Vec<(String, String)>,
+}
+
+impl Grid {
+    /// A grid of `axes`; `sets` are `PATH=VALUE` overrides of which those
+    /// naming a variable axis as `{NAME}` become templates (the others are
+    /// returned, to be applied once to the graph).
+    pub fn new(axes: Vec<Axis>, sets: &[String]) -> Result<(Grid, Vec<String>), String> {
+        for (i, a) in axes.iter().enumerate() {
+            if axes[..i].iter().any(|b| b.name == a.name) {
+                return Err(format!("--grid {}: the axis is given twice", a.name));
+            }
+        }
+        let mut templates: Vec<(String, String)> = Vec::new();
+        let mut plain = Vec::new();
+        for s in sets {
+            let templated = axes.iter().any(|a| s.contains(&format!("{{{}}}", a.name)));
+            match s.split_once('=') {
+                Some((p, v)) if templated => templates.push((p.trim().into(), v.trim().into())),
+                _ => plain.push(s.clone()),
+            }
+        }
+        for a in axes.iter().filter(|a| !a.is_parameter()) {
+            let key = format!("{{{}}}", a.name);
+            if !templates.iter().any(|(_, v)| v.contains(&key)) {
+                return Err(format!(
+                    "--grid {}: a variable axis must be used by a --set, e.g. `--set 'block.param=[{key}]'` (or name a parameter `block.param`)",
+                    a.name
+                ));
+            }
+        }
+        Ok((Grid { axes, templates }, plain))
+    }
+
+    /// Number of grid points.
+    pub fn len(&self) -> usize {
+        self.axes.iter().map(|a| a.values.len()).product()
+    }
+
+    /// Whether the grid has no point.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The values of point `index` (one per axis; first axis slowest).
+    pub fn point(&self, index: usize) -> Vec<&str> {
+        let mut rest = index;
+        let mut out = vec![""; self.axes.len()];
+        for (k, a) in self.axes.iter().enumerate().rev() {
+            let n = a.values.len().max(1);
+            out[k] = a.values[rest % n].as_str();
+            rest /= n;
+        }
+        out
+    }
+
+    /// `graph` with the parameters of point `index` set (through
+    /// [`Graph::set`], whose errors are returned unchanged).
+    pub fn apply(&self, graph: &Graph, index: usize) -> Result<Graph, LoadError> {
+        let mut g = graph.clone();
+        let point = self.point(index);
+        for (a, v) in self.axes.iter().zip(&point) {
+            if a.is_parameter() {
+                g.set(&a.name, v)?;
+            }
+        }
+        for (path, template) in &self.templates {
+            let mut value = template.clone();
+            for (a, v) in self.axes.iter().zip(&point) {
+                value = value.replace(&format!("{{{}}}", a.name), v);
+            }
+            g.set(path, &value)?;
+        }
+        Ok(g)
+    }
+}
