@@ -68,7 +68,9 @@ enum Command {
         plots: bool,
     },
     /// Run a graph over a grid of parameters, in parallel; write sweep.csv.
-    Sweep(sweep::SweepArgs),
+    Sweep(Box<sweep::SweepArgs>),
+    /// Regenerate every figure panel and both stability maps (docs/figures).
+    Figures(figures::FiguresArgs),
     /// Regenerate every figure panel and both stability maps (docs/figures).
 
     /// Check a graph and print its schedule.
@@ -132,7 +134,8 @@ pub fn main() -> i32 {
             log,
             plots,
         } => run::run(&graph, out, log, plots),
-        Command::Sweep(args) => sweep::main(args),
+        Command::Sweep(args) => sweep::main(*args),
+        Command::Figures(args) => figures::main(args),
 
         Command::Check { graph } => match load(&graph).and_then(|g| g.build()) {
             Ok(sim) => {

@@ -164,7 +164,7 @@ pub fn draw<DB: DrawingBackend>(
         // clip to the vertical range so that a fixed y_range zooms in
         let pts = s.points.into_iter().map(|(x, y)| (x, y.clamp(y0, y1)));
         chart
-            .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
+            .draw_series(LineSeries::new(pts, colour.stroke_width(1)))
             .map_err(err)?
             .label(s.label)
             .legend(move |(x, y)| {
@@ -198,8 +198,14 @@ pub fn write_panel(
         let path = dir.join(format!("{}.{}", spec.file, f.extension()));
         match f {
             Format::Png => {
-                let root = BitMapBackend::new(&path, size).into_drawing_area();
-                draw(&root, spec, log, subtitle)?;
+                let mut buf = vec![0u8; size.0 as usize * size.1 as usize * 3];
+                {
+                    let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+                    draw(&root, spec, log, subtitle)?;
+                }
+                let bytes = super::png::encode(&buf, size)?;
+                crate::engine::write_atomically(&path, &bytes)
+                    .map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
             }
             Format::Svg => {
                 let root = SVGBackend::new(&path, size).into_drawing_area();

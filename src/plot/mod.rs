@@ -5,8 +5,10 @@
 
 mod draw;
 mod font;
+mod png;
 mod spec;
 
 pub use draw::{Format, draw_rgb, write_panel, write_panels};
 pub use font::{FONT, ensure_font};
+pub use png::encode as encode_png;
 pub use spec::{DEFAULT_SIZE, Line, PlotSpec, matching_columns};

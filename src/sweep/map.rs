@@ -3,7 +3,7 @@
 //! with runs that stopped (run-time fault) or were invalid marked by a cross.
 
 use super::table::SweepTable;
-use crate::plot::{FONT, Format, ensure_font};
+use crate::plot::{FONT, Format, encode_png, ensure_font};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -317,8 +317,14 @@ pub fn render_map(
         let err = |e: String| format!("cannot draw `{}`: {e}", path.display());
         match f {
             Format::Png => {
-                let root = BitMapBackend::new(&path, spec.size).into_drawing_area();
-                draw(&root, &d, spec).map_err(|e| err(e.to_string()))?;
+                let (w, h) = spec.size;
+                let mut buf = vec![0u8; w as usize * h as usize * 3];
+                {
+                    let root = BitMapBackend::with_buffer(&mut buf, spec.size).into_drawing_area();
+                    draw(&root, &d, spec).map_err(|e| err(e.to_string()))?;
+                }
+                let bytes = encode_png(&buf, spec.size)?;
+                crate::engine::write_atomically(&path, &bytes).map_err(|e| err(e.to_string()))?;
             }
             Format::Svg => {
                 let root = SVGBackend::new(&path, spec.size).into_drawing_area();

@@ -6,7 +6,7 @@
 use super::grid::{Grid, Shard};
 use super::metrics::{METRIC_NAMES, MetricSignals, MetricsSpec};
 use super::table::SweepTable;
-use crate::engine::{Graph, LoadError, Problem, round_time, write_number};
+use crate::engine::{Graph, LoadError, round_time, write_number};
 use indicatif::{ParallelProgressIterator, ProgressBar};
 use rayon::prelude::*;
 
@@ -70,24 +70,11 @@ pub fn run(
         .filter(|&i| opts.shard.is_none_or(|s| s.contains(i)))
         .collect();
     let mut graphs = Vec::with_capacity(indices.len());
-    let mut problems: Vec<Problem> = Vec::new();
     for &i in &indices {
-        match grid.apply(graph, i) {
-            Ok(mut g) => {
-                g.log = Some(signals.record.clone());
-                graphs.push((i, g));
-            }
-            Err(e) => {
-                for p in e.problems {
-                    if !problems.iter().any(|q| q.message == p.message) {
-                        problems.push(p);
-                    }
-                }
-            }
-        }
-    }
-    if !problems.is_empty() {
-        return Err(LoadError { problems });
+        // the first point whose overrides fail stops the sweep before any run
+        let mut g = grid.apply(graph, i)?;
+        g.log = Some(signals.record.clone());
+        graphs.push((i, g));
     }
     progress.set_length(graphs.len() as u64);
     let mut rows: Vec<(usize, Vec<String>)> = graphs

@@ -1,0 +1,168 @@
+//! Figure panels: the `plots` section of graph files, valid PNG files of
+//! the stated size, non-blank drawings, and clear errors.
+
+use fpiac::engine::Graph;
+use fpiac::plot::{Format, PlotSpec, draw_rgb, write_panel, write_panels};
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("fpiac-plot-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn fig13_log(duration: f64) -> (Graph, fpiac::engine::SignalLog) {
+    let mut g = Graph::load("graphs/fig13_springs_affine.ron").unwrap();
+    g.duration = duration;
+    let mut sim = g.build().unwrap();
+    sim.run().unwrap();
+    (g, sim.log().clone())
+}
+
+/// Width, height, bit depth and colour type from the IHDR chunk.
+fn png_header(bytes: &[u8]) -> (u32, u32, u8, u8) {
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
+    assert_eq!(&bytes[8..12], &[0, 0, 0, 13], "IHDR length");
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
+    assert!(bytes.ends_with(&[0, 0, 0, 0, b'I', b'E', b'N', b'D', 0xAE, 0x42, 0x60, 0x82]));
+    (be(16), be(20), bytes[24], bytes[25])
+}
+
+#[test]
+fn every_figure_graph_declares_panels_with_known_signals() {
+    for name in [
+        "fig01_fpiac_arm",
+        "fig03_fpi_mrac_arm",
+        "fig05_corrupted_arm",
+        "fig13_springs_affine",
+        "fig26_springs_complex",
+    ] {
+        let mut g = Graph::load(format!("graphs/{name}.ron")).unwrap();
+        assert!(g.plots.len() >= 4, "{name}");
+        assert!(g.metrics.is_some(), "{name}");
+        g.duration = 0.01;
+        let sim = g.build().unwrap();
+        for p in &g.plots {
+            p.lines(sim.log().columns()).unwrap();
+        }
+    }
+}
+
+#[test]
+fn a_panel_is_a_valid_png_of_the_stated_size_and_an_svg() {
+    let (g, log) = fig13_log(1.0);
+    let dir = temp_dir("png");
+    let spec = g.plots.iter().find(|p| p.file == "force").unwrap();
+    let files = write_panel(spec, &log, &dir, &[Format::Png, Format::Svg], Some("test")).unwrap();
+    assert_eq!(files.len(), 2);
+    let png = std::fs::read(dir.join("force.png")).unwrap();
+    let (w, h, depth, _) = png_header(&png);
+    assert_eq!((w, h, depth), (800, 500, 8));
+    let svg = std::fs::read_to_string(dir.join("force.svg")).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.contains("Control force Q1"),
+        "{}",
+        &svg[..200]
+    );
+    assert!(svg.contains("<polyline"));
+    let mut small = spec.clone();
+    small.size = Some((320, 200));
+    small.file = "small".into();
+    write_panel(&small, &log, &dir, &[Format::Png], None).unwrap();
+    let (w, h, _, _) = png_header(&std::fs::read(dir.join("small.png")).unwrap());
+    assert_eq!((w, h), (320, 200));
+}
+
+#[test]
+fn a_panel_is_not_blank() {
+    let (g, log) = fig13_log(1.0);
+    let spec = g.plots.iter().find(|p| p.file == "tracking").unwrap();
+    let buf = draw_rgb(spec, &log).unwrap();
+    assert_eq!(buf.len(), 800 * 500 * 3);
+    let mut colours: Vec<[u8; 3]> = buf.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+    colours.sort_unstable();
+    colours.dedup();
+    assert!(colours.len() > 10, "{} colours", colours.len());
+    // the first line's colour (0, 114, 178) is drawn
+    assert!(colours.contains(&[0, 114, 178]));
+}
+
+#[test]
+fn an_unknown_signal_names_the_plot_and_lists_the_columns() {
+    let (g, log) = fig13_log(0.01);
+    let mut spec = g.plots[0].clone();
+    spec.signals.push("plant.qq[0]".into());
+    spec.labels.clear();
+    let e = write_panels(
+        &[spec.clone()],
+        &log,
+        &temp_dir("bad"),
+        &[Format::Png],
+        None,
+    )
+    .unwrap_err();
+    assert!(
+        e.starts_with("plot `tracking`: unknown signal `plant.qq[0]`; the recorded columns are: nominal.q[0], "),
+        "{e}"
+    );
+    assert!(e.contains("plant.q[1]"), "{e}");
+}
+
+#[test]
+fn the_plots_section_is_checked_when_the_file_is_read() {
+    let base = "(name: \"p\", dt: 0.1, duration: 1.0, blocks: {\"c\": {\"Constant\": (value: [1.0])}}, plots: [PLOT])";
+    let ok = base.replace(
+        "PLOT",
+        "(file: \"c\", title: \"C\", signals: [\"c.q\"], y_label: \"c (m)\", window: (0.0, 0.5))",
+    );
+    let g = Graph::from_ron(&ok, "p.ron").unwrap();
+    assert_eq!(g.plots[0].window, Some((0.0, 0.5)));
+    assert_eq!(g.plots[0].x_label, "t (s)");
+    let typo = base.replace(
+        "PLOT",
+        "(file: \"c\", title: \"C\", signal: [\"c.q\"], y_label: \"c\")",
+    );
+    let e = Graph::from_ron(&typo, "p.ron").unwrap_err().to_string();
+    assert!(e.contains("signal"), "{e}");
+    let spec = PlotSpec {
+        window: Some((1.0, 0.5)),
+        ..g.plots[0].clone()
+    };
+    assert_eq!(
+        spec.check().unwrap_err(),
+        "plot `c`: the window (1, 0.5) must have t0 < t1"
+    );
+}
+
+#[test]
+fn run_with_plots_writes_png_and_svg_next_to_the_csv() {
+    let dir = temp_dir("cli");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_fpiac"))
+        .args([
+            "run",
+            "graphs/fig13_springs_affine.ron",
+            "--plots",
+            "--duration",
+            "1.0",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "signals.csv",
+        "tracking.png",
+        "tracking.svg",
+        "force_first_second.png",
+        "angle.svg",
+    ] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+}
