@@ -2,7 +2,10 @@
 
 mod blocks;
 mod interrupt;
+mod figures;
+mod plots;
 mod run;
+mod sweep;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use fpiac::engine::{Graph, LoadError};
@@ -61,7 +64,16 @@ enum Command {
         /// Which signals to record (default: the graph's `log`, or all).
         #[arg(long, value_enum)]
         log: Option<LogChoice>,
+        /// Also draw the graph's `plots` panels (PNG and SVG) in the output folder.
+        #[arg(long)]
+        plots: bool,
     },
+    /// Run a graph over a grid of parameters, in parallel; write sweep.csv.
+    Sweep(Box<sweep::SweepArgs>),
+    /// Regenerate every figure panel and both stability maps (docs/figures).
+    Figures(figures::FiguresArgs),
+    /// Regenerate every figure panel and both stability maps (docs/figures).
+
     /// Check a graph and print its schedule.
     Check {
         #[command(flatten)]
@@ -78,9 +90,14 @@ enum Command {
 
 /// Loads the graph and applies `--set`, `--duration` and `--dt`.
 fn load(args: &GraphArgs) -> Result<Graph, LoadError> {
+    load_with(args, &args.set)
+}
+
+/// [`load`] with the given `--set` list instead of the arguments' own.
+fn load_with(args: &GraphArgs, sets: &[String]) -> Result<Graph, LoadError> {
     let mut g = Graph::load(&args.graph)?;
     let mut problems = Vec::new();
-    for s in &args.set {
+    for s in sets {
         let Some((path, value)) = s.split_once('=') else {
             problems.push(
                 fpiac::engine::Problem::new(
@@ -112,7 +129,15 @@ fn load(args: &GraphArgs) -> Result<Graph, LoadError> {
 pub fn main() -> i32 {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { graph, out, log } => run::run(&graph, out, log),
+        Command::Run {
+            graph,
+            out,
+            log,
+            plots,
+        } => run::run(&graph, out, log, plots),
+        Command::Sweep(args) => sweep::main(*args),
+        Command::Figures(args) => figures::main(args),
+
         Command::Check { graph } => match load(&graph).and_then(|g| g.build()) {
             Ok(sim) => {
                 println!(

@@ -67,6 +67,10 @@ pub struct Graph {
     /// Divergence bound: a run stops with a fault when any output's absolute
     /// value reaches it. `None`: only non-finite values stop a run.
     pub divergence_bound: Option<f64>,
+    /// Figure panels drawn from a run (`fpiac run --plots`).
+    pub plots: Vec<crate::plot::PlotSpec>,
+    /// Which signals sweep metrics use; `None`: the SPEC §8 defaults.
+    pub metrics: Option<crate::sweep::MetricsSpec>,
     /// Where the graph came from, for error messages.
     pub source: Source,
 }
@@ -82,6 +86,8 @@ impl Graph {
             wires: Vec::new(),
             log: None,
             divergence_bound: None,
+            plots: Vec::new(),
+            metrics: None,
             source: Source::code(),
         }
     }
@@ -173,6 +179,8 @@ impl Graph {
                 .collect(),
             log: raw.log,
             divergence_bound: raw.divergence_bound,
+            plots: raw.plots,
+            metrics: raw.metrics,
             source,
         })
     }
@@ -192,6 +200,10 @@ struct GraphFile {
     log: Option<Vec<String>>,
     #[serde(default)]
     divergence_bound: Option<f64>,
+    #[serde(default)]
+    plots: Vec<crate::plot::PlotSpec>,
+    #[serde(default)]
+    metrics: Option<crate::sweep::MetricsSpec>,
 }
 
 /// The `blocks` map, in file order, rejecting duplicate names.
