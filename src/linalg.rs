@@ -63,27 +63,69 @@ pub fn solve_in_place(a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singula
         n,
         "solve_in_place: right-hand side of wrong length"
     );
-    if a.iter().any(|x| !x.is_finite()) {
-        return Err(Singular {
-            pivot: 0,
-            value: f64::NAN,
-            threshold: f64::NAN,
-        });
+    match n {
+        1 => via_fixed::<1>(a, b),
+        2 => via_fixed::<2>(a, b),
+        3 => via_fixed::<3>(a, b),
+        4 => via_fixed::<4>(a, b),
+        _ => solve_columns(n, a.as_mut_slice(), b),
     }
-    let scale = a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+}
+
+/// The singular error of a matrix with a non-finite entry.
+const NOT_FINITE: Singular = Singular {
+    pivot: 0,
+    value: f64::NAN,
+    threshold: f64::NAN,
+};
+
+/// [`solve_fixed`] on a copy of `a` (row-major on the stack), written back,
+/// so that the result and the overwritten `a` are those of the general
+/// elimination, bit for bit.
+#[inline]
+fn via_fixed<const N: usize>(a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
+    let mut m = [[0.0; N]; N];
+    for (c, col) in a.as_slice().chunks_exact(N).enumerate() {
+        for (r, v) in col.iter().enumerate() {
+            m[r][c] = *v;
+        }
+    }
+    let mut x = [0.0; N];
+    x.copy_from_slice(b);
+    let res = solve_fixed(&mut m, &mut x);
+    for (c, col) in a.as_mut_slice().chunks_exact_mut(N).enumerate() {
+        for (r, v) in col.iter_mut().enumerate() {
+            *v = m[r][c];
+        }
+    }
+    b.copy_from_slice(&x);
+    res
+}
+
+/// [`solve_in_place`] for a fixed size `N`, on a row-major matrix
+/// (`a[row][column]`) held on the stack: the same elimination, operation
+/// for operation, so the same result bit for bit, without bounds checks or
+/// loops of unknown length. Does not allocate.
+#[inline]
+pub fn solve_fixed<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+) -> Result<(), Singular> {
+    if a.iter().flatten().any(|x| !x.is_finite()) {
+        return Err(NOT_FINITE);
+    }
+    let scale = a.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
     let threshold = PIVOT_TOLERANCE * scale;
-    for col in 0..n {
-        // partial pivoting: the largest entry on or below the diagonal
+    for col in 0..N {
         let mut best = col;
-        let mut best_abs = a[(col, col)].abs();
-        for r in col + 1..n {
-            let v = a[(r, col)].abs();
+        let mut best_abs = a[col][col].abs();
+        for (r, row) in a.iter().enumerate().skip(col + 1) {
+            let v = row[col].abs();
             if v > best_abs {
                 best = r;
                 best_abs = v;
             }
         }
-        // `== 0` catches the zero matrix (threshold 0)
         if best_abs < threshold || best_abs == 0.0 {
             return Err(Singular {
                 pivot: col,
@@ -92,30 +134,236 @@ pub fn solve_in_place(a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singula
             });
         }
         if best != col {
-            a.swap_rows(best, col);
+            a.swap(best, col);
             b.swap(best, col);
         }
-        let p = a[(col, col)];
-        for r in col + 1..n {
-            let f = a[(r, col)] / p;
+        let pivot_row = a[col];
+        let p = pivot_row[col];
+        for r in col + 1..N {
+            let f = a[r][col] / p;
             if f != 0.0 {
-                a[(r, col)] = 0.0;
-                for c in col + 1..n {
-                    a[(r, c)] -= f * a[(col, c)];
+                a[r][col] = 0.0;
+                for c in col + 1..N {
+                    a[r][c] -= f * pivot_row[c];
                 }
                 b[r] -= f * b[col];
             }
         }
     }
-    // back substitution
+    for r in (0..N).rev() {
+        let mut s = b[r];
+        for c in r + 1..N {
+            s -= a[r][c] * b[c];
+        }
+        b[r] = s / a[r][r];
+    }
+    Ok(())
+}
+
+/// The elimination of [`solve_in_place`] on a column-major `n x n` slice,
+/// organised by columns so that the inner loops run over contiguous memory.
+/// Every entry receives the same operations in the same order as in the
+/// row-by-row formulation, so the results are identical.
+fn solve_columns(n: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), Singular> {
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err(NOT_FINITE);
+    }
+    let scale = a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let threshold = PIVOT_TOLERANCE * scale;
+    for col in 0..n {
+        let (left, right) = a.split_at_mut((col + 1) * n);
+        let pivot_col = &mut left[col * n..];
+        let mut best = col;
+        let mut best_abs = pivot_col[col].abs();
+        for (r, v) in pivot_col.iter().enumerate().skip(col + 1) {
+            let v = v.abs();
+            if v > best_abs {
+                best = r;
+                best_abs = v;
+            }
+        }
+        if best_abs < threshold || best_abs == 0.0 {
+            return Err(Singular {
+                pivot: col,
+                value: best_abs,
+                threshold,
+            });
+        }
+        if best != col {
+            pivot_col.swap(best, col);
+            for c in right.chunks_exact_mut(n) {
+                c.swap(best, col);
+            }
+            b.swap(best, col);
+        }
+        // the multipliers, kept in the pivot column until the columns to
+        // the right are updated
+        let p = pivot_col[col];
+        for v in &mut pivot_col[col + 1..] {
+            *v /= p;
+        }
+        let mult = &pivot_col[col + 1..];
+        for c in right.chunks_exact_mut(n) {
+            let top = c[col];
+            for (v, f) in c[col + 1..].iter_mut().zip(mult) {
+                if *f != 0.0 {
+                    *v -= f * top;
+                }
+            }
+        }
+        let top = b[col];
+        for (v, f) in b[col + 1..].iter_mut().zip(mult) {
+            if *f != 0.0 {
+                *v -= f * top;
+            }
+        }
+        // the eliminated part of the column (only this discarded lower part
+        // may differ from the row-by-row form, where an entry whose
+        // quotient underflows to zero is left as it was)
+        pivot_col[col + 1..].fill(0.0);
+    }
     for r in (0..n).rev() {
         let mut s = b[r];
         for c in r + 1..n {
-            s -= a[(r, c)] * b[c];
+            s -= a[c * n + r] * b[c];
         }
-        b[r] = s / a[(r, r)];
+        b[r] = s / a[r * n + r];
     }
     Ok(())
+}
+
+/// Size from which [`LinearSolver`] uses faer's blocked LU factorisation
+/// (measured on a 2-core AMD EPYC: see `docs/PERFORMANCE.md`); below it, the
+/// elimination of [`solve_in_place`] (fixed-size up to 4) is faster.
+pub const FAER_MIN_DIM: usize = 64;
+
+/// A solver of dense `n x n` systems `a x = b` chosen by size, with its
+/// workspace allocated once ([`LinearSolver::new`]), so that solving does not
+/// allocate. Below [`FAER_MIN_DIM`] it is [`solve_in_place`]; from there on
+/// faer's LU with partial pivoting (sequential), whose pivots are checked
+/// against the same relative tolerance ([`PIVOT_TOLERANCE`] times the
+/// largest entry), so a singular system gives the same kind of [`Singular`]
+/// error.
+pub struct LinearSolver {
+    n: usize,
+    faer: Option<FaerLu>,
+}
+
+/// faer's workspace for one size.
+struct FaerLu {
+    perm: Vec<usize>,
+    perm_inv: Vec<usize>,
+    stack: Vec<std::mem::MaybeUninit<u8>>,
+}
+
+impl LinearSolver {
+    /// A solver for systems of dimension `n`.
+    pub fn new(n: usize) -> Self {
+        Self::with_threshold(n, FAER_MIN_DIM)
+    }
+
+    /// A solver for systems of dimension `n` that uses faer from dimension
+    /// `faer_min` on (for measurements of the crossover).
+    pub fn with_threshold(n: usize, faer_min: usize) -> Self {
+        use faer::linalg::lu::partial_pivoting::{factor, solve};
+        let faer = (n >= faer_min).then(|| {
+            let req =
+                factor::lu_in_place_scratch::<usize, f64>(n, n, faer::Par::Seq, Default::default())
+                    .or(solve::solve_in_place_scratch::<usize, f64>(
+                        n,
+                        1,
+                        faer::Par::Seq,
+                    ));
+            FaerLu {
+                perm: vec![0; n],
+                perm_inv: vec![0; n],
+                stack: vec![std::mem::MaybeUninit::uninit(); req.unaligned_bytes_required()],
+            }
+        });
+        LinearSolver { n, faer }
+    }
+
+    /// The dimension the solver was made for.
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// Whether this solver uses faer.
+    pub fn uses_faer(&self) -> bool {
+        self.faer.is_some()
+    }
+
+    /// Solves `a x = b` in place (`b` becomes `x`, `a` is overwritten by a
+    /// factorisation). Does not allocate.
+    ///
+    /// # Panics
+    ///
+    /// If `a` is not `n x n` or `b` has not `n` components.
+    pub fn solve(&mut self, a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
+        use faer::linalg::lu::partial_pivoting::{factor, solve};
+        let Some(w) = &mut self.faer else {
+            return solve_in_place(a, b);
+        };
+        let n = self.n;
+        assert!(
+            a.nrows() == n && a.ncols() == n && b.len() == n,
+            "LinearSolver::solve: wrong dimensions"
+        );
+        if a.iter().any(|x| !x.is_finite()) {
+            return Err(NOT_FINITE);
+        }
+        let scale = a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let threshold = PIVOT_TOLERANCE * scale;
+        let mut lu = faer::MatMut::from_column_major_slice_mut(a.as_mut_slice(), n, n);
+        let stack = faer::dyn_stack::MemStack::new(&mut w.stack);
+        let (_, perm) = factor::lu_in_place(
+            lu.as_mut(),
+            &mut w.perm,
+            &mut w.perm_inv,
+            faer::Par::Seq,
+            stack,
+            Default::default(),
+        );
+        for i in 0..n {
+            let v = lu[(i, i)].abs();
+            if v < threshold || v == 0.0 || !v.is_finite() {
+                return Err(Singular {
+                    pivot: i,
+                    value: v,
+                    threshold,
+                });
+            }
+        }
+        let rhs = faer::MatMut::from_column_major_slice_mut(b, n, 1);
+        let lu = lu.as_ref();
+        let stack = faer::dyn_stack::MemStack::new(&mut w.stack);
+        solve::solve_in_place(lu, lu, perm, rhs, faer::Par::Seq, stack);
+        Ok(())
+    }
+}
+
+impl Clone for LinearSolver {
+    fn clone(&self) -> Self {
+        match &self.faer {
+            None => LinearSolver::with_threshold(self.n, usize::MAX),
+            Some(_) => LinearSolver::with_threshold(self.n, 0),
+        }
+    }
+}
+
+impl fmt::Debug for LinearSolver {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("LinearSolver")
+            .field("n", &self.n)
+            .field("faer", &self.faer.is_some())
+            .finish()
+    }
+}
+
+impl Default for LinearSolver {
+    fn default() -> Self {
+        LinearSolver::new(0)
+    }
 }
 
 #[cfg(test)]

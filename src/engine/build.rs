@@ -10,7 +10,7 @@ use super::graph::Graph;
 use super::port::{InputPort, OutputPort};
 use super::schedule;
 use super::signal::Signal;
-use super::simulation::{BlockIo, Gather, Simulation};
+use super::simulation::{BlockIo, Simulation};
 use super::source::Source;
 
 /// A resolved wire feeding one input.
@@ -525,8 +525,6 @@ fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadError> {
     for b in 0..n {
         let types: Vec<Signal> = c.input_types(b).into_iter().flatten().collect();
         let mut in_ranges = Vec::new();
-        let mut gathers = Vec::new();
-        let mut rel = 0;
         for p in 0..c.ins[b].len() {
             let Some(f) = c.feeds[b][p] else { continue };
             let (a, e) = out_ranges[f.block][f.port];
@@ -534,14 +532,8 @@ fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadError> {
                 Some((ra, re)) => (a + ra, a + re),
                 None => (a, e),
             };
-            let len = e - a;
-            gathers.push(Gather {
-                src: out_start[f.block] + a,
-                dst: rel,
-                len,
-            });
-            in_ranges.push((rel, rel + len));
-            rel += len;
+            let at = out_start[f.block];
+            in_ranges.push((at + a, at + e));
         }
         let setup = Setup {
             dt: g.dt,
@@ -553,11 +545,10 @@ fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadError> {
         }
         let end = out_start[b] + out_ranges[b].last().map_or(0, |r| r.1);
         io.push(BlockIo {
-            in_buf: vec![0.0; rel],
             in_ranges,
-            gathers,
             out: (out_start[b], end),
             out_ranges: out_ranges[b].clone(),
+            out_buf: vec![0.0; end - out_start[b]],
         });
     }
     if !problems.is_empty() {
@@ -578,7 +569,12 @@ fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadError> {
                 base + i
             ));
         }
-        recorded.push((out_start[b] + a, out_start[b] + e));
+        let (a, e) = (out_start[b] + a, out_start[b] + e);
+        // one copy for neighbouring ranges (recording everything is one)
+        match recorded.last_mut() {
+            Some((_, end)) if *end == a => *end = e,
+            _ => recorded.push((a, e)),
+        }
     }
     let names = g.blocks.iter().map(|b| b.name.clone()).collect();
     let ports = c

@@ -6,31 +6,30 @@ use super::log::SignalLog;
 use super::port::{Inputs, Outputs};
 use std::fmt;
 
-/// One copy from the signal buffer into a block's input buffer.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Gather {
-    pub src: usize,
-    pub dst: usize,
-    pub len: usize,
-}
-
-/// A block's buffers: its gathered inputs and the place of its outputs.
+/// A block's buffers: where its inputs are read and its outputs written.
+///
+/// Every input port reads a contiguous range of the signal buffer (a whole
+/// output, or a selection of it), so inputs are read in place: nothing is
+/// gathered. Outputs are written into the block's own `out_buf` and then
+/// copied into the signal buffer (a block may read its own outputs, through
+/// a non-feedthrough port, so the two cannot be one buffer).
 #[derive(Debug, Clone)]
 pub(crate) struct BlockIo {
-    pub in_buf: Vec<f64>,
+    /// Per input port, its `(start, end)` in the signal buffer.
     pub in_ranges: Vec<(usize, usize)>,
-    pub gathers: Vec<Gather>,
+    /// The block's outputs, `out.0..out.1` in the signal buffer.
     pub out: (usize, usize),
+    /// Per output port, its `(start, end)` relative to `out.0`.
     pub out_ranges: Vec<(usize, usize)>,
+    /// Scratch space for the outputs of one cycle.
+    pub out_buf: Vec<f64>,
 }
 
-impl BlockIo {
-    #[inline]
-    fn gather(&mut self, signals: &[f64]) {
-        for g in &self.gathers {
-            self.in_buf[g.dst..g.dst + g.len].copy_from_slice(&signals[g.src..g.src + g.len]);
-        }
-    }
+/// Whether every value is finite (no branch per value: `v - v` is `0` for
+/// a finite `v` and `NaN` otherwise).
+#[inline]
+fn all_finite(v: &[f64]) -> bool {
+    v.iter().fold(0.0, |acc, &x| acc + (x - x)) == 0.0
 }
 
 /// A run-time fault: which block, when, and what. The signals recorded
@@ -204,31 +203,27 @@ impl Simulation {
 
     /// Computes one cycle: all outputs in schedule order, the record, then
     /// all state updates. On a fault nothing of the faulty cycle is recorded.
+    #[inline]
     pub fn step(&mut self) -> Result<(), RunFault> {
         let cycle = Cycle::new(self.k, self.dt);
         for &b in &self.order {
             let io = &mut self.io[b];
-            io.gather(&self.signals);
-            let (o0, o1) = io.out;
-            let u = Inputs::new(&io.in_buf, &io.in_ranges);
-            let mut y = Outputs::new(&mut self.signals[o0..o1], &io.out_ranges);
-            let res = self.blocks[b].output(&cycle, &u, &mut y);
-            if let Err(f) = res {
+            let u = Inputs::new(&self.signals, &io.in_ranges);
+            let mut y = Outputs::new(&mut io.out_buf, &io.out_ranges);
+            if let Err(f) = self.blocks[b].output(&cycle, &u, &mut y) {
                 return Err(self.fault(b, &cycle, f.message));
             }
-            if let Some(i) = self.signals[o0..o1].iter().position(|v| !v.is_finite()) {
-                let msg = self.non_finite(b, i, self.signals[o0 + i]);
-                return Err(self.fault(b, &cycle, msg));
+            self.signals[io.out.0..io.out.1].copy_from_slice(&io.out_buf);
+            if !all_finite(&io.out_buf) {
+                return Err(self.non_finite_output(b, &cycle));
             }
         }
         if self.recording {
             self.log.push_row(cycle.t, &self.signals, &self.recorded);
         }
-        for b in 0..self.blocks.len() {
-            let io = &mut self.io[b];
-            io.gather(&self.signals);
-            let u = Inputs::new(&io.in_buf, &io.in_ranges);
-            if let Err(f) = self.blocks[b].update(&cycle, &u) {
+        for (b, (block, io)) in self.blocks.iter_mut().zip(&self.io).enumerate() {
+            let u = Inputs::new(&self.signals, &io.in_ranges);
+            if let Err(f) = block.update(&cycle, &u) {
                 return Err(self.fault(b, &cycle, f.message));
             }
         }
@@ -244,6 +239,15 @@ impl Simulation {
         Ok(())
     }
 
+    #[cold]
+    fn non_finite_output(&self, b: usize, cycle: &Cycle) -> RunFault {
+        let out = &self.io[b].out_buf;
+        let i = out.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        let msg = self.non_finite(b, i, out.get(i).copied().unwrap_or(f64::NAN));
+        self.fault(b, cycle, msg)
+    }
+
+    #[cold]
     fn fault(&self, b: usize, cycle: &Cycle, message: String) -> RunFault {
         RunFault {
             block: self.names[b].clone(),

@@ -5,7 +5,7 @@ use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
 };
-use crate::linalg::solve_in_place;
+use crate::linalg::LinearSolver;
 use crate::models::{Model, check_indices, check_model};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -27,7 +27,10 @@ use serde::{Deserialize, Serialize};
 /// ```
 ///
 /// by Gaussian elimination with partial pivoting
-/// ([`crate::linalg::solve_in_place`]). A singular system (the actuated
+/// ([`crate::linalg::LinearSolver`]: [`crate::linalg::solve_in_place`] for
+/// small systems, faer's LU for large ones; when every coordinate is
+/// prescribed the matrix is `-B` and `u_j = -rhs[A_j]` directly, which is
+/// what elimination gives). A singular system (the actuated
 /// forces cannot produce the prescribed accelerations), a domain error of
 /// the model or a non-finite input is a [`Fault`], never a `NaN`.
 ///
@@ -69,6 +72,8 @@ pub struct InverseDynamics {
     h: Vec<f64>,
     #[serde(skip)]
     x: Vec<f64>,
+    #[serde(skip)]
+    solver: LinearSolver,
 }
 
 impl InverseDynamics {
@@ -84,6 +89,7 @@ impl InverseDynamics {
             a: DMatrix::zeros(0, 0),
             h: Vec::new(),
             x: Vec::new(),
+            solver: LinearSolver::default(),
         }
     }
 
@@ -177,6 +183,7 @@ impl Block for InverseDynamics {
         self.a = DMatrix::zeros(n, n);
         self.h = vec![0.0; n];
         self.x = vec![0.0; n];
+        self.solver = LinearSolver::new(n);
         Ok(())
     }
 
@@ -203,17 +210,23 @@ impl Block for InverseDynamics {
             }
             self.x[r] = s;
         }
+        if nf == 0 {
+            // fully actuated (|A| = |P| = n): the matrix is -B, a signed
+            // permutation, and elimination gives u_j = -x[A_j] exactly
+            for (y, &a) in y.get_mut(0).iter_mut().zip(&self.actuated) {
+                *y = -self.x[a];
+            }
+            return Ok(());
+        }
         // columns: M[:, F], then -e_a for every actuated coordinate
         self.a.fill(0.0);
         for (j, &c) in self.free.iter().enumerate() {
-            for r in 0..n {
-                self.a[(r, j)] = self.m[(r, c)];
-            }
+            self.a.column_mut(j).copy_from(&self.m.column(c));
         }
         for (j, &a) in self.actuated.iter().enumerate() {
             self.a[(a, nf + j)] = -1.0;
         }
-        solve_in_place(&mut self.a, &mut self.x).map_err(|e| {
+        self.solver.solve(&mut self.a, &mut self.x).map_err(|e| {
             Fault::new(format!(
                 "M qdd + h = B u cannot be solved for the free accelerations of coordinates \
                  {:?} and the forces on coordinates {:?} at q = {q:?}: {e}",

@@ -4,7 +4,7 @@ use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
 };
-use crate::linalg::solve_in_place;
+use crate::linalg::LinearSolver;
 use crate::models::{Model, check_indices, check_model};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -69,6 +69,8 @@ pub struct Plant {
     next_qd: Vec<f64>,
     #[serde(skip)]
     dt: f64,
+    #[serde(skip)]
+    solver: LinearSolver,
 }
 
 impl Plant {
@@ -88,6 +90,7 @@ impl Plant {
             next_q: Vec::new(),
             next_qd: Vec::new(),
             dt: 0.0,
+            solver: LinearSolver::default(),
         }
     }
 }
@@ -165,6 +168,7 @@ impl Block for Plant {
         self.acc = vec![0.0; n];
         self.next_q = vec![0.0; n];
         self.next_qd = vec![0.0; n];
+        self.solver = LinearSolver::new(n);
         self.reset();
         Ok(())
     }
@@ -204,7 +208,7 @@ impl Block for Plant {
         for (&i, &ui) in self.actuated.iter().zip(u) {
             self.acc[i] += ui;
         }
-        solve_in_place(&mut self.m, &mut self.acc).map_err(|e| {
+        self.solver.solve(&mut self.m, &mut self.acc).map_err(|e| {
             Fault::new(format!(
                 "the mass matrix at q = {:?} cannot be inverted: {e}",
                 self.q
