@@ -17,12 +17,15 @@
 //!
 //! - [`Arm3`]: the 3-DOF arm of Eq. 8 (Table 1).
 //! - [`CoupledSprings`]: the coupled non-linear springs of Eqs. 11-14 (Table 3).
+//! - [`PlanarArm`]: a serial planar arm of `N` links (for cost measurements).
 
 mod arm3;
 mod coupled_springs;
+mod planar_arm;
 
 pub use arm3::Arm3;
 pub use coupled_springs::{CoupledSprings, spring_force, spring_stiffness};
+pub use planar_arm::{LinkMass, PlanarArm};
 
 use crate::engine::ParamProblem;
 use nalgebra::DMatrix;

@@ -2,6 +2,7 @@
 
 mod arm3;
 mod coupled_springs;
+mod planar_arm;
 
 /// A small deterministic generator (splitmix64) for reproducible random
 /// states: uniform in `[lo, hi)`.
