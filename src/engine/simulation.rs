@@ -25,11 +25,18 @@ pub(crate) struct BlockIo {
     pub out_buf: Vec<f64>,
 }
 
-/// Whether every value is finite (no branch per value: `v - v` is `0` for
-/// a finite `v` and `NaN` otherwise).
+/// Copies `src` into `dst` (same length) and returns whether every value is
+/// finite, in one pass without a branch per value (`v - v` is `0` for a
+/// finite `v` and `NaN` otherwise). Output ports are short: a plain loop
+/// beats a call to `memcpy`.
 #[inline]
-fn all_finite(v: &[f64]) -> bool {
-    v.iter().fold(0.0, |acc, &x| acc + (x - x)) == 0.0
+fn copy_finite(dst: &mut [f64], src: &[f64]) -> bool {
+    let mut acc = 0.0;
+    for (d, &s) in dst.iter_mut().zip(src) {
+        *d = s;
+        acc += s - s;
+    }
+    acc == 0.0
 }
 
 /// A run-time fault: which block, when, and what. The signals recorded
@@ -213,8 +220,7 @@ impl Simulation {
             if let Err(f) = self.blocks[b].output(&cycle, &u, &mut y) {
                 return Err(self.fault(b, &cycle, f.message));
             }
-            self.signals[io.out.0..io.out.1].copy_from_slice(&io.out_buf);
-            if !all_finite(&io.out_buf) {
+            if !copy_finite(&mut self.signals[io.out.0..io.out.1], &io.out_buf) {
                 return Err(self.non_finite_output(b, &cycle));
             }
         }

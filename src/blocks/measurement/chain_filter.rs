@@ -156,26 +156,33 @@ impl Block for ChainFilter {
     }
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let n = self.order;
-        for (i, &ui) in u.get(0).iter().enumerate() {
-            let acc = self.drive(i, ui);
-            let z = &self.z[i * n..(i + 1) * n];
-            for j in 0..n - 1 {
-                y.get_mut(j)[i] = z[j] + self.dt * z[j + 1];
+        let u = u.get(0);
+        let dt = self.dt;
+        // port by port: y_j = z_j + dt z_{j+1} for every component
+        for j in 0..n - 1 {
+            let yj = y.get_mut(j);
+            for (yj, z) in yj.iter_mut().zip(self.z.chunks_exact(n)) {
+                *yj = z[j] + dt * z[j + 1];
             }
-            y.get_mut(n - 1)[i] = z[n - 1] + self.dt * acc;
+        }
+        let last = y.get_mut(n - 1);
+        for (i, (yl, &ui)) in last.iter_mut().zip(u).enumerate() {
+            let acc = self.drive(i, ui);
+            *yl = self.z[i * n + n - 1] + dt * acc;
         }
         Ok(())
     }
     fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         let n = self.order;
+        let dt = self.dt;
         for (i, &ui) in u.get(0).iter().enumerate() {
             let acc = self.drive(i, ui);
             // ascending order: z_j uses the old z_{j+1}
             let z = &mut self.z[i * n..(i + 1) * n];
             for j in 0..n - 1 {
-                z[j] += self.dt * z[j + 1];
+                z[j] += dt * z[j + 1];
             }
-            z[n - 1] += self.dt * acc;
+            z[n - 1] += dt * acc;
         }
         Ok(())
     }

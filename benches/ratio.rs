@@ -1,0 +1,144 @@
+//! Graph versus hand-fused loop, measured in the same run, and the speed
+//! targets of issue #5:
+//!
+//! - graph / hand-fused <= 1.2 for Fig. 13 and Fig. 5 (logging off);
+//! - Fig. 13 with logging off >= 1e6 cycles per second;
+//! - logging every signal costs at most 2x (every figure graph).
+//!
+//! Graph and baseline runs alternate, `ROUNDS` times; medians are printed
+//! (the machine is shared, so single runs are noisy).
+//!
+//! `cargo bench --bench ratio` (`FPIAC_PERF_DOCS=1` writes docs/perf/ratio.csv)
+
+#[path = "common/fused.rs"]
+mod fused;
+#[path = "common/timing.rs"]
+mod timing;
+
+use fpiac::engine::{Graph, Simulation};
+use timing::{median, seconds};
+
+/// Alternating rounds (`FPIAC_ROUNDS` overrides, e.g. 1 under callgrind).
+fn rounds() -> usize {
+    std::env::var("FPIAC_ROUNDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(31)
+}
+
+fn load(name: &str) -> Simulation {
+    let path = format!("{}/graphs/{name}.ron", env!("CARGO_MANIFEST_DIR"));
+    Graph::load(&path).unwrap().build().unwrap()
+}
+
+fn graph_run(sim: &mut Simulation) -> f64 {
+    seconds(|| {
+        sim.reset();
+        sim.run().unwrap();
+    })
+}
+
+/// Median graph and fused times per cycle (ns) and the median ratio.
+fn compare(name: &str, mut fused_run: impl FnMut() -> f64) -> (f64, f64, f64) {
+    let mut sim = load(name);
+    sim.set_recording(false);
+    let cycles = sim.cycles() as f64;
+    graph_run(&mut sim);
+    fused_run();
+    let (mut g, mut f, mut r) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..rounds() {
+        let tg = graph_run(&mut sim);
+        let tf = fused_run();
+        g.push(tg / cycles * 1e9);
+        f.push(tf / cycles * 1e9);
+        r.push(tg / tf);
+    }
+    (median(&mut g), median(&mut f), median(&mut r))
+}
+
+fn verdict(ok: bool) -> &'static str {
+    if ok { "met" } else { "NOT met" }
+}
+
+fn main() {
+    println!(
+        "graph / hand-fused, logging off, medians of {} alternating runs",
+        rounds()
+    );
+    let mut rows = Vec::new();
+    let mut f13 = fused::Fig13::new();
+    let (g13, h13, r13) = compare("fig13_springs_affine", || {
+        seconds(|| {
+            f13.reset();
+            f13.run(|r| {
+                std::hint::black_box(r);
+            })
+            .unwrap();
+        })
+    });
+    let mut f05 = fused::Fig05::new();
+    let (g05, h05, r05) = compare("fig05_corrupted_arm", || {
+        seconds(|| {
+            f05.reset();
+            f05.run(|r| {
+                std::hint::black_box(r);
+            })
+            .unwrap();
+        })
+    });
+    for (name, g, h, r) in [("fig13", g13, h13, r13), ("fig05", g05, h05, r05)] {
+        println!(
+            "{name}: graph {g:7.1} ns/cycle, hand-fused {h:7.1} ns/cycle, ratio {r:.3} (target <= 1.2: {})",
+            verdict(r <= 1.2)
+        );
+        rows.push(vec![g, h, r]);
+    }
+    let rate = 1e9 / g13;
+    println!(
+        "fig13 logging off: {:.3} M cycles/s (target >= 1 M: {})",
+        rate / 1e6,
+        verdict(rate >= 1e6)
+    );
+
+    println!("logging on / off, medians of {} alternating runs", rounds());
+    let mut log_rows = Vec::new();
+    for name in [
+        "fig01_fpiac_arm",
+        "fig03_fpi_mrac_arm",
+        "fig05_corrupted_arm",
+        "fig13_springs_affine",
+        "fig26_springs_complex",
+    ] {
+        let mut off = load(name);
+        off.set_recording(false);
+        let mut on = load(name);
+        let cycles = on.cycles() as f64;
+        graph_run(&mut on);
+        graph_run(&mut off);
+        let (mut a, mut b, mut r) = (Vec::new(), Vec::new(), Vec::new());
+        for _ in 0..rounds() {
+            let ton = graph_run(&mut on);
+            let toff = graph_run(&mut off);
+            a.push(ton / cycles * 1e9);
+            b.push(toff / cycles * 1e9);
+            r.push(ton / toff);
+        }
+        let (a, b, r) = (median(&mut a), median(&mut b), median(&mut r));
+        println!(
+            "{name}: on {a:7.1} ns/cycle, off {b:7.1} ns/cycle, ratio {r:.3} (target <= 2: {})",
+            verdict(r <= 2.0)
+        );
+        log_rows.push(vec![a, b, r]);
+    }
+    let p = timing::write_csv(
+        "ratio.csv",
+        "graph_ns_per_cycle,fused_ns_per_cycle,ratio",
+        &rows,
+    );
+    timing::write_csv(
+        "logging.csv",
+        "on_ns_per_cycle,off_ns_per_cycle,ratio",
+        &log_rows,
+    );
+    println!("series written under {}", p.parent().unwrap().display());
+}
