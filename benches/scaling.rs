@@ -183,17 +183,22 @@ fn graph_size() {
 /// Fig. 3's structure on an N-link planar arm: exact plant, approximate
 /// models (masses x 1.2), every joint prescribed and actuated.
 fn arm_graph(n: usize, duration: f64) -> Graph {
-    let exact = PlanarArm::uniform(n, 1.0 / n as f64, 1.0 / n as f64, 9.81, LinkMass::Rod);
-    let approx = PlanarArm::uniform(n, 1.0 / n as f64, 1.2 / n as f64, 9.81, LinkMass::Rod);
+    let exact = PlanarArm::uniform(n, 1.0, 1.0, 9.81, LinkMass::Rod);
+    let approx = PlanarArm::uniform(n, 1.0, 1.2, 9.81, LinkMass::Rod);
     let all: Vec<usize> = (0..n).collect();
+    // hanging down, small motions about the stable equilibrium
+    let mut q0 = vec![0.0; n];
+    q0[0] = -std::f64::consts::FRAC_PI_2;
+    let mut nominal = Sine::new(vec![0.05; n], vec![1.0; n]);
+    nominal.offset = q0.clone();
     let mut g = Graph::new("planar", 1e-3, duration);
-    g.add("nominal", Sine::new(vec![0.05; n], vec![1.0; n]))
+    g.add("nominal", nominal)
         .add(
             "plant",
-            Plant::new(Box::new(exact), all.clone(), vec![0.0; n], vec![0.0; n]),
+            Plant::new(Box::new(exact), all.clone(), q0.clone(), vec![0.0; n]),
         )
         .add("noise", GaussianNoise::new(0.0, 1))
-        .add("filter", ChainFilter::new(3, 1000.0, vec![0.0; n]))
+        .add("filter", ChainFilter::new(3, 1000.0, q0))
         .add("kinematic", Kinematic::eq9b(6.0))
         .add(
             "desired",
@@ -203,7 +208,11 @@ fn arm_graph(n: usize, duration: f64) -> Graph {
             "response",
             InverseDynamics::new(Box::new(approx), all.clone(), all),
         )
-        .add("deformation", AbstractRotation::new(1e4, 0.9))
+        .add(
+            "deformation",
+            // R_a far above the torque norms, which grow like N^3.5 here
+            AbstractRotation::new(1e4 * (n as f64).powf(3.5), 0.9),
+        )
         .add("delay", Delay::new(vec![0.0; n]));
     for (a, b) in [
         ("plant.q", "noise.u"),
@@ -267,7 +276,9 @@ fn dof() {
     println!("(c) degrees of freedom: N-link planar arm, FPI-MRAC, logging off");
     let mut rows = Vec::new();
     for n in DOFS {
-        let cycles = (4_000_000 / (n * n)).clamp(20, 5_000);
+        // short runs at large N: the explicit Euler loop of a long chain
+        // diverges after ~140 cycles at N = 160 (the cost is what is measured)
+        let cycles = (1_000_000 / (n * n)).clamp(20, 5_000);
         let mut sim = arm_graph(n, cycles as f64 * 1e-3).build().unwrap();
         sim.set_recording(false);
         let t = run_time(&mut sim, 5) / cycles as f64 * 1e9;

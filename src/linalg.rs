@@ -205,9 +205,17 @@ fn solve_columns(n: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), Singular>
         let mult = &pivot_col[col + 1..];
         for c in right.chunks_exact_mut(n) {
             let top = c[col];
-            for (v, f) in c[col + 1..].iter_mut().zip(mult) {
-                if *f != 0.0 {
+            if top.is_finite() {
+                // `v - 0 * top` is `v` for a finite `top`: no branch needed,
+                // and the loop vectorises
+                for (v, f) in c[col + 1..].iter_mut().zip(mult) {
                     *v -= f * top;
+                }
+            } else {
+                for (v, f) in c[col + 1..].iter_mut().zip(mult) {
+                    if *f != 0.0 {
+                        *v -= f * top;
+                    }
                 }
             }
         }

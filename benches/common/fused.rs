@@ -8,7 +8,7 @@
 //! Shared by `benches/ratio.rs` (speed) and `tests/hand_fused.rs` (same
 //! signals as the graph), included in both with `#[path]`.
 
-#![allow(dead_code)]
+#![allow(dead_code, clippy::needless_range_loop)]
 
 use fpiac::linalg::solve_fixed;
 use fpiac::models::{Arm3, spring_force};

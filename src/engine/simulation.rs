@@ -26,7 +26,7 @@ pub(crate) struct BlockIo {
 }
 
 /// Copies `src` into `dst` (same length) and returns whether every value is
-/// finite, in one pass without a branch per value (`v - v` is `0` for a
+/// finite, in one pass without a branch per value (`v * 0` is `0` for a
 /// finite `v` and `NaN` otherwise). Output ports are short: a plain loop
 /// beats a call to `memcpy`.
 #[inline]
@@ -34,7 +34,7 @@ fn copy_finite(dst: &mut [f64], src: &[f64]) -> bool {
     let mut acc = 0.0;
     for (d, &s) in dst.iter_mut().zip(src) {
         *d = s;
-        acc += s - s;
+        acc += s * 0.0;
     }
     acc == 0.0
 }

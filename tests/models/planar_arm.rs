@@ -70,10 +70,9 @@ fn potential_direct(a: &PlanarArm, q: &[f64]) -> f64 {
         0.5
     };
     let (mut phi, mut y, mut v) = (0.0, 0.0, 0.0);
-    for i in 0..a.dof() {
-        phi += q[i];
-        let l = a.lengths[i];
-        v += a.masses[i] * a.g * (y + c * l * phi.sin());
+    for ((qi, &l), m) in q.iter().zip(&a.lengths).zip(&a.masses) {
+        phi += qi;
+        v += m * a.g * (y + c * l * phi.sin());
         y += l * phi.sin();
     }
     v
