@@ -1,8 +1,8 @@
 //! Command-line parsing and the subcommands.
 
 mod blocks;
-mod interrupt;
 mod figures;
+mod interrupt;
 mod plots;
 mod run;
 mod sweep;
