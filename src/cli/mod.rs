@@ -72,8 +72,6 @@ enum Command {
     Sweep(Box<sweep::SweepArgs>),
     /// Regenerate every figure panel and both stability maps (docs/figures).
     Figures(figures::FiguresArgs),
-    /// Regenerate every figure panel and both stability maps (docs/figures).
-
     /// Check a graph and print its schedule.
     Check {
         #[command(flatten)]
