@@ -1,32 +1,7 @@
 //! The [`Block`] trait: what every block of a graph implements.
 //!
-//! # Discrete-time semantics (SPEC §2)
-//!
-//! Time advances in digital cycles of length `dt`; cycle `k` has time
-//! `t_k = k*dt`, `k = 0, 1, ..., N-1`. A block has parameters (fixed after
-//! loading), a state (changed only by [`Block::update`]), input ports and
-//! output ports. In every cycle the engine
-//!
-//! 1. calls [`Block::output`] of every block, in an order in which each
-//!    *feedthrough* output is computed after every output it reads, then
-//! 2. calls [`Block::update`] of every block with the inputs of cycle `k`.
-//!
-//! An output that is not feedthrough depends on the state only, so it can be
-//! computed before its block's inputs are known: such outputs (a `Delay`, a
-//! `Plant`) break feedback loops. A loop made only of feedthrough outputs is
-//! an *algebraic loop* and is rejected at load time.
-//!
-//! What does a delay output at cycle 0? Its `initial` value: the state it was
-//! reset to. This is the semantics of Simulink's discrete sample time and of
-//! Drake's discrete systems.
-//!
-//! # Writing a block
-//!
-//! A block type is a serde struct of its parameters (with
-//! `#[serde(deny_unknown_fields)]`) plus skipped state fields, registered with
-//! `#[typetag::serde]` on its `impl Block` so that graph files can name it, and
-//! with [`crate::register_block!`] so that `fpiac blocks` lists it. A crate
-//! outside fpiac does the same.
+//! The semantics every block obeys are in the documentation of
+//! [`crate::engine`].
 
 use super::port::{InputPort, Inputs, OutputPort, Outputs};
 use super::signal::Signal;
@@ -109,7 +84,7 @@ pub struct Setup<'a> {
 
 /// A block of a controller graph.
 ///
-/// See the [module documentation](self) for the evaluation order. `output`
+/// See the [engine documentation](crate::engine) for the evaluation order. `output`
 /// takes `&mut self` so that a block can use preallocated scratch space, but
 /// it must not change the block's *state*: only `update` does.
 #[typetag::serde]
