@@ -10,7 +10,7 @@ use super::graph::Graph;
 use super::port::{InputPort, OutputPort};
 use super::schedule;
 use super::signal::Signal;
-use super::simulation::{BlockIo, Simulation};
+use super::simulation::{BlockIo, Parts, Simulation};
 use super::source::Source;
 
 /// A resolved wire feeding one input.
@@ -625,20 +625,19 @@ fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadError> {
         .iter()
         .map(|o| o.iter().map(|p| p.name.clone()).collect())
         .collect();
-    let mut sim = Simulation::new(
-        g.name.clone(),
-        g.dt,
-        g.cycles(),
+    Ok(Simulation::new(Parts {
+        name: g.name.clone(),
+        dt: g.dt,
+        cycles: g.cycles(),
         blocks,
         names,
-        c.types,
+        types: c.types,
         ports,
         io,
         order,
-        offset,
+        signal_len: offset,
         columns,
         recorded,
-    );
-    sim.set_divergence_bound(g.divergence_bound);
-    Ok(sim)
+        divergence_bound: g.divergence_bound,
+    }))
 }

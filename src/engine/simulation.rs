@@ -79,6 +79,28 @@ pub fn round_time(t: f64) -> f64 {
     (t * 1e9).round() / 1e9
 }
 
+/// What the compiler hands to [`Simulation::new`].
+pub(crate) struct Parts {
+    pub name: String,
+    pub dt: f64,
+    pub cycles: usize,
+    pub blocks: Vec<Box<dyn Block>>,
+    pub names: Vec<String>,
+    pub types: Vec<&'static str>,
+    /// Output port names per block.
+    pub ports: Vec<Vec<String>>,
+    pub io: Vec<BlockIo>,
+    /// The schedule: block indices in output order.
+    pub order: Vec<usize>,
+    /// Length of the signal buffer.
+    pub signal_len: usize,
+    /// Names of the recorded columns.
+    pub columns: Vec<String>,
+    /// Recorded ranges of the signal buffer.
+    pub recorded: Vec<(usize, usize)>,
+    pub divergence_bound: Option<f64>,
+}
+
 /// A compiled graph, ready to run.
 ///
 /// ```
@@ -112,38 +134,24 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn new(
-        name: String,
-        dt: f64,
-        cycles: usize,
-        blocks: Vec<Box<dyn Block>>,
-        names: Vec<String>,
-        types: Vec<&'static str>,
-        ports: Vec<Vec<String>>,
-        io: Vec<BlockIo>,
-        order: Vec<usize>,
-        signal_len: usize,
-        columns: Vec<String>,
-        recorded: Vec<(usize, usize)>,
-    ) -> Self {
-        let log = SignalLog::with_capacity(columns, cycles);
+    pub(crate) fn new(parts: Parts) -> Self {
+        let log = SignalLog::with_capacity(parts.columns, parts.cycles);
         let mut sim = Simulation {
-            name,
-            dt,
-            cycles,
+            name: parts.name,
+            dt: parts.dt,
+            cycles: parts.cycles,
             k: 0,
-            blocks,
-            names,
-            types,
-            ports,
-            io,
-            order,
-            signals: vec![0.0; signal_len],
-            recorded,
+            blocks: parts.blocks,
+            names: parts.names,
+            types: parts.types,
+            ports: parts.ports,
+            io: parts.io,
+            order: parts.order,
+            signals: vec![0.0; parts.signal_len],
+            recorded: parts.recorded,
             log,
             recording: true,
-            limit: f64::INFINITY,
+            limit: parts.divergence_bound.unwrap_or(f64::INFINITY),
         };
         sim.reset();
         sim
