@@ -102,6 +102,20 @@ fn via_fixed<const N: usize>(a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), 
     res
 }
 
+/// The pivot test shared by the eliminations: the largest candidate of
+/// column `col` must reach `threshold` (and not be zero).
+#[inline]
+fn check_pivot(col: usize, best_abs: f64, threshold: f64) -> Result<(), Singular> {
+    if best_abs < threshold || best_abs == 0.0 {
+        return Err(Singular {
+            pivot: col,
+            value: best_abs,
+            threshold,
+        });
+    }
+    Ok(())
+}
+
 /// [`solve_in_place`] for a fixed size `N`, on a row-major matrix
 /// (`a[row][column]`) held on the stack: the same elimination, operation
 /// for operation, so the same result bit for bit, without bounds checks or
@@ -126,13 +140,7 @@ pub fn solve_fixed<const N: usize>(
                 best_abs = v;
             }
         }
-        if best_abs < threshold || best_abs == 0.0 {
-            return Err(Singular {
-                pivot: col,
-                value: best_abs,
-                threshold,
-            });
-        }
+        check_pivot(col, best_abs, threshold)?;
         if best != col {
             a.swap(best, col);
             b.swap(best, col);
@@ -182,13 +190,7 @@ fn solve_columns(n: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), Singular>
                 best_abs = v;
             }
         }
-        if best_abs < threshold || best_abs == 0.0 {
-            return Err(Singular {
-                pivot: col,
-                value: best_abs,
-                threshold,
-            });
-        }
+        check_pivot(col, best_abs, threshold)?;
         if best != col {
             pivot_col.swap(best, col);
             for c in right.chunks_exact_mut(n) {

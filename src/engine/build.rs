@@ -125,7 +125,7 @@ pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
     let wiring_ok = resolve_wires(&mut c);
     infer_types(&mut c);
     check_types(&mut c, wiring_ok);
-    let loops = schedule::algebraic_loops(graph, &c.outs, &c.ins, &c.feeds);
+    let loops = schedule::algebraic_loops(graph, &c.outs, &c.feeds);
     for lp in loops {
         let first = lp.first().map(|e| (e.0.clone(), e.1.clone()));
         let walk: Vec<String> = lp.iter().map(|(a, b)| format!("{a} -> {b}")).collect();

@@ -7,7 +7,7 @@
 
 use super::build::Feed;
 use super::graph::Graph;
-use super::port::{InputPort, OutputPort};
+use super::port::OutputPort;
 use petgraph::algo::tarjan_scc;
 use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::EdgeRef;
@@ -37,7 +37,6 @@ fn dependencies(outs: &[Vec<OutputPort>], feeds: &[Vec<Option<Feed>>]) -> DiGrap
 pub(crate) fn algebraic_loops(
     graph: &Graph,
     outs: &[Vec<OutputPort>],
-    _ins: &[Vec<InputPort>],
     feeds: &[Vec<Option<Feed>>],
 ) -> Vec<Vec<(String, String)>> {
     let g = dependencies(outs, feeds);
