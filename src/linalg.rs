@@ -242,6 +242,35 @@ fn solve_columns(n: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), Singular>
     Ok(())
 }
 
+/// Solves `A x = b` in place for a diagonal `A` (only the diagonal is
+/// read): `x_i = b_i / a_ii`. The pivot test and its error are those of
+/// [`solve_in_place`], which gives the same `x` bit for bit (elimination
+/// with partial pivoting of a diagonal matrix subtracts only zeros).
+pub fn solve_diagonal(a: &DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
+    let n = b.len();
+    assert!(
+        a.nrows() == n && a.ncols() == n,
+        "solve_diagonal: wrong dimensions"
+    );
+    let mut scale = 0.0_f64;
+    let mut finite = true;
+    for i in 0..n {
+        let d = a[(i, i)];
+        finite &= d.is_finite();
+        scale = scale.max(d.abs());
+    }
+    if !finite {
+        return Err(NOT_FINITE);
+    }
+    let threshold = PIVOT_TOLERANCE * scale;
+    for (i, b) in b.iter_mut().enumerate() {
+        let d = a[(i, i)];
+        check_pivot(i, d.abs(), threshold)?;
+        *b /= d;
+    }
+    Ok(())
+}
+
 /// Size from which [`LinearSolver`] uses faer's blocked LU factorisation
 /// (measured on a 2-core AMD EPYC: see `docs/PERFORMANCE.md`); below it, the
 /// elimination of [`solve_in_place`] (fixed-size up to 4) is faster.

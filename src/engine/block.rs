@@ -123,6 +123,14 @@ pub trait Block: BlockClone + fmt::Debug + Send + Sync {
         let _ = (cycle, u);
         Ok(())
     }
+
+    /// Whether the block has a state, that is whether [`Block::update`]
+    /// does anything. The engine calls `update` only on blocks that return
+    /// `true`, which is the default and always correct; stateless blocks
+    /// return `false` to save the call. Asked once, when the graph is built.
+    fn has_state(&self) -> bool {
+        true
+    }
 }
 
 /// A problem with the type of one of a block's input ports.

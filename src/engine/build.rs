@@ -591,7 +591,7 @@ fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadError> {
             in_ranges,
             out: (out_start[b], end),
             out_ranges: out_ranges[b].clone(),
-            out_buf: vec![0.0; end - out_start[b]],
+            out_buf: Vec::new(),
         });
     }
     if !problems.is_empty() {

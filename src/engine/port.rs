@@ -84,23 +84,54 @@ impl OutputPort {
 
 /// Read-only view of a block's input values in one cycle, one slice per
 /// declared input port, in declaration order.
+///
+/// The engine hands a block the signal buffer in two pieces, before and
+/// after the block's own outputs (which it is writing at the same time);
+/// every input lies in one of them.
 #[derive(Debug, Clone, Copy)]
 pub struct Inputs<'a> {
-    buf: &'a [f64],
+    lo: &'a [f64],
+    hi: &'a [f64],
+    hi_start: usize,
     ranges: &'a [(usize, usize)],
 }
 
 impl<'a> Inputs<'a> {
     /// A view of `buf` split at `ranges` (`(start, end)` per port).
     pub fn new(buf: &'a [f64], ranges: &'a [(usize, usize)]) -> Self {
-        Inputs { buf, ranges }
+        Inputs {
+            lo: buf,
+            hi: &[],
+            hi_start: usize::MAX,
+            ranges,
+        }
+    }
+
+    /// A view of a buffer given as `lo` (positions `0..lo.len()`) and `hi`
+    /// (positions from `hi_start` on); no range may straddle the gap.
+    pub(crate) fn split(
+        lo: &'a [f64],
+        hi: &'a [f64],
+        hi_start: usize,
+        ranges: &'a [(usize, usize)],
+    ) -> Self {
+        Inputs {
+            lo,
+            hi,
+            hi_start,
+            ranges,
+        }
     }
 
     /// The values of input port `i`.
     #[inline]
     pub fn get(&self, i: usize) -> &'a [f64] {
         let (a, b) = self.ranges[i];
-        &self.buf[a..b]
+        if a >= self.hi_start {
+            &self.hi[a - self.hi_start..b - self.hi_start]
+        } else {
+            &self.lo[a..b]
+        }
     }
 
     /// Number of input ports.

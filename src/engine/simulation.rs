@@ -10,9 +10,9 @@ use std::fmt;
 ///
 /// Every input port reads a contiguous range of the signal buffer (a whole
 /// output, or a selection of it), so inputs are read in place: nothing is
-/// gathered. Outputs are written into the block's own `out_buf` and then
-/// copied into the signal buffer (a block may read its own outputs, through
-/// a non-feedthrough port, so the two cannot be one buffer).
+/// gathered. Outputs are written in place too, into the block's range of the
+/// signal buffer, except for a block that reads its own outputs (through a
+/// non-feedthrough port): it writes into `out_buf`, which is then copied.
 #[derive(Debug, Clone)]
 pub(crate) struct BlockIo {
     /// Per input port, its `(start, end)` in the signal buffer.
@@ -21,24 +21,25 @@ pub(crate) struct BlockIo {
     pub out: (usize, usize),
     /// Per output port, its `(start, end)` relative to `out.0`.
     pub out_ranges: Vec<(usize, usize)>,
-    /// Scratch space for the outputs of one cycle.
+    /// Scratch space for the outputs of one cycle of a block that reads its
+    /// own outputs (empty otherwise).
     pub out_buf: Vec<f64>,
 }
 
-/// Copies `src` into `dst` (same length) and returns whether every value is
-/// finite and below `limit` in absolute value, in one pass without a branch
-/// per value (`v * 0` is `0` for a finite `v` and `NaN` otherwise). Output
-/// ports are short: a plain loop beats a call to `memcpy`.
-#[inline]
-fn copy_checked(dst: &mut [f64], src: &[f64], limit: f64) -> bool {
-    let mut acc = 0.0;
-    let mut largest: f64 = 0.0;
-    for (d, &s) in dst.iter_mut().zip(src) {
-        *d = s;
-        acc += s * 0.0;
-        largest = largest.max(s.abs());
+impl BlockIo {
+    /// Whether an input reads the block's own outputs.
+    pub fn reads_own_outputs(&self) -> bool {
+        let (o0, o1) = self.out;
+        self.in_ranges.iter().any(|&(a, e)| a < o1 && o0 < e)
     }
-    acc == 0.0 && largest < limit
+}
+
+/// Whether every value of `v` is below `limit` in absolute value (NaN is
+/// not, and with `limit = inf` neither is an infinity). No branch per value:
+/// the loop vectorises.
+#[inline]
+fn all_below(v: &[f64], limit: f64) -> bool {
+    v.iter().fold(true, |ok, x| ok & (x.abs() < limit))
 }
 
 /// A run-time fault: which block, when, and what. The signals recorded
@@ -126,6 +127,8 @@ pub struct Simulation {
     ports: Vec<Vec<String>>,
     io: Vec<BlockIo>,
     order: Vec<usize>,
+    /// The blocks with a state ([`Block::has_state`]), in graph order.
+    stateful: Vec<usize>,
     signals: Vec<f64>,
     recorded: Vec<(usize, usize)>,
     log: SignalLog,
@@ -136,6 +139,17 @@ pub struct Simulation {
 impl Simulation {
     pub(crate) fn new(parts: Parts) -> Self {
         let log = SignalLog::with_capacity(parts.columns, parts.cycles);
+        let stateful = (0..parts.blocks.len())
+            .filter(|&b| parts.blocks[b].has_state())
+            .collect();
+        let mut io = parts.io;
+        for b in &mut io {
+            b.out_buf = if b.reads_own_outputs() {
+                vec![0.0; b.out.1 - b.out.0]
+            } else {
+                Vec::new()
+            };
+        }
         let mut sim = Simulation {
             name: parts.name,
             dt: parts.dt,
@@ -145,8 +159,9 @@ impl Simulation {
             names: parts.names,
             types: parts.types,
             ports: parts.ports,
-            io: parts.io,
+            io,
             order: parts.order,
+            stateful,
             signals: vec![0.0; parts.signal_len],
             recorded: parts.recorded,
             log,
@@ -223,6 +238,9 @@ impl Simulation {
             b.reset();
         }
         self.signals.fill(0.0);
+        for io in &mut self.io {
+            io.out_buf.fill(0.0);
+        }
         self.log.clear();
     }
 
@@ -233,26 +251,35 @@ impl Simulation {
         let cycle = Cycle::new(self.k, self.dt);
         for &b in &self.order {
             let io = &mut self.io[b];
-            let u = Inputs::new(&self.signals, &io.in_ranges);
-            let mut y = Outputs::new(&mut io.out_buf, &io.out_ranges);
-            if let Err(f) = self.blocks[b].output(&cycle, &u, &mut y) {
+            let (o0, o1) = io.out;
+            let result = if io.out_buf.is_empty() {
+                // in place: the inputs lie before or after the outputs
+                let (lo, rest) = self.signals.split_at_mut(o0);
+                let (out, hi) = rest.split_at_mut(o1 - o0);
+                let u = Inputs::split(lo, hi, o1, &io.in_ranges);
+                let mut y = Outputs::new(out, &io.out_ranges);
+                self.blocks[b].output(&cycle, &u, &mut y)
+            } else {
+                let u = Inputs::new(&self.signals, &io.in_ranges);
+                let mut y = Outputs::new(&mut io.out_buf, &io.out_ranges);
+                let r = self.blocks[b].output(&cycle, &u, &mut y);
+                self.signals[o0..o1].copy_from_slice(&io.out_buf);
+                r
+            };
+            if let Err(f) = result {
                 return Err(self.fault(b, &cycle, f.message));
             }
             // catches NaN, infinities (the default limit) and the bound
-            if !copy_checked(
-                &mut self.signals[io.out.0..io.out.1],
-                &io.out_buf,
-                self.limit,
-            ) {
+            if !all_below(&self.signals[o0..o1], self.limit) {
                 return Err(self.non_finite_output(b, &cycle));
             }
         }
         if self.recording {
             self.log.push_row(cycle.t, &self.signals, &self.recorded);
         }
-        for (b, (block, io)) in self.blocks.iter_mut().zip(&self.io).enumerate() {
-            let u = Inputs::new(&self.signals, &io.in_ranges);
-            if let Err(f) = block.update(&cycle, &u) {
+        for &b in &self.stateful {
+            let u = Inputs::new(&self.signals, &self.io[b].in_ranges);
+            if let Err(f) = self.blocks[b].update(&cycle, &u) {
                 return Err(self.fault(b, &cycle, f.message));
             }
         }
@@ -270,7 +297,8 @@ impl Simulation {
 
     #[cold]
     fn non_finite_output(&self, b: usize, cycle: &Cycle) -> RunFault {
-        let out = &self.io[b].out_buf;
+        let (o0, o1) = self.io[b].out;
+        let out = &self.signals[o0..o1];
         let limit = self.limit;
         let i = out
             .iter()

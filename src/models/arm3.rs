@@ -110,7 +110,7 @@ impl Model for Arm3 {
         let c2 = q[1].cos();
         let c3 = q[2].cos();
         let c23 = (q[1] + q[2]).cos();
-        m.fill(0.0);
+        m.as_mut_slice().fill(0.0);
         m[(0, 0)] = theta
             + m2 * l2 * l2 * c2 * c2 / 4.0
             + m3 * l3 * l3 * c23 * c23 / 4.0

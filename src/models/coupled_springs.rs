@@ -212,8 +212,13 @@ impl Model for CoupledSprings {
         p
     }
 
+    /// `M = diag(m1, m2)`.
+    fn diagonal_mass(&self) -> bool {
+        true
+    }
+
     fn mass_matrix(&self, _q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
-        m.fill(0.0);
+        m.as_mut_slice().fill(0.0);
         m[(0, 0)] = self.m1;
         m[(1, 1)] = self.m2;
         Ok(())

@@ -78,6 +78,14 @@ pub trait Model: ModelClone + fmt::Debug + Send + Sync {
     /// and damping terms) into `h` (`n` components).
     fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError>;
 
+    /// Whether `M(q)` is diagonal at every `q` (default `false`). Blocks
+    /// then divide by the diagonal instead of eliminating: the same values,
+    /// since Gaussian elimination with partial pivoting of a diagonal
+    /// matrix is that division ([`crate::linalg::solve_diagonal`]).
+    fn diagonal_mass(&self) -> bool {
+        false
+    }
+
     /// A configuration inside the model's domain, where load-time checks
     /// evaluate the mass matrix (for instance whether a choice of prescribed
     /// and actuated coordinates can be solved for). Default: `q = 0`.

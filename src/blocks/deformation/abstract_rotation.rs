@@ -150,15 +150,49 @@ impl AbstractRotation {
 }
 
 /// The norm of `v`, or a fault naming `name` if it is not below `r_a`.
+#[inline(always)]
 fn checked_norm(name: &str, v: &[f64], r_a: f64) -> Result<f64, Fault> {
     let nv = common::norm(v.iter().copied());
     if nv < r_a {
         Ok(nv)
     } else {
-        Err(Fault::new(format!(
-            "norm of `{name}` is {nv:e}, not below R_a = {r_a:e}: the augmentation needs |v| < R_a"
-        )))
+        Err(norm_fault(name, nv, r_a))
     }
+}
+
+#[cold]
+fn norm_fault(name: &str, nv: f64, r_a: f64) -> Fault {
+    Fault::new(format!(
+        "norm of `{name}` is {nv:e}, not below R_a = {r_a:e}: the augmentation needs |v| < R_a"
+    ))
+}
+
+/// [`rotate_into`] for `n = N` (`N1 = N + 1`) on stack arrays, writing
+/// the first `N` components of `c'` into `deformed`: the same operations,
+/// compiled for the size (the loops unrolled, no bounds checks).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn rotate_fixed<const N: usize, const N1: usize>(
+    r_a: f64,
+    lambda_a: f64,
+    x: &[f64],
+    p: &[f64],
+    r: &[f64],
+    deformed: &mut [f64],
+) -> Result<f64, Fault> {
+    let (mut a, mut w, mut c) = ([0.0; N1], [0.0; N1], [0.0; N1]);
+    let phi = rotate_into(
+        r_a,
+        lambda_a,
+        &x[..N],
+        &p[..N],
+        &r[..N],
+        &mut a,
+        &mut w,
+        &mut c,
+    )?;
+    deformed[..N].copy_from_slice(&c[..N]);
+    Ok(phi)
 }
 
 /// `sqrt(R^2 - |v|^2)` without cancellation, for `|v| < R`.
@@ -169,6 +203,7 @@ fn last(r_a: f64, nv: f64) -> f64 {
 /// The rotation step into `out` (`n + 1` components), with scratch `a` and
 /// `w` (`n + 1` each); returns `phi`. See [`AbstractRotation`] for the
 /// formulation. Does not allocate.
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn rotate_into(
     r_a: f64,
@@ -267,22 +302,26 @@ impl Block for AbstractRotation {
         Ok(())
     }
     fn reset(&mut self) {}
+    fn has_state(&self) -> bool {
+        false
+    }
     fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         if common::pass_through(c, self.adaptive, self.warmup, u, y) {
             return Ok(());
         }
-        let phi = rotate_into(
-            self.r_a,
-            self.lambda_a,
-            u.get(DESIRED),
-            u.get(PREVIOUS),
-            u.get(RESPONSE),
-            &mut self.a,
-            &mut self.w,
-            &mut self.c,
-        )?;
-        let n = self.c.len() - 1;
-        y.get_mut(DEFORMED).copy_from_slice(&self.c[..n]);
+        let (x, p, r) = (u.get(DESIRED), u.get(PREVIOUS), u.get(RESPONSE));
+        let (r_a, l_a) = (self.r_a, self.lambda_a);
+        let deformed = y.get_mut(DEFORMED);
+        let phi = match x.len() {
+            1 => rotate_fixed::<1, 2>(r_a, l_a, x, p, r, deformed)?,
+            2 => rotate_fixed::<2, 3>(r_a, l_a, x, p, r, deformed)?,
+            3 => rotate_fixed::<3, 4>(r_a, l_a, x, p, r, deformed)?,
+            n => {
+                let phi = rotate_into(r_a, l_a, x, p, r, &mut self.a, &mut self.w, &mut self.c)?;
+                deformed.copy_from_slice(&self.c[..n]);
+                phi
+            }
+        };
         y.get_mut(ANGLE)[0] = phi;
         Ok(())
     }

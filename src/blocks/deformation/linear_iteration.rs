@@ -69,6 +69,9 @@ impl Block for LinearIteration {
         Ok(())
     }
     fn reset(&mut self) {}
+    fn has_state(&self) -> bool {
+        false
+    }
     fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         if common::pass_through(c, self.adaptive, self.warmup, u, y) {
             return Ok(());

@@ -51,6 +51,9 @@ impl Block for AffineModel {
         Ok(())
     }
     fn reset(&mut self) {}
+    fn has_state(&self) -> bool {
+        false
+    }
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         for (y, d) in y.get_mut(0).iter_mut().zip(u.get(0)) {
             *y = self.a * d + self.b;

@@ -5,7 +5,7 @@ use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
 };
-use crate::linalg::{LinearSolver, solve_in_place};
+use crate::linalg::{LinearSolver, PIVOT_TOLERANCE, Singular, solve_in_place};
 use crate::models::{Model, check_indices, check_model};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -30,7 +30,10 @@ use serde::{Deserialize, Serialize};
 /// ([`crate::linalg::LinearSolver`]: [`crate::linalg::solve_in_place`] for
 /// small systems, faer's LU for large ones; when every coordinate is
 /// prescribed the matrix is `-B` and `u_j = -rhs[A_j]` directly, which is
-/// what elimination gives). A singular system (the actuated
+/// what elimination gives; when the model's mass matrix is diagonal
+/// ([`Model::diagonal_mass`]) and `P = A` as sets, the equations decouple:
+/// `u_j = -rhs[A_j]` and `qdd_f = rhs[f] / M[f, f]`, again what elimination
+/// gives, bit for bit). A singular system (the actuated
 /// forces cannot produce the prescribed accelerations), a domain error of
 /// the model or a non-finite input is a [`Fault`], never a `NaN`.
 ///
@@ -74,6 +77,9 @@ pub struct InverseDynamics {
     x: Vec<f64>,
     #[serde(skip)]
     solver: LinearSolver,
+    /// Diagonal mass matrix and `P = A` as sets: the rows decouple.
+    #[serde(skip)]
+    decoupled: bool,
 }
 
 impl InverseDynamics {
@@ -90,6 +96,7 @@ impl InverseDynamics {
             h: Vec::new(),
             x: Vec::new(),
             solver: LinearSolver::default(),
+            decoupled: false,
         }
     }
 
@@ -101,10 +108,60 @@ impl InverseDynamics {
     }
 }
 
+impl InverseDynamics {
+    /// The decoupled rows (diagonal `M`, `P = A`): `u_j = -x[A_j]` and
+    /// `qdd_f = x[f] / M[f, f]`, with the pivot test of the elimination
+    /// (the system matrix's largest entry is `max(1, M[f, f])`).
+    fn decoupled_output(&mut self, q: &[f64], y: &mut Outputs<'_>) -> Result<(), Fault> {
+        for (y, &a) in y.get_mut(0).iter_mut().zip(&self.actuated) {
+            *y = -self.x[a];
+        }
+        if self.free.is_empty() {
+            return Ok(());
+        }
+        let scale = self
+            .free
+            .iter()
+            .fold(1.0_f64, |s, &f| s.max(self.m[(f, f)].abs()));
+        let threshold = PIVOT_TOLERANCE * scale;
+        let out = y.get_mut(1);
+        for (j, (y, &f)) in out.iter_mut().zip(&self.free).enumerate() {
+            let d = self.m[(f, f)];
+            if !(d.abs() >= threshold && d != 0.0) {
+                return Err(self.singular(q, j, d, threshold));
+            }
+            *y = self.x[f] / d;
+        }
+        Ok(())
+    }
+
+    #[cold]
+    fn singular(&self, q: &[f64], pivot: usize, d: f64, threshold: f64) -> Fault {
+        let value = if d.is_finite() { d.abs() } else { f64::NAN };
+        self.unsolvable(
+            q,
+            Singular {
+                pivot,
+                value,
+                threshold,
+            },
+        )
+    }
+
+    #[cold]
+    fn unsolvable(&self, q: &[f64], e: Singular) -> Fault {
+        Fault::new(format!(
+            "M qdd + h = B u cannot be solved for the free accelerations of coordinates \
+             {:?} and the forces on coordinates {:?} at q = {q:?}: {e}",
+            self.free, self.actuated
+        ))
+    }
+}
+
 /// The unknowns' matrix: the columns `M[:, F]`, then `-e_a` for every
 /// actuated coordinate `a`.
 fn system_matrix(m: &DMatrix<f64>, free: &[usize], actuated: &[usize], a: &mut DMatrix<f64>) {
-    a.fill(0.0);
+    a.as_mut_slice().fill(0.0);
     for (j, &c) in free.iter().enumerate() {
         a.column_mut(j).copy_from(&m.column(c));
     }
@@ -218,11 +275,18 @@ impl Block for InverseDynamics {
         self.h = vec![0.0; n];
         self.x = vec![0.0; n];
         self.solver = LinearSolver::new(n);
+        let (mut p, mut a) = (self.prescribed.clone(), self.actuated.clone());
+        p.sort_unstable();
+        a.sort_unstable();
+        self.decoupled = self.model.diagonal_mass() && p == a;
         Ok(())
     }
 
     fn reset(&mut self) {}
 
+    fn has_state(&self) -> bool {
+        false
+    }
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let (q, qd, qdd_p) = (u.get(0), u.get(1), u.get(2));
         check_inputs("q", q)?;
@@ -252,14 +316,13 @@ impl Block for InverseDynamics {
             }
             return Ok(());
         }
+        if self.decoupled {
+            return self.decoupled_output(q, y);
+        }
         system_matrix(&self.m, &self.free, &self.actuated, &mut self.a);
-        self.solver.solve(&mut self.a, &mut self.x).map_err(|e| {
-            Fault::new(format!(
-                "M qdd + h = B u cannot be solved for the free accelerations of coordinates \
-                 {:?} and the forces on coordinates {:?} at q = {q:?}: {e}",
-                self.free, self.actuated
-            ))
-        })?;
+        if let Err(e) = self.solver.solve(&mut self.a, &mut self.x) {
+            return Err(self.unsolvable(q, e));
+        }
         y.get_mut(0).copy_from_slice(&self.x[nf..]);
         if nf > 0 {
             y.get_mut(1).copy_from_slice(&self.x[..nf]);

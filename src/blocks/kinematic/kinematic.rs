@@ -269,19 +269,21 @@ impl Block for Kinematic {
         let r = j0 + nc - 1;
         let nominal = |j: usize| u.get(j - j0);
         let measured = |j: usize| u.get(nc + j - j0);
-        for (k, d) in y.get_mut(0).iter_mut().enumerate() {
-            let mut acc = nominal(r)[k];
-            for (i, c) in self.coeff.iter().enumerate() {
-                let order = b + i as i32;
-                let e = if order < 0 {
-                    self.e_int[k]
-                } else {
-                    let j = order as usize;
-                    nominal(j)[k] - measured(j)[k]
-                };
-                acc += c * e;
+        // per component: acc = nominal^(r), then += c_i e^(b+i) in order of i
+        let y = y.get_mut(0);
+        y.copy_from_slice(nominal(r));
+        for (i, &c) in self.coeff.iter().enumerate() {
+            let order = b + i as i32;
+            if order < 0 {
+                for (d, e) in y.iter_mut().zip(&self.e_int) {
+                    *d += c * e;
+                }
+            } else {
+                let j = order as usize;
+                for (d, (qn, q)) in y.iter_mut().zip(nominal(j).iter().zip(measured(j))) {
+                    *d += c * (qn - q);
+                }
             }
-            *d = acc;
         }
         Ok(())
     }

@@ -48,6 +48,14 @@ pub struct ChainFilter {
     gain: f64,
     #[serde(skip)]
     dt: f64,
+    /// `z+` as computed by the last `output`, for the input `next_for`.
+    #[serde(skip)]
+    next: Vec<f64>,
+    #[serde(skip)]
+    next_for: Vec<f64>,
+    /// Whether `next` holds `z+` of the current state (for `next_for`).
+    #[serde(skip)]
+    next_valid: bool,
 }
 
 /// The highest order of a chain filter (its coefficients grow as
@@ -80,18 +88,66 @@ impl ChainFilter {
             coeff: Vec::new(),
             gain: 0.0,
             dt: 0.0,
+            next: Vec::new(),
+            next_for: Vec::new(),
+            next_valid: false,
         }
     }
 
-    /// `lambda^n u - sum_j C(n,j) lambda^(n-j) z_j` for component `i`.
+    /// `z+` of every component for input `u`, into `next`: compiled for the
+    /// order for orders 1 to 4 (the paper's 3 and 4 among them), generic
+    /// beyond; the same operations either way.
     #[inline]
-    fn drive(&self, i: usize, u: f64) -> f64 {
-        let n = self.order;
-        let z = &self.z[i * n..(i + 1) * n];
-        z.iter()
-            .zip(&self.coeff)
-            .fold(self.gain * u, |acc, (z, c)| acc - c * z)
+    fn step_into(&mut self, u: &[f64]) {
+        match self.order {
+            1 => self.step_fixed::<1>(u),
+            2 => self.step_fixed::<2>(u),
+            3 => self.step_fixed::<3>(u),
+            4 => self.step_fixed::<4>(u),
+            n => {
+                for ((z, next), &ui) in self
+                    .z
+                    .chunks_exact(n)
+                    .zip(self.next.chunks_exact_mut(n))
+                    .zip(u)
+                {
+                    step(z, &self.coeff, self.gain, self.dt, ui, next);
+                }
+            }
+        }
     }
+
+    #[inline]
+    fn step_fixed<const N: usize>(&mut self, u: &[f64]) {
+        let coeff: &[f64; N] = match self.coeff.as_slice().try_into() {
+            Ok(c) => c,
+            Err(_) => return,
+        };
+        for ((z, next), &ui) in self
+            .z
+            .chunks_exact(N)
+            .zip(self.next.chunks_exact_mut(N))
+            .zip(u)
+        {
+            if let (Ok(z), Ok(next)) = (<&[f64; N]>::try_from(z), <&mut [f64; N]>::try_from(next)) {
+                step(z, coeff, self.gain, self.dt, ui, next);
+            }
+        }
+    }
+}
+
+/// One Euler step of one component: `next = z+` for input `u`.
+#[inline(always)]
+fn step(z: &[f64], coeff: &[f64], gain: f64, dt: f64, u: f64, next: &mut [f64]) {
+    let n = z.len();
+    let acc = z
+        .iter()
+        .zip(coeff)
+        .fold(gain * u, |acc, (z, c)| acc - c * z);
+    for j in 0..n - 1 {
+        next[j] = z[j] + dt * z[j + 1];
+    }
+    next[n - 1] = z[n - 1] + dt * acc;
 }
 
 #[typetag::serde]
@@ -141,6 +197,8 @@ impl Block for ChainFilter {
             .map(|j| binomial(n, j) * self.lambda.powi((n - j) as i32))
             .collect();
         self.z = vec![0.0; n * self.initial.len()];
+        self.next = self.z.clone();
+        self.next_for = vec![0.0; self.initial.len()];
         self.reset();
         Ok(())
     }
@@ -150,37 +208,29 @@ impl Block for ChainFilter {
         for (i, q0) in self.initial.iter().enumerate() {
             self.z[i * n] = *q0;
         }
+        self.next_valid = false;
     }
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let n = self.order;
         let u = u.get(0);
-        let dt = self.dt;
-        // port by port: y_j = z_j + dt z_{j+1} for every component
-        for j in 0..n - 1 {
-            let yj = y.get_mut(j);
-            for (yj, z) in yj.iter_mut().zip(self.z.chunks_exact(n)) {
-                *yj = z[j] + dt * z[j + 1];
+        self.step_into(u);
+        self.next_for.copy_from_slice(u);
+        self.next_valid = true;
+        for j in 0..n {
+            for (yj, next) in y.get_mut(j).iter_mut().zip(self.next.chunks_exact(n)) {
+                *yj = next[j];
             }
-        }
-        let last = y.get_mut(n - 1);
-        for (i, (yl, &ui)) in last.iter_mut().zip(u).enumerate() {
-            let acc = self.drive(i, ui);
-            *yl = self.z[i * n + n - 1] + dt * acc;
         }
         Ok(())
     }
     fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        let n = self.order;
-        let dt = self.dt;
-        for (i, &ui) in u.get(0).iter().enumerate() {
-            let acc = self.drive(i, ui);
-            // ascending order: z_j uses the old z_{j+1}
-            let z = &mut self.z[i * n..(i + 1) * n];
-            for j in 0..n - 1 {
-                z[j] += dt * z[j + 1];
-            }
-            z[n - 1] += dt * acc;
+        let u = u.get(0);
+        // the outputs of this cycle already computed z+ (for this input)
+        if !(self.next_valid && self.next_for == u) {
+            self.step_into(u);
         }
+        std::mem::swap(&mut self.z, &mut self.next);
+        self.next_valid = false;
         Ok(())
     }
 }

@@ -4,7 +4,7 @@ use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
 };
-use crate::linalg::LinearSolver;
+use crate::linalg::{LinearSolver, solve_diagonal};
 use crate::models::{Model, check_indices, check_model};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -23,7 +23,9 @@ use serde::{Deserialize, Serialize};
 /// and stores `qdd(k)`, which the `qdd` output shows at cycle `k + 1`: the
 /// acceleration produced by the previous cycle's input (zeros at `k = 0`).
 /// This is what the adaptive deformation compares with the desired value
-/// (SPEC §7).
+/// (SPEC §7). `M^-1` is applied by [`crate::linalg::LinearSolver`], or by a
+/// division when the model's mass matrix is diagonal
+/// ([`Model::diagonal_mass`]; the same values).
 ///
 /// A domain error of the model (a spring length `<= 0`), a singular mass
 /// matrix or a non-finite input, acceleration or next state is a [`Fault`]
@@ -71,6 +73,9 @@ pub struct Plant {
     dt: f64,
     #[serde(skip)]
     solver: LinearSolver,
+    /// Whether the model's mass matrix is diagonal (no elimination).
+    #[serde(skip)]
+    diagonal: bool,
 }
 
 impl Plant {
@@ -91,6 +96,7 @@ impl Plant {
             next_qd: Vec::new(),
             dt: 0.0,
             solver: LinearSolver::default(),
+            diagonal: false,
         }
     }
 }
@@ -169,6 +175,7 @@ impl Block for Plant {
         self.next_q = vec![0.0; n];
         self.next_qd = vec![0.0; n];
         self.solver = LinearSolver::new(n);
+        self.diagonal = self.model.diagonal_mass();
         self.reset();
         Ok(())
     }
@@ -208,7 +215,12 @@ impl Block for Plant {
         for (&i, &ui) in self.actuated.iter().zip(u) {
             self.acc[i] += ui;
         }
-        self.solver.solve(&mut self.m, &mut self.acc).map_err(|e| {
+        let solved = if self.diagonal {
+            solve_diagonal(&self.m, &mut self.acc)
+        } else {
+            self.solver.solve(&mut self.m, &mut self.acc)
+        };
+        solved.map_err(|e| {
             Fault::new(format!(
                 "the mass matrix at q = {:?} cannot be inverted: {e}",
                 self.q

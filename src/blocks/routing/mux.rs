@@ -69,6 +69,9 @@ impl Block for Mux {
         Ok(())
     }
     fn reset(&mut self) {}
+    fn has_state(&self) -> bool {
+        false
+    }
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let y = y.get_mut(0);
         let mut at = 0;

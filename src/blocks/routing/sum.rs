@@ -67,8 +67,20 @@ impl Block for Sum {
         Ok(())
     }
     fn reset(&mut self) {}
+    fn has_state(&self) -> bool {
+        false
+    }
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let y = y.get_mut(0);
+        if let [y] = y {
+            // scalar signals (the common case): one accumulator
+            let mut acc = 0.0;
+            for (i, s) in self.signs.iter().enumerate() {
+                acc += s * u.get(i)[0];
+            }
+            *y = acc;
+            return Ok(());
+        }
         y.fill(0.0);
         for (i, s) in self.signs.iter().enumerate() {
             for (y, u) in y.iter_mut().zip(u.get(i)) {

@@ -50,6 +50,9 @@ impl Block for Constant {
         Ok(())
     }
     fn reset(&mut self) {}
+    fn has_state(&self) -> bool {
+        false
+    }
     fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         for (i, v) in self.value.iter().enumerate() {
             write_jet(y, i, [*v, 0.0, 0.0, 0.0]);

@@ -83,6 +83,9 @@ impl Block for Sine {
         Ok(())
     }
     fn reset(&mut self) {}
+    fn has_state(&self) -> bool {
+        false
+    }
     fn output(&mut self, c: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         for i in 0..self.amplitude.len() {
             let (a, w) = (self.amplitude[i], self.omega[i]);

@@ -105,6 +105,9 @@ impl Block for TanhSine {
         Ok(())
     }
     fn reset(&mut self) {}
+    fn has_state(&self) -> bool {
+        false
+    }
     fn output(&mut self, c: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         write_jet(y, 0, self.jet(c.t));
         Ok(())
