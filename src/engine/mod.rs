@@ -11,7 +11,15 @@
 //!
 //! 1. calls [`Block::output`] of every block, in an order in which each
 //!    *feedthrough* output is computed after every output it reads, then
-//! 2. calls [`Block::update`] of every block with the inputs of cycle `k`.
+//! 2. calls [`Block::update`] of every block with the inputs of cycle `k`
+//!    (blocks whose [`Block::has_state`] is `false` are skipped).
+//!
+//! After step 1 every output is checked: a value that is not finite, or
+//! that reaches the graph's `divergence_bound`, stops the run with a fault
+//! naming the first such block in the order of step 1 (if a block raises a
+//! fault of its own, such an output of a block computed before it is
+//! reported instead, as the likely cause). Nothing of the faulty cycle is
+//! recorded.
 //!
 //! An output that is not feedthrough depends on the state only, so it can be
 //! computed before its block's inputs are known: such outputs (a `Delay`, a

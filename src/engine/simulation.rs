@@ -249,7 +249,8 @@ impl Simulation {
     #[inline]
     pub fn step(&mut self) -> Result<(), RunFault> {
         let cycle = Cycle::new(self.k, self.dt);
-        for &b in &self.order {
+        for i in 0..self.order.len() {
+            let b = self.order[i];
             let io = &mut self.io[b];
             let (o0, o1) = io.out;
             let result = if io.out_buf.is_empty() {
@@ -267,12 +268,18 @@ impl Simulation {
                 r
             };
             if let Err(f) = result {
-                return Err(self.fault(b, &cycle, f.message));
+                // a non-finite value upstream is the cause, if there is one
+                return Err(self
+                    .first_bad_output(i, &cycle)
+                    .unwrap_or_else(|| self.fault(b, &cycle, f.message)));
             }
-            // catches NaN, infinities (the default limit) and the bound
-            if !all_below(&self.signals[o0..o1], self.limit) {
-                return Err(self.non_finite_output(b, &cycle));
-            }
+        }
+        // one pass over every output: NaN, infinities (the default limit)
+        // and the bound; the first block in schedule order is the culprit
+        if !all_below(&self.signals, self.limit)
+            && let Some(f) = self.first_bad_output(self.order.len(), &cycle)
+        {
+            return Err(f);
         }
         if self.recording {
             self.log.push_row(cycle.t, &self.signals, &self.recorded);
@@ -295,17 +302,18 @@ impl Simulation {
         Ok(())
     }
 
+    /// The fault for the first of the first `n` scheduled blocks with an
+    /// output that is not finite or reaches the bound, if any.
     #[cold]
-    fn non_finite_output(&self, b: usize, cycle: &Cycle) -> RunFault {
-        let (o0, o1) = self.io[b].out;
-        let out = &self.signals[o0..o1];
+    fn first_bad_output(&self, n: usize, cycle: &Cycle) -> Option<RunFault> {
         let limit = self.limit;
-        let i = out
-            .iter()
-            .position(|v| v.is_nan() || v.abs() >= limit)
-            .unwrap_or(0);
-        let msg = self.non_finite(b, i, out.get(i).copied().unwrap_or(f64::NAN));
-        self.fault(b, cycle, msg)
+        self.order[..n].iter().find_map(|&b| {
+            let (o0, o1) = self.io[b].out;
+            let out = &self.signals[o0..o1];
+            let i = out.iter().position(|v| v.is_nan() || v.abs() >= limit)?;
+            let msg = self.non_finite(b, i, out[i]);
+            Some(self.fault(b, cycle, msg))
+        })
     }
 
     #[cold]

@@ -2,6 +2,7 @@
 
 mod deformation;
 mod dynamics;
+mod fast_paths;
 mod kinematic;
 mod measurement;
 mod plant;

@@ -81,6 +81,13 @@ pub struct Kinematic {
     pub e_int: Vec<f64>,
     #[serde(skip)]
     coeff: Vec<f64>,
+    /// Per coefficient, the input ports `(nominal, measured)` of its error,
+    /// or `None` for the integral of the error.
+    #[serde(skip)]
+    terms: Vec<(f64, Option<(usize, usize)>)>,
+    /// The input port of the nominal highest derivative.
+    #[serde(skip)]
+    top: usize,
     #[serde(skip)]
     dt: f64,
 }
@@ -104,6 +111,8 @@ impl Kinematic {
             base,
             e_int: Vec::new(),
             coeff: Vec::new(),
+            terms: Vec::new(),
+            top: 0,
             dt: 0.0,
         }
     }
@@ -251,6 +260,18 @@ impl Block for Kinematic {
         let n = setup.inputs.first().map_or(0, |s| s.dim);
         self.dt = setup.dt;
         self.coeff = self.coefficients();
+        let (b, j0, nc) = (self.base.order(), self.lowest(), self.nominal_count());
+        self.top = nc - 1;
+        self.terms = (0..self.coeff.len())
+            .map(|i| {
+                let order = b + i as i32;
+                let ports = (order >= 0).then(|| {
+                    let j = order as usize;
+                    (j - j0, nc + j - j0)
+                });
+                (self.coeff[i], ports)
+            })
+            .collect();
         self.e_int = if self.base == Base::Integral {
             vec![0.0; n]
         } else {
@@ -263,25 +284,33 @@ impl Block for Kinematic {
         self.e_int.fill(0.0);
     }
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        let b = self.base.order();
-        let j0 = self.lowest();
-        let nc = self.nominal_count();
-        let r = j0 + nc - 1;
-        let nominal = |j: usize| u.get(j - j0);
-        let measured = |j: usize| u.get(nc + j - j0);
         // per component: acc = nominal^(r), then += c_i e^(b+i) in order of i
         let y = y.get_mut(0);
-        y.copy_from_slice(nominal(r));
-        for (i, &c) in self.coeff.iter().enumerate() {
-            let order = b + i as i32;
-            if order < 0 {
-                for (d, e) in y.iter_mut().zip(&self.e_int) {
-                    *d += c * e;
+        if let [d] = y {
+            // one component (the paper's instances): one accumulator
+            let mut acc = u.get(self.top)[0];
+            for &(c, ports) in &self.terms {
+                let e = match ports {
+                    None => self.e_int[0],
+                    Some((n, m)) => u.get(n)[0] - u.get(m)[0],
+                };
+                acc += c * e;
+            }
+            *d = acc;
+            return Ok(());
+        }
+        y.copy_from_slice(u.get(self.top));
+        for &(c, ports) in &self.terms {
+            match ports {
+                None => {
+                    for (d, e) in y.iter_mut().zip(&self.e_int) {
+                        *d += c * e;
+                    }
                 }
-            } else {
-                let j = order as usize;
-                for (d, (qn, q)) in y.iter_mut().zip(nominal(j).iter().zip(measured(j))) {
-                    *d += c * (qn - q);
+                Some((n, m)) => {
+                    for (d, (qn, q)) in y.iter_mut().zip(u.get(n).iter().zip(u.get(m))) {
+                        *d += c * (qn - q);
+                    }
                 }
             }
         }
