@@ -12,6 +12,8 @@
 
 #[path = "common/fused.rs"]
 mod fused;
+#[path = "common/static_fig13.rs"]
+mod static_fig13;
 #[path = "common/timing.rs"]
 mod timing;
 
@@ -39,21 +41,31 @@ fn graph_run(sim: &mut Simulation) -> f64 {
 }
 
 /// Median graph and fused times per cycle (ns) and the median ratio.
-fn compare(name: &str, mut fused_run: impl FnMut() -> f64) -> (f64, f64, f64) {
+fn compare(name: &str, fused_run: impl FnMut() -> f64) -> (f64, f64, f64) {
     let mut sim = load(name);
     sim.set_recording(false);
     let cycles = sim.cycles() as f64;
-    graph_run(&mut sim);
-    fused_run();
-    let (mut g, mut f, mut r) = (Vec::new(), Vec::new(), Vec::new());
+    alternate(cycles, || graph_run(&mut sim), fused_run)
+}
+
+/// Runs `a` and `b` alternately `rounds()` times (after one warm-up each):
+/// median times per cycle (ns) of each and the median ratio `a / b`.
+fn alternate(
+    cycles: f64,
+    mut a: impl FnMut() -> f64,
+    mut b: impl FnMut() -> f64,
+) -> (f64, f64, f64) {
+    a();
+    b();
+    let (mut ta, mut tb, mut r) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..rounds() {
-        let tg = graph_run(&mut sim);
-        let tf = fused_run();
-        g.push(tg / cycles * 1e9);
-        f.push(tf / cycles * 1e9);
-        r.push(tg / tf);
+        let x = a();
+        let y = b();
+        ta.push(x / cycles * 1e9);
+        tb.push(y / cycles * 1e9);
+        r.push(x / y);
     }
-    (median(&mut g), median(&mut f), median(&mut r))
+    (median(&mut ta), median(&mut tb), median(&mut r))
 }
 
 fn verdict(ok: bool) -> &'static str {
@@ -93,6 +105,35 @@ fn main() {
         );
         rows.push(vec![g, h, r]);
     }
+    // where the ratio goes: the same blocks without the engine
+    let mut st = static_fig13::StaticFig13::new();
+    let mut f13b = fused::Fig13::new();
+    let (s13, h13b, rs) = alternate(
+        st.cycles as f64,
+        || {
+            seconds(|| {
+                st.reset();
+                st.run(|r| {
+                    std::hint::black_box(r);
+                })
+                .unwrap();
+            })
+        },
+        || {
+            seconds(|| {
+                f13b.reset();
+                f13b.run(|r| {
+                    std::hint::black_box(r);
+                })
+                .unwrap();
+            })
+        },
+    );
+    println!(
+        "fig13 static dispatch (the same blocks, no engine): {s13:7.1} ns/cycle, hand-fused {h13b:7.1} ns/cycle, ratio {rs:.3}; engine share of the graph {:.0}%",
+        100.0 * (1.0 - s13 / g13)
+    );
+    rows.push(vec![s13, h13b, rs]);
     let rate = 1e9 / g13;
     println!(
         "fig13 logging off: {:.3} M cycles/s (target >= 1 M: {})",

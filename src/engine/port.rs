@@ -109,7 +109,7 @@ impl<'a> Inputs<'a> {
 
     /// A view of a buffer given as `lo` (positions `0..lo.len()`) and `hi`
     /// (positions from `hi_start` on); no range may straddle the gap.
-    pub(crate) fn split(
+    pub fn split(
         lo: &'a [f64],
         hi: &'a [f64],
         hi_start: usize,
@@ -164,6 +164,14 @@ impl<'a> Outputs<'a> {
     pub fn get_mut(&mut self, i: usize) -> &mut [f64] {
         let (a, b) = self.ranges[i];
         &mut self.buf[a..b]
+    }
+
+    /// All output values at once, the ports one after the other in
+    /// declaration order (port `i` is `get_mut(i)`'s part).
+    #[inline]
+    pub fn all_mut(&mut self) -> &mut [f64] {
+        let end = self.ranges.last().map_or(0, |r| r.1);
+        &mut self.buf[..end]
     }
 
     /// The values of output port `i` as written so far.

@@ -89,6 +89,18 @@ fn domain_error(spring: u8, length: &str, x: f64) -> DomainError {
     ))
 }
 
+/// The domain error for spring lengths `x1`, `x2`, not both positive: the
+/// first spring that is not.
+#[cold]
+fn outside(x1: f64, x2: f64) -> DomainError {
+    match CoupledSprings::domain1(x1) {
+        Err(e) => e,
+        Ok(()) => CoupledSprings::domain2(x2)
+            .err()
+            .unwrap_or_else(|| domain_error(2, "q2 - q1", x2)),
+    }
+}
+
 impl CoupledSprings {
     /// The exact parameters of Table 3: `L1 = 1.0`, `L2 = 1.5`, `m1 = 1.5`,
     /// `m2 = 2.0`, `k1 = 100`, `k2 = 200`, `b1 = 2.5`, `b2 = 3.0`,
@@ -218,15 +230,20 @@ impl Model for CoupledSprings {
     }
 
     fn mass_matrix(&self, _q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
-        m.as_mut_slice().fill(0.0);
-        m[(0, 0)] = self.m1;
-        m[(1, 1)] = self.m2;
+        // column-major 2 x 2
+        if let [m11, m21, m12, m22] = m.as_mut_slice() {
+            (*m11, *m21, *m12, *m22) = (self.m1, 0.0, 0.0, self.m2);
+        }
         Ok(())
     }
 
     fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
-        let f1 = self.f1(q[0], qd[0])?;
-        let f2 = self.f2(q[1] - q[0], qd[1] - qd[0])?;
+        let (x1, x2) = (q[0], q[1] - q[0]);
+        if !(x1 > 0.0 && x2 > 0.0) {
+            return Err(outside(x1, x2));
+        }
+        let f1 = spring_force(self.k1, self.b1, self.l1, x1, qd[0]);
+        let f2 = spring_force(self.k2, self.b2, self.l2, x2, qd[1] - qd[0]);
         h[0] = -self.m1 * self.g - f1 + f2;
         h[1] = -self.m2 * self.g - f2;
         Ok(())

@@ -178,6 +178,13 @@ fn plural(n: usize, word: &str) -> String {
     }
 }
 
+/// Whether every value is finite (no branch per value).
+#[inline]
+fn all_finite(v: &[f64]) -> bool {
+    v.iter().fold(true, |ok, x| ok & x.is_finite())
+}
+
+#[cold]
 fn check_inputs(name: &str, v: &[f64]) -> Result<(), Fault> {
     match v.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
@@ -289,9 +296,11 @@ impl Block for InverseDynamics {
     }
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let (q, qd, qdd_p) = (u.get(0), u.get(1), u.get(2));
-        check_inputs("q", q)?;
-        check_inputs("qd", qd)?;
-        check_inputs("qdd", qdd_p)?;
+        if !(all_finite(q) & all_finite(qd) & all_finite(qdd_p)) {
+            check_inputs("q", q)?;
+            check_inputs("qd", qd)?;
+            check_inputs("qdd", qdd_p)?;
+        }
         self.model
             .mass_matrix(q, &mut self.m)
             .map_err(|e| Fault::new(e.message))?;

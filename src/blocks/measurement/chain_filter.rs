@@ -216,9 +216,12 @@ impl Block for ChainFilter {
         self.step_into(u);
         self.next_for.copy_from_slice(u);
         self.next_valid = true;
-        for j in 0..n {
-            for (yj, next) in y.get_mut(j).iter_mut().zip(self.next.chunks_exact(n)) {
-                *yj = next[j];
+        // the outputs are port-major (derivative j of component i at
+        // j*dim + i), the state component-major
+        let (out, dim) = (y.all_mut(), u.len());
+        for (i, next) in self.next.chunks_exact(n).enumerate() {
+            for (j, v) in next.iter().enumerate() {
+                out[j * dim + i] = *v;
             }
         }
         Ok(())

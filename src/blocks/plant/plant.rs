@@ -199,8 +199,8 @@ impl Block for Plant {
         } else {
             u.get(0)
         };
-        if let Some(s) = non_finite("u", u) {
-            return Err(Fault::new(format!("input {s} is not finite")));
+        if !all_finite(u) {
+            return Err(self.not_finite_input(u));
         }
         self.model
             .mass_matrix(&self.q, &mut self.m)
@@ -220,29 +220,71 @@ impl Block for Plant {
         } else {
             self.solver.solve(&mut self.m, &mut self.acc)
         };
-        solved.map_err(|e| {
-            Fault::new(format!(
-                "the mass matrix at q = {:?} cannot be inverted: {e}",
-                self.q
-            ))
-        })?;
-        if let Some(s) = non_finite("qdd", &self.acc) {
-            return Err(Fault::new(format!(
-                "the acceleration {s} is not finite (q = {:?}, qd = {:?}, u = {u:?})",
-                self.q, self.qd
-            )));
+        if let Err(e) = solved {
+            return Err(self.singular(e));
         }
-        for i in 0..self.q.len() {
-            self.next_q[i] = self.q[i] + self.dt * self.qd[i];
-            self.next_qd[i] = self.qd[i] + self.dt * self.acc[i];
+        if !all_finite(&self.acc) {
+            return Err(self.not_finite_acceleration(u));
         }
-        if let Some(s) = non_finite("q", &self.next_q).or_else(|| non_finite("qd", &self.next_qd)) {
-            return Err(Fault::new(format!("the next state {s} is not finite")));
+        let dt = self.dt;
+        let mut finite = true;
+        for (((q, qd), nq), (nqd, a)) in self
+            .q
+            .iter()
+            .zip(&self.qd)
+            .zip(&mut self.next_q)
+            .zip(self.next_qd.iter_mut().zip(&self.acc))
+        {
+            *nq = q + dt * qd;
+            *nqd = qd + dt * a;
+            finite &= nq.is_finite() & nqd.is_finite();
+        }
+        if !finite {
+            return Err(self.not_finite_state());
         }
         std::mem::swap(&mut self.q, &mut self.next_q);
         std::mem::swap(&mut self.qd, &mut self.next_qd);
-        self.qdd.copy_from_slice(&self.acc);
+        std::mem::swap(&mut self.qdd, &mut self.acc);
         Ok(())
+    }
+}
+
+/// Whether every value is finite (no branch per value).
+#[inline]
+fn all_finite(v: &[f64]) -> bool {
+    v.iter().fold(true, |ok, x| ok & x.is_finite())
+}
+
+impl Plant {
+    #[cold]
+    fn not_finite_input(&self, u: &[f64]) -> Fault {
+        let s = non_finite("u", u).unwrap_or_default();
+        Fault::new(format!("input {s} is not finite"))
+    }
+
+    #[cold]
+    fn singular(&self, e: crate::linalg::Singular) -> Fault {
+        Fault::new(format!(
+            "the mass matrix at q = {:?} cannot be inverted: {e}",
+            self.q
+        ))
+    }
+
+    #[cold]
+    fn not_finite_acceleration(&self, u: &[f64]) -> Fault {
+        let s = non_finite("qdd", &self.acc).unwrap_or_default();
+        Fault::new(format!(
+            "the acceleration {s} is not finite (q = {:?}, qd = {:?}, u = {u:?})",
+            self.q, self.qd
+        ))
+    }
+
+    #[cold]
+    fn not_finite_state(&self) -> Fault {
+        let s = non_finite("q", &self.next_q)
+            .or_else(|| non_finite("qd", &self.next_qd))
+            .unwrap_or_default();
+        Fault::new(format!("the next state {s} is not finite"))
     }
 }
 
