@@ -134,6 +134,44 @@ fn main() {
         100.0 * (1.0 - s13 / g13)
     );
     rows.push(vec![s13, h13b, rs]);
+    // each block's cost in context: the graph with a second copy of the
+    // block (same inputs, outputs unused) minus the graph
+    println!("fig13, marginal cost of each block (a copy added; logging off):");
+    let mut marginal = Vec::new();
+    let path = format!(
+        "{}/graphs/fig13_springs_affine.ron",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let base = Graph::load(&path).unwrap();
+    for b in &base.blocks {
+        let mut g = base.clone();
+        let copy = format!("{}_copy", b.name);
+        g.blocks.push(fpiac::engine::NamedBlock {
+            name: copy.clone(),
+            block: b.block.clone(),
+        });
+        let prefix = format!("{}.", b.name);
+        let extra: Vec<_> = base
+            .wires
+            .iter()
+            .filter_map(|w| {
+                let port = w.to.strip_prefix(&prefix)?;
+                Some((w.from.clone(), format!("{copy}.{port}")))
+            })
+            .collect();
+        for (from, to) in extra {
+            g.connect(&from, &to);
+        }
+        let mut with = g.build().unwrap();
+        with.set_recording(false);
+        let mut plain = base.clone().build().unwrap();
+        plain.set_recording(false);
+        let cycles = plain.cycles() as f64;
+        let (tw, tp, _) = alternate(cycles, || graph_run(&mut with), || graph_run(&mut plain));
+        println!("  {:15} {:6.1} ns/cycle", b.name, tw - tp);
+        marginal.push(vec![tw - tp]);
+    }
+    timing::write_csv("marginal.csv", "fig13_block_ns_per_cycle", &marginal);
     let rate = 1e9 / g13;
     println!(
         "fig13 logging off: {:.3} M cycles/s (target >= 1 M: {})",

@@ -7,8 +7,9 @@
 //! valgrind --tool=callgrind target/release/examples/profile fig13 fused 1
 //! ```
 //!
-//! Arguments: `fig13` or `fig05`, `graph` or `fused`, the number of rounds
-//! (default 1; each round is one full run of 10,000 cycles).
+//! Arguments: `fig13`, `fig05` or a graph file (`graph` only), `graph` or
+//! `fused`, the number of rounds (default 1; each round is one full run).
+//! Prints the time per cycle.
 
 #[path = "../benches/common/fused.rs"]
 mod fused;
@@ -23,16 +24,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let file = match figure {
         "fig13" => "graphs/fig13_springs_affine.ron",
         "fig05" => "graphs/fig05_corrupted_arm.ron",
-        other => return Err(format!("unknown figure `{other}` (fig13 or fig05)").into()),
+        other if other.ends_with(".ron") => other,
+        other => {
+            return Err(format!("unknown figure `{other}` (fig13, fig05 or a .ron file)").into());
+        }
     };
     match what {
         "graph" => {
             let mut sim = Graph::load(file)?.build()?;
             sim.set_recording(false);
+            let t = std::time::Instant::now();
             for _ in 0..rounds {
                 sim.reset();
                 sim.run()?;
             }
+            let per = t.elapsed().as_secs_f64() / (rounds * sim.cycles()).max(1) as f64;
+            println!("{:.1} ns/cycle", per * 1e9);
         }
         "fused" => {
             for _ in 0..rounds {
