@@ -8,7 +8,12 @@
 //! Graph and baseline runs alternate, `ROUNDS` times; medians are printed
 //! (the machine is shared, so single runs are noisy).
 //!
-//! `cargo bench --bench ratio` (`FPIAC_PERF_DOCS=1` writes docs/perf/ratio.csv)
+//! It also times Fig. 13 against the same blocks without the engine
+//! (`common/static_fig13.rs`) and each block's marginal cost in the graph.
+//!
+//! `cargo bench --bench ratio` (`FPIAC_PERF_DOCS=1` writes docs/perf/ratio.csv:
+//! rows Fig. 13, Fig. 5, then Fig. 13 graph / static dispatch in the same
+//! three columns; marginal.csv: one row per Fig. 13 block in graph order)
 
 #[path = "common/fused.rs"]
 mod fused;
@@ -105,11 +110,14 @@ fn main() {
         );
         rows.push(vec![g, h, r]);
     }
-    // where the ratio goes: the same blocks without the engine
+    // where the ratio goes: the same blocks without the engine, alternated
+    // with the graph itself
     let mut st = static_fig13::StaticFig13::new();
-    let mut f13b = fused::Fig13::new();
-    let (s13, h13b, rs) = alternate(
+    let mut sim13 = load("fig13_springs_affine");
+    sim13.set_recording(false);
+    let (g13b, s13, rgs) = alternate(
         st.cycles as f64,
+        || graph_run(&mut sim13),
         || {
             seconds(|| {
                 st.reset();
@@ -119,21 +127,11 @@ fn main() {
                 .unwrap();
             })
         },
-        || {
-            seconds(|| {
-                f13b.reset();
-                f13b.run(|r| {
-                    std::hint::black_box(r);
-                })
-                .unwrap();
-            })
-        },
     );
     println!(
-        "fig13 static dispatch (the same blocks, no engine): {s13:7.1} ns/cycle, hand-fused {h13b:7.1} ns/cycle, ratio {rs:.3}; engine share of the graph {:.0}%",
-        100.0 * (1.0 - s13 / g13)
+        "fig13 graph {g13b:7.1} ns/cycle, static dispatch (the same blocks, no engine) {s13:7.1} ns/cycle: graph / static {rgs:.3}"
     );
-    rows.push(vec![s13, h13b, rs]);
+    rows.push(vec![g13b, s13, rgs]);
     // each block's cost in context: the graph with a second copy of the
     // block (same inputs, outputs unused) minus the graph
     println!("fig13, marginal cost of each block (a copy added; logging off):");

@@ -239,7 +239,9 @@ fn arm_graph(n: usize, duration: f64) -> Graph {
     g
 }
 
-const DOFS: [usize; 15] = [2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 160, 200];
+const DOFS: [usize; 17] = [
+    2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 72, 80, 96, 128, 160, 200,
+];
 
 /// Median ns per solve of the arm's mass matrix at a fixed pose.
 fn solve_ns(n: usize, faer: bool) -> f64 {
