@@ -81,10 +81,14 @@ pub struct Kinematic {
     pub e_int: Vec<f64>,
     #[serde(skip)]
     coeff: Vec<f64>,
-    /// Per coefficient, the input ports `(nominal, measured)` of its error,
-    /// or `None` for the integral of the error.
+    /// The coefficient of the integral of the error (base `Integral`; the
+    /// first term), if any.
     #[serde(skip)]
-    terms: Vec<(f64, Option<(usize, usize)>)>,
+    integral: Option<f64>,
+    /// The other terms in order: coefficient and the input ports
+    /// `(nominal, measured)` of the error derivative it multiplies.
+    #[serde(skip)]
+    terms: Vec<(f64, usize, usize)>,
     /// The input port of the nominal highest derivative.
     #[serde(skip)]
     top: usize,
@@ -111,6 +115,7 @@ impl Kinematic {
             base,
             e_int: Vec::new(),
             coeff: Vec::new(),
+            integral: None,
             terms: Vec::new(),
             top: 0,
             dt: 0.0,
@@ -262,14 +267,12 @@ impl Block for Kinematic {
         self.coeff = self.coefficients();
         let (b, j0, nc) = (self.base.order(), self.lowest(), self.nominal_count());
         self.top = nc - 1;
+        self.integral = (b < 0).then(|| self.coeff[0]);
         self.terms = (0..self.coeff.len())
-            .map(|i| {
+            .filter_map(|i| {
                 let order = b + i as i32;
-                let ports = (order >= 0).then(|| {
-                    let j = order as usize;
-                    (j - j0, nc + j - j0)
-                });
-                (self.coeff[i], ports)
+                let j = usize::try_from(order).ok()?;
+                Some((self.coeff[i], j - j0, nc + j - j0))
             })
             .collect();
         self.e_int = if self.base == Base::Integral {
@@ -289,29 +292,24 @@ impl Block for Kinematic {
         if let [d] = y {
             // one component (the paper's instances): one accumulator
             let mut acc = u.get(self.top)[0];
-            for &(c, ports) in &self.terms {
-                let e = match ports {
-                    None => self.e_int[0],
-                    Some((n, m)) => u.get(n)[0] - u.get(m)[0],
-                };
-                acc += c * e;
+            if let Some(c) = self.integral {
+                acc += c * self.e_int[0];
+            }
+            for &(c, n, m) in &self.terms {
+                acc += c * (u.get(n)[0] - u.get(m)[0]);
             }
             *d = acc;
             return Ok(());
         }
         y.copy_from_slice(u.get(self.top));
-        for &(c, ports) in &self.terms {
-            match ports {
-                None => {
-                    for (d, e) in y.iter_mut().zip(&self.e_int) {
-                        *d += c * e;
-                    }
-                }
-                Some((n, m)) => {
-                    for (d, (qn, q)) in y.iter_mut().zip(u.get(n).iter().zip(u.get(m))) {
-                        *d += c * (qn - q);
-                    }
-                }
+        if let Some(c) = self.integral {
+            for (d, e) in y.iter_mut().zip(&self.e_int) {
+                *d += c * e;
+            }
+        }
+        for &(c, n, m) in &self.terms {
+            for (d, (qn, q)) in y.iter_mut().zip(u.get(n).iter().zip(u.get(m))) {
+                *d += c * (qn - q);
             }
         }
         Ok(())

@@ -28,7 +28,10 @@ pub(crate) fn trajectory_outputs(dim: usize, kind: Kind) -> Vec<OutputPort> {
 /// Writes component `i` of the four outputs from its jet `[q, qd, qdd, qddd]`.
 #[inline]
 pub(crate) fn write_jet(y: &mut Outputs<'_>, i: usize, jet: [f64; 4]) {
+    // the four ports have one dimension n: port j is out[j*n..(j+1)*n]
+    let out = y.all_mut();
+    let n = out.len() / 4;
     for (order, v) in jet.into_iter().enumerate() {
-        y.get_mut(order)[i] = v;
+        out[order * n + i] = v;
     }
 }
