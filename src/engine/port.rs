@@ -107,8 +107,12 @@ impl<'a> Inputs<'a> {
         }
     }
 
-    /// A view of a buffer given as `lo` (positions `0..lo.len()`) and `hi`
-    /// (positions from `hi_start` on); no range may straddle the gap.
+    /// A view of a buffer given in two pieces, `lo` (positions
+    /// `0..lo.len()`) and `hi` (positions from `hi_start` on), split at
+    /// `ranges`. This is how the engine hands a block its inputs while the
+    /// block writes its outputs into the gap between the pieces. Every range
+    /// must lie in one piece: [`Inputs::get`] panics on a range that
+    /// straddles the gap or runs past a piece.
     pub fn split(
         lo: &'a [f64],
         hi: &'a [f64],
