@@ -79,17 +79,46 @@ const NOT_FINITE: Singular = Singular {
     threshold: f64::NAN,
 };
 
-/// [`solve_fixed`] on a copy of `a` (row-major on the stack), written back,
-/// so that the result and the overwritten `a` are those of the general
-/// elimination, bit for bit.
+/// `a` (`N x N`) as a row-major stack array.
 #[inline]
-fn via_fixed<const N: usize>(a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
+fn to_array<const N: usize>(a: &DMatrix<f64>) -> [[f64; N]; N] {
     let mut m = [[0.0; N]; N];
     for (c, col) in a.as_slice().chunks_exact(N).enumerate() {
         for (r, v) in col.iter().enumerate() {
             m[r][c] = *v;
         }
     }
+    m
+}
+
+/// Solves `a x = b` for an `N x N` matrix on stack copies, leaving `a`
+/// unchanged: `b` holds `x` on success. The same operations as
+/// [`solve_in_place`] (which does this for `N <= 4` and writes the factor
+/// back), so the same `x` and the same errors, bit for bit.
+///
+/// # Panics
+///
+/// If `a` is not `N x N` or `b.len() != N`.
+#[inline]
+pub fn solve_stack<const N: usize>(a: &DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
+    assert!(
+        a.nrows() == N && a.ncols() == N && b.len() == N,
+        "solve_stack: wrong dimensions"
+    );
+    let mut m = to_array::<N>(a);
+    let mut x = [0.0; N];
+    x.copy_from_slice(b);
+    let res = solve_fixed(&mut m, &mut x);
+    b.copy_from_slice(&x);
+    res
+}
+
+/// [`solve_fixed`] on a copy of `a` (row-major on the stack), written back,
+/// so that the result and the overwritten `a` are those of the general
+/// elimination, bit for bit.
+#[inline]
+fn via_fixed<const N: usize>(a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
+    let mut m = to_array::<N>(a);
     let mut x = [0.0; N];
     x.copy_from_slice(b);
     let res = solve_fixed(&mut m, &mut x);

@@ -4,8 +4,8 @@
 
 use fpiac::blocks::{AbstractRotation, ChainFilter, InverseDynamics, Kinematic, Plant, Sum};
 use fpiac::engine::{Block, Kind, Probe, Signal};
-use fpiac::linalg::{solve_diagonal, solve_in_place};
-use fpiac::models::{CoupledSprings, DomainError, Model};
+use fpiac::linalg::{solve_diagonal, solve_in_place, solve_stack};
+use fpiac::models::{Arm3, CoupledSprings, DomainError, Model};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
@@ -207,5 +207,103 @@ fn fixed_size_rotations_equal_the_generic_rotation() {
         let y = probe.output(&[&x, &p, &r]).unwrap();
         assert_eq!(y[0], c[..n].to_vec(), "n = {n}");
         assert_eq!(y[1], vec![phi], "n = {n}");
+    }
+}
+
+/// A few arm states (radians, rad/s) and accelerations.
+fn arm_states() -> Vec<([f64; 3], [f64; 3], [f64; 2])> {
+    vec![
+        ([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0]),
+        ([0.3, -0.7, 1.1], [0.5, -0.2, 0.9], [1.5, -2.0]),
+        ([2.0, 1.2, -2.5], [-1.0, 3.0, 0.1], [-0.3, 4.0]),
+    ]
+}
+
+#[test]
+fn small_inverse_dynamics_equals_solve_in_place_bit_for_bit() {
+    // n = 3 runs on stack arrays; the reference is the system of the block's
+    // docs solved by solve_in_place
+    let model = Arm3::approximate();
+    let block = InverseDynamics::new(Box::new(model.clone()), vec![0, 2], vec![0, 1]);
+    let types = [
+        Signal::new(3, Kind::Position),
+        Signal::new(3, Kind::Velocity),
+        Signal::new(2, Kind::Acceleration),
+    ];
+    let mut p = Probe::new(block, &types, DT).unwrap();
+    for (q, qd, qdd) in arm_states() {
+        let y = p.output(&[&q, &qd, &qdd]).unwrap();
+        let mut m = DMatrix::zeros(3, 3);
+        let mut h = vec![0.0; 3];
+        model.mass_matrix(&q, &mut m).unwrap();
+        model.bias(&q, &qd, &mut h).unwrap();
+        let mut x: Vec<f64> = (0..3)
+            .map(|r| {
+                let mut s = -h[r];
+                s -= m[(r, 0)] * qdd[0];
+                s -= m[(r, 2)] * qdd[1];
+                s
+            })
+            .collect();
+        // unknowns: qdd of coordinate 1, then u on coordinates 0 and 1
+        let mut a = DMatrix::zeros(3, 3);
+        for r in 0..3 {
+            a[(r, 0)] = m[(r, 1)];
+        }
+        a[(0, 1)] = -1.0;
+        a[(1, 2)] = -1.0;
+        solve_in_place(&mut a, &mut x).unwrap();
+        assert_eq!(y[0], x[1..].to_vec(), "u at q = {q:?}");
+        assert_eq!(y[1], vec![x[0]], "qdd_free at q = {q:?}");
+    }
+}
+
+#[test]
+fn small_plant_equals_solve_in_place_bit_for_bit() {
+    let model = Arm3::exact();
+    for (q, qd, u) in arm_states() {
+        let plant = Plant::new(Box::new(model.clone()), vec![0, 1], q.to_vec(), qd.to_vec());
+        let mut p = Probe::new(plant, &[Signal::new(2, Kind::Force)], DT).unwrap();
+        p.step(&[&u]).unwrap();
+        let qdd = p.output(&[&u]).unwrap()[2].clone();
+        let mut m = DMatrix::zeros(3, 3);
+        let mut acc = vec![0.0; 3];
+        model.mass_matrix(&q, &mut m).unwrap();
+        model.bias(&q, &qd, &mut acc).unwrap();
+        for a in &mut acc {
+            *a = -*a;
+        }
+        acc[0] += u[0];
+        acc[1] += u[1];
+        solve_in_place(&mut m, &mut acc).unwrap();
+        assert_eq!(qdd, acc, "q0 = {q:?}");
+    }
+}
+
+#[test]
+fn solve_stack_equals_solve_in_place_and_fails_alike() {
+    let matrices: [&[f64]; 4] = [
+        &[4.0, 1.0, 2.0, 3.0],
+        &[1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.5, 7.0, 1.0],
+        &[1.0, 2.0, 2.0, 4.0],
+        &[
+            3.0, 0.1, 0.0, 2.0, 0.1, 5.0, 1.0, 0.0, 0.0, 1.0, 4.0, 0.3, 2.0, 0.0, 0.3, 6.0,
+        ],
+    ];
+    for v in matrices {
+        let n = (v.len() as f64).sqrt() as usize;
+        let a = DMatrix::from_column_slice(n, n, v);
+        let b: Vec<f64> = (0..n).map(|i| 0.5 + i as f64).collect();
+        let (mut x1, mut x2) = (b.clone(), b.clone());
+        let r1 = match n {
+            2 => solve_stack::<2>(&a, &mut x1),
+            3 => solve_stack::<3>(&a, &mut x1),
+            _ => solve_stack::<4>(&a, &mut x1),
+        };
+        let r2 = solve_in_place(&mut a.clone(), &mut x2);
+        assert_eq!(r1, r2, "{v:?}");
+        if r1.is_ok() {
+            assert_eq!(x1, x2, "{v:?}");
+        }
     }
 }

@@ -5,7 +5,7 @@ use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
 };
-use crate::linalg::{LinearSolver, PIVOT_TOLERANCE, Singular, solve_in_place};
+use crate::linalg::{LinearSolver, PIVOT_TOLERANCE, Singular, solve_fixed, solve_in_place};
 use crate::models::{Model, check_indices, check_model};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -131,6 +131,38 @@ impl InverseDynamics {
                 return Err(self.singular(q, j, d, threshold));
             }
             *y = self.x[f] / d;
+        }
+        Ok(())
+    }
+
+    /// The mixed system for `n = N` on the stack: the matrix of
+    /// [`system_matrix`] as an array, solved by [`solve_fixed`] (what
+    /// [`crate::linalg::LinearSolver`] does for `n <= 4`, without the
+    /// `DMatrix` copies; the same values bit for bit).
+    #[inline]
+    fn small_output<const N: usize>(
+        &mut self,
+        q: &[f64],
+        y: &mut Outputs<'_>,
+    ) -> Result<(), Fault> {
+        let nf = self.free.len();
+        let mut a = [[0.0; N]; N];
+        for (j, &c) in self.free.iter().enumerate() {
+            for (r, row) in a.iter_mut().enumerate() {
+                row[j] = self.m[(r, c)];
+            }
+        }
+        for (j, &c) in self.actuated.iter().enumerate() {
+            a[c][nf + j] = -1.0;
+        }
+        let mut x = [0.0; N];
+        x.copy_from_slice(&self.x[..N]);
+        if let Err(e) = solve_fixed(&mut a, &mut x) {
+            return Err(self.unsolvable(q, e));
+        }
+        y.get_mut(0).copy_from_slice(&x[nf..]);
+        if nf > 0 {
+            y.get_mut(1).copy_from_slice(&x[..nf]);
         }
         Ok(())
     }
@@ -327,6 +359,12 @@ impl Block for InverseDynamics {
         }
         if self.decoupled {
             return self.decoupled_output(q, y);
+        }
+        match n {
+            2 => return self.small_output::<2>(q, y),
+            3 => return self.small_output::<3>(q, y),
+            4 => return self.small_output::<4>(q, y),
+            _ => {}
         }
         system_matrix(&self.m, &self.free, &self.actuated, &mut self.a);
         if let Err(e) = self.solver.solve(&mut self.a, &mut self.x) {

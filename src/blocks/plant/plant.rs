@@ -4,7 +4,7 @@ use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
 };
-use crate::linalg::{LinearSolver, solve_diagonal};
+use crate::linalg::{LinearSolver, solve_diagonal, solve_stack};
 use crate::models::{Model, check_indices, check_model};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -215,10 +215,12 @@ impl Block for Plant {
         for (&i, &ui) in self.actuated.iter().zip(u) {
             self.acc[i] += ui;
         }
-        let solved = if self.diagonal {
-            solve_diagonal(&self.m, &mut self.acc)
-        } else {
-            self.solver.solve(&mut self.m, &mut self.acc)
+        let solved = match (self.diagonal, self.acc.len()) {
+            (true, _) => solve_diagonal(&self.m, &mut self.acc),
+            (false, 2) => solve_stack::<2>(&self.m, &mut self.acc),
+            (false, 3) => solve_stack::<3>(&self.m, &mut self.acc),
+            (false, 4) => solve_stack::<4>(&self.m, &mut self.acc),
+            (false, _) => self.solver.solve(&mut self.m, &mut self.acc),
         };
         if let Err(e) = solved {
             return Err(self.singular(e));
