@@ -5,7 +5,8 @@
 //! - (b) graph size: K independent copies of the Fig. 13 loop, K = 1..1000;
 //! - (c) degrees of freedom: an N-link planar arm under `InverseDynamics`
 //!   (Fig. 3's FPI-MRAC structure), N = 2..200, and the dense solvers
-//!   (elimination vs faer's LU) to find the crossover;
+//!   (elimination vs faer's LU) to find the crossover, and fpiac's
+//!   fixed-size elimination against nalgebra's fixed-size LU for N = 2..8;
 //! - (d) sweeps: full Fig. 13 runs per second on 1 and 2 threads.
 //!
 //! Every series is printed, written as CSV and rendered as SVG (into
@@ -23,7 +24,7 @@ use fpiac::blocks::{
     AbstractRotation, ChainFilter, Delay, GaussianNoise, InverseDynamics, Kinematic, Plant, Sine,
 };
 use fpiac::engine::{Graph, Simulation};
-use fpiac::linalg::{FAER_MIN_DIM, LinearSolver, solve_in_place};
+use fpiac::linalg::{FAER_MIN_DIM, LinearSolver, solve_in_place, solve_stack};
 use fpiac::models::{LinkMass, Model, PlanarArm};
 use nalgebra::DMatrix;
 use svg::{Plot, Series};
@@ -243,6 +244,52 @@ const DOFS: [usize; 17] = [
     2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 72, 80, 96, 128, 160, 200,
 ];
 
+/// Median ns of `f` over `reps` calls (7 samples).
+fn per_call_ns(reps: usize, f: &mut dyn FnMut()) -> f64 {
+    let mut t: Vec<f64> = (0..7)
+        .map(|_| {
+            seconds(|| {
+                for _ in 0..reps {
+                    f();
+                }
+            }) / reps as f64
+                * 1e9
+        })
+        .collect();
+    median(&mut t)
+}
+
+/// Median ns per solve of the arm's `N x N` mass matrix at a fixed pose on
+/// the stack: fpiac's fixed-size elimination (`linalg::solve_stack`) and
+/// nalgebra's fixed-size LU (`SMatrix::lu`, partial pivoting). A macro: the
+/// nalgebra decomposition needs a concrete `N`.
+macro_rules! small_solve_ns {
+    ($n:literal) => {{
+        const N: usize = $n;
+        let arm = PlanarArm::uniform(N, 1.0 / N as f64, 1.0 / N as f64, 9.81, LinkMass::Rod);
+        let q: Vec<f64> = (0..N).map(|i| 0.3 * (i as f64).sin()).collect();
+        let mut m0 = DMatrix::zeros(N, N);
+        arm.mass_matrix(&q, &mut m0).unwrap();
+        let s0 = nalgebra::SMatrix::<f64, N, N>::from_fn(|r, c| m0[(r, c)]);
+        let b0: Vec<f64> = (0..N).map(|i| 1.0 + i as f64).collect();
+        let sb0 = nalgebra::SVector::<f64, N>::from_fn(|i, _| b0[i]);
+        let mut b = b0.clone();
+        let ours = per_call_ns(200_000, &mut || {
+            b.copy_from_slice(&b0);
+            solve_stack::<N>(std::hint::black_box(&m0), &mut b).unwrap();
+            std::hint::black_box(&b);
+        });
+        let mut sb = sb0;
+        let theirs = per_call_ns(200_000, &mut || {
+            sb = sb0;
+            let lu = std::hint::black_box(s0).lu();
+            assert!(lu.solve_mut(&mut sb));
+            std::hint::black_box(&sb);
+        });
+        (ours, theirs)
+    }};
+}
+
 /// Median ns per solve of the arm's mass matrix at a fixed pose.
 fn solve_ns(n: usize, faer: bool) -> f64 {
     let arm = PlanarArm::uniform(n, 1.0 / n as f64, 1.0 / n as f64, 9.81, LinkMass::Rod);
@@ -291,6 +338,25 @@ fn dof() {
         );
         rows.push(vec![n as f64, t, ge, fa]);
     }
+    println!("  small systems on the stack (one solve of the arm's mass matrix):");
+    let mut small = Vec::new();
+    for (n, (ours, theirs)) in [
+        (2, small_solve_ns!(2)),
+        (3, small_solve_ns!(3)),
+        (4, small_solve_ns!(4)),
+        (6, small_solve_ns!(6)),
+        (8, small_solve_ns!(8)),
+    ] {
+        println!(
+            "  N = {n}: fpiac fixed-size elimination {ours:6.1} ns, nalgebra fixed-size LU {theirs:6.1} ns"
+        );
+        small.push(vec![n as f64, ours, theirs]);
+    }
+    write_csv(
+        "small_solvers.csv",
+        "dof,fpiac_fixed_ns_per_solve,nalgebra_fixed_lu_ns_per_solve",
+        &small,
+    );
     let cross = rows.iter().find(|r| r[3] < r[2]).map(|r| r[0]);
     match cross {
         Some(n) => println!(
