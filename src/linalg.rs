@@ -79,16 +79,24 @@ const NOT_FINITE: Singular = Singular {
     threshold: f64::NAN,
 };
 
-/// `a` (`N x N`) as a row-major stack array.
+/// [`solve_fixed`] on a row-major stack copy of `a` (`N x N`): `b` holds `x`
+/// on success; returns the eliminated copy with the result.
 #[inline]
-fn to_array<const N: usize>(a: &DMatrix<f64>) -> [[f64; N]; N] {
+fn solve_copy<const N: usize>(
+    a: &DMatrix<f64>,
+    b: &mut [f64],
+) -> ([[f64; N]; N], Result<(), Singular>) {
     let mut m = [[0.0; N]; N];
     for (c, col) in a.as_slice().chunks_exact(N).enumerate() {
         for (r, v) in col.iter().enumerate() {
             m[r][c] = *v;
         }
     }
-    m
+    let mut x = [0.0; N];
+    x.copy_from_slice(b);
+    let res = solve_fixed(&mut m, &mut x);
+    b.copy_from_slice(&x);
+    (m, res)
 }
 
 /// Solves `a x = b` for an `N x N` matrix on stack copies, leaving `a`
@@ -105,29 +113,20 @@ pub fn solve_stack<const N: usize>(a: &DMatrix<f64>, b: &mut [f64]) -> Result<()
         a.nrows() == N && a.ncols() == N && b.len() == N,
         "solve_stack: wrong dimensions"
     );
-    let mut m = to_array::<N>(a);
-    let mut x = [0.0; N];
-    x.copy_from_slice(b);
-    let res = solve_fixed(&mut m, &mut x);
-    b.copy_from_slice(&x);
-    res
+    solve_copy::<N>(a, b).1
 }
 
-/// [`solve_fixed`] on a copy of `a` (row-major on the stack), written back,
-/// so that the result and the overwritten `a` are those of the general
+/// [`solve_copy`] with the eliminated copy written back into `a`, so that
+/// the result and the overwritten `a` are those of the general
 /// elimination, bit for bit.
 #[inline]
 fn via_fixed<const N: usize>(a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
-    let mut m = to_array::<N>(a);
-    let mut x = [0.0; N];
-    x.copy_from_slice(b);
-    let res = solve_fixed(&mut m, &mut x);
+    let (m, res) = solve_copy::<N>(a, b);
     for (c, col) in a.as_mut_slice().chunks_exact_mut(N).enumerate() {
         for (r, v) in col.iter_mut().enumerate() {
             *v = m[r][c];
         }
     }
-    b.copy_from_slice(&x);
     res
 }
 
@@ -311,10 +310,13 @@ pub const FAER_MIN_DIM: usize = 64;
 /// faer's LU with partial pivoting (sequential), whose pivots are checked
 /// against the same relative tolerance ([`PIVOT_TOLERANCE`] times the
 /// largest entry), so a singular system gives the same kind of [`Singular`]
-/// error.
+/// error. Up to `n = 4` it solves on stack copies ([`solve_stack`]), and a
+/// solver made with [`LinearSolver::diagonal`] divides ([`solve_diagonal`]);
+/// both give what [`solve_in_place`] gives, bit for bit.
 pub struct LinearSolver {
     n: usize,
     faer: Option<FaerLu>,
+    diagonal: bool,
 }
 
 /// faer's workspace for one size.
@@ -348,7 +350,21 @@ impl LinearSolver {
                 stack: vec![std::mem::MaybeUninit::uninit(); req.unaligned_bytes_required()],
             }
         });
-        LinearSolver { n, faer }
+        LinearSolver {
+            n,
+            faer,
+            diagonal: false,
+        }
+    }
+
+    /// A solver for diagonal matrices of dimension `n` (only the diagonal
+    /// is read; [`solve_diagonal`]).
+    pub fn diagonal(n: usize) -> Self {
+        LinearSolver {
+            n,
+            faer: None,
+            diagonal: true,
+        }
     }
 
     /// The dimension the solver was made for.
@@ -361,16 +377,26 @@ impl LinearSolver {
         self.faer.is_some()
     }
 
-    /// Solves `a x = b` in place (`b` becomes `x`, `a` is overwritten by a
-    /// factorisation). Does not allocate.
+    /// Solves `a x = b` in place (`b` becomes `x`; afterwards `a` holds a
+    /// factorisation, or is unchanged for `n <= 4` and diagonal solvers).
+    /// Does not allocate.
     ///
     /// # Panics
     ///
     /// If `a` is not `n x n` or `b` has not `n` components.
     pub fn solve(&mut self, a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
         use faer::linalg::lu::partial_pivoting::{factor, solve};
+        if self.diagonal {
+            return solve_diagonal(a, b);
+        }
         let Some(w) = &mut self.faer else {
-            return solve_in_place(a, b);
+            return match self.n {
+                1 => solve_stack::<1>(a, b),
+                2 => solve_stack::<2>(a, b),
+                3 => solve_stack::<3>(a, b),
+                4 => solve_stack::<4>(a, b),
+                _ => solve_in_place(a, b),
+            };
         };
         let n = self.n;
         assert!(
@@ -412,9 +438,10 @@ impl LinearSolver {
 
 impl Clone for LinearSolver {
     fn clone(&self) -> Self {
-        match &self.faer {
-            None => LinearSolver::with_threshold(self.n, usize::MAX),
-            Some(_) => LinearSolver::with_threshold(self.n, 0),
+        match (&self.faer, self.diagonal) {
+            (_, true) => LinearSolver::diagonal(self.n),
+            (None, false) => LinearSolver::with_threshold(self.n, usize::MAX),
+            (Some(_), false) => LinearSolver::with_threshold(self.n, 0),
         }
     }
 }
@@ -424,6 +451,7 @@ impl fmt::Debug for LinearSolver {
         f.debug_struct("LinearSolver")
             .field("n", &self.n)
             .field("faer", &self.faer.is_some())
+            .field("diagonal", &self.diagonal)
             .finish()
     }
 }

@@ -47,6 +47,14 @@ pub(crate) fn check_finite(name: &str, v: f64, problems: &mut Vec<ParamProblem>)
     }
 }
 
+/// Whether every value is finite (no branch per value: the loop
+/// vectorises). The blocks' hot-path input checks; the messages naming the
+/// first bad value are built only when it fails.
+#[inline]
+pub(crate) fn all_finite(v: &[f64]) -> bool {
+    v.iter().fold(true, |ok, x| ok & x.is_finite())
+}
+
 /// The type of the `order`-th derivative of a signal of kind `kind`
 /// (`scalar` past `jerk`).
 pub(crate) fn derivative_signal(dim: usize, kind: Kind, order: usize) -> Signal {

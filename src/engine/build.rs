@@ -587,12 +587,11 @@ fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadError> {
             problems.push(c.src.at_line(line, format!("{}: {m}", c.label(b))));
         }
         let end = out_start[b] + out_ranges[b].last().map_or(0, |r| r.1);
-        io.push(BlockIo {
+        io.push(BlockIo::new(
             in_ranges,
-            out: (out_start[b], end),
-            out_ranges: out_ranges[b].clone(),
-            out_buf: Vec::new(),
-        });
+            (out_start[b], end),
+            out_ranges[b].clone(),
+        ));
     }
     if !problems.is_empty() {
         return Err(LoadError { problems });

@@ -27,10 +27,25 @@ pub(crate) struct BlockIo {
 }
 
 impl BlockIo {
-    /// Whether an input reads the block's own outputs.
-    pub fn reads_own_outputs(&self) -> bool {
-        let (o0, o1) = self.out;
-        self.in_ranges.iter().any(|&(a, e)| a < o1 && o0 < e)
+    /// The buffers of a block, with `out_buf` allocated only if an input
+    /// reads the block's own outputs.
+    pub fn new(
+        in_ranges: Vec<(usize, usize)>,
+        out: (usize, usize),
+        out_ranges: Vec<(usize, usize)>,
+    ) -> Self {
+        let (o0, o1) = out;
+        let reads_own = in_ranges.iter().any(|&(a, e)| a < o1 && o0 < e);
+        BlockIo {
+            in_ranges,
+            out,
+            out_ranges,
+            out_buf: if reads_own {
+                vec![0.0; o1 - o0]
+            } else {
+                Vec::new()
+            },
+        }
     }
 }
 
@@ -142,14 +157,6 @@ impl Simulation {
         let stateful = (0..parts.blocks.len())
             .filter(|&b| parts.blocks[b].has_state())
             .collect();
-        let mut io = parts.io;
-        for b in &mut io {
-            b.out_buf = if b.reads_own_outputs() {
-                vec![0.0; b.out.1 - b.out.0]
-            } else {
-                Vec::new()
-            };
-        }
         let mut sim = Simulation {
             name: parts.name,
             dt: parts.dt,
@@ -159,7 +166,7 @@ impl Simulation {
             names: parts.names,
             types: parts.types,
             ports: parts.ports,
-            io,
+            io: parts.io,
             order: parts.order,
             stateful,
             signals: vec![0.0; parts.signal_len],

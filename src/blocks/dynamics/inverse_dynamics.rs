@@ -1,6 +1,7 @@
 //! `InverseDynamics`: the model's equations solved for forces and free
 //! accelerations, given some prescribed accelerations.
 
+use crate::blocks::all_finite;
 use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
@@ -147,14 +148,7 @@ impl InverseDynamics {
     ) -> Result<(), Fault> {
         let nf = self.free.len();
         let mut a = [[0.0; N]; N];
-        for (j, &c) in self.free.iter().enumerate() {
-            for (r, row) in a.iter_mut().enumerate() {
-                row[j] = self.m[(r, c)];
-            }
-        }
-        for (j, &c) in self.actuated.iter().enumerate() {
-            a[c][nf + j] = -1.0;
-        }
+        system_entries(&self.m, &self.free, &self.actuated, |r, c, v| a[r][c] = v);
         let mut x = [0.0; N];
         x.copy_from_slice(&self.x[..N]);
         if let Err(e) = solve_fixed(&mut a, &mut x) {
@@ -194,11 +188,26 @@ impl InverseDynamics {
 /// actuated coordinate `a`.
 fn system_matrix(m: &DMatrix<f64>, free: &[usize], actuated: &[usize], a: &mut DMatrix<f64>) {
     a.as_mut_slice().fill(0.0);
+    system_entries(m, free, actuated, |r, c, v| a[(r, c)] = v);
+}
+
+/// Calls `set(row, column, value)` for every entry of the unknowns' matrix
+/// that is not zero: column `j < |F|` is `M[:, F_j]`, column `|F| + j` is
+/// `-e_{A_j}`. Shared by the `DMatrix` and the stack-array forms.
+#[inline]
+fn system_entries(
+    m: &DMatrix<f64>,
+    free: &[usize],
+    actuated: &[usize],
+    mut set: impl FnMut(usize, usize, f64),
+) {
     for (j, &c) in free.iter().enumerate() {
-        a.column_mut(j).copy_from(&m.column(c));
+        for r in 0..m.nrows() {
+            set(r, j, m[(r, c)]);
+        }
     }
     for (j, &c) in actuated.iter().enumerate() {
-        a[(c, free.len() + j)] = -1.0;
+        set(c, free.len() + j, -1.0);
     }
 }
 
@@ -208,12 +217,6 @@ fn plural(n: usize, word: &str) -> String {
     } else {
         format!("{n} {word}s")
     }
-}
-
-/// Whether every value is finite (no branch per value).
-#[inline]
-fn all_finite(v: &[f64]) -> bool {
-    v.iter().fold(true, |ok, x| ok & x.is_finite())
 }
 
 #[cold]

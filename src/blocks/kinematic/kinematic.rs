@@ -79,8 +79,6 @@ pub struct Kinematic {
     /// base is `Integral`).
     #[serde(skip)]
     pub e_int: Vec<f64>,
-    #[serde(skip)]
-    coeff: Vec<f64>,
     /// The coefficient of the integral of the error (base `Integral`; the
     /// first term), if any.
     #[serde(skip)]
@@ -114,7 +112,6 @@ impl Kinematic {
             poles,
             base,
             e_int: Vec::new(),
-            coeff: Vec::new(),
             integral: None,
             terms: Vec::new(),
             top: 0,
@@ -264,15 +261,16 @@ impl Block for Kinematic {
         }
         let n = setup.inputs.first().map_or(0, |s| s.dim);
         self.dt = setup.dt;
-        self.coeff = self.coefficients();
+        let coeff = self.coefficients();
         let (b, j0, nc) = (self.base.order(), self.lowest(), self.nominal_count());
         self.top = nc - 1;
-        self.integral = (b < 0).then(|| self.coeff[0]);
-        self.terms = (0..self.coeff.len())
-            .filter_map(|i| {
-                let order = b + i as i32;
-                let j = usize::try_from(order).ok()?;
-                Some((self.coeff[i], j - j0, nc + j - j0))
+        self.integral = (b < 0).then(|| coeff[0]);
+        self.terms = coeff
+            .iter()
+            .enumerate()
+            .filter_map(|(i, &c)| {
+                let j = usize::try_from(b + i as i32).ok()?;
+                Some((c, j - j0, nc + j - j0))
             })
             .collect();
         self.e_int = if self.base == Base::Integral {

@@ -1,10 +1,11 @@
 //! `Plant`: a mechanical model integrated by explicit Euler.
 
+use crate::blocks::all_finite;
 use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
 };
-use crate::linalg::{LinearSolver, solve_diagonal, solve_stack};
+use crate::linalg::LinearSolver;
 use crate::models::{Model, check_indices, check_model};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -73,9 +74,6 @@ pub struct Plant {
     dt: f64,
     #[serde(skip)]
     solver: LinearSolver,
-    /// Whether the model's mass matrix is diagonal (no elimination).
-    #[serde(skip)]
-    diagonal: bool,
 }
 
 impl Plant {
@@ -96,7 +94,6 @@ impl Plant {
             next_qd: Vec::new(),
             dt: 0.0,
             solver: LinearSolver::default(),
-            diagonal: false,
         }
     }
 }
@@ -174,8 +171,11 @@ impl Block for Plant {
         self.acc = vec![0.0; n];
         self.next_q = vec![0.0; n];
         self.next_qd = vec![0.0; n];
-        self.solver = LinearSolver::new(n);
-        self.diagonal = self.model.diagonal_mass();
+        self.solver = if self.model.diagonal_mass() {
+            LinearSolver::diagonal(n)
+        } else {
+            LinearSolver::new(n)
+        };
         self.reset();
         Ok(())
     }
@@ -215,14 +215,7 @@ impl Block for Plant {
         for (&i, &ui) in self.actuated.iter().zip(u) {
             self.acc[i] += ui;
         }
-        let solved = match (self.diagonal, self.acc.len()) {
-            (true, _) => solve_diagonal(&self.m, &mut self.acc),
-            (false, 2) => solve_stack::<2>(&self.m, &mut self.acc),
-            (false, 3) => solve_stack::<3>(&self.m, &mut self.acc),
-            (false, 4) => solve_stack::<4>(&self.m, &mut self.acc),
-            (false, _) => self.solver.solve(&mut self.m, &mut self.acc),
-        };
-        if let Err(e) = solved {
+        if let Err(e) = self.solver.solve(&mut self.m, &mut self.acc) {
             return Err(self.singular(e));
         }
         if !all_finite(&self.acc) {
@@ -249,12 +242,6 @@ impl Block for Plant {
         std::mem::swap(&mut self.qdd, &mut self.acc);
         Ok(())
     }
-}
-
-/// Whether every value is finite (no branch per value).
-#[inline]
-fn all_finite(v: &[f64]) -> bool {
-    v.iter().fold(true, |ok, x| ok & x.is_finite())
 }
 
 impl Plant {
