@@ -55,6 +55,23 @@ pub(crate) fn all_finite(v: &[f64]) -> bool {
     v.iter().fold(true, |ok, x| ok & x.is_finite())
 }
 
+/// `dst.copy_from_slice(src)` (same lengths; panics otherwise), with the
+/// lengths 1 to 4 of the blocks' usual ports copied inline: a runtime-length
+/// `copy_from_slice` is a `memcpy` call, which costs more than the copy
+/// itself for a few values.
+#[inline]
+pub(crate) fn copy_values(dst: &mut [f64], src: &[f64]) {
+    match (dst, src) {
+        ([d], [s]) => *d = *s,
+        ([d0, d1], [s0, s1]) => (*d0, *d1) = (*s0, *s1),
+        ([d0, d1, d2], [s0, s1, s2]) => (*d0, *d1, *d2) = (*s0, *s1, *s2),
+        ([d0, d1, d2, d3], [s0, s1, s2, s3]) => {
+            (*d0, *d1, *d2, *d3) = (*s0, *s1, *s2, *s3);
+        }
+        (d, s) => d.copy_from_slice(s),
+    }
+}
+
 /// The type of the `order`-th derivative of a signal of kind `kind`
 /// (`scalar` past `jerk`).
 pub(crate) fn derivative_signal(dim: usize, kind: Kind, order: usize) -> Signal {
@@ -63,4 +80,25 @@ pub(crate) fn derivative_signal(dim: usize, kind: Kind, order: usize) -> Signal 
 
 fn default_position() -> Kind {
     Kind::Position
+}
+
+#[cfg(test)]
+mod tests {
+    use super::copy_values;
+
+    #[test]
+    fn copy_values_copies_every_length() {
+        for n in 0..8 {
+            let src: Vec<f64> = (0..n).map(|i| i as f64 + 0.5).collect();
+            let mut dst = vec![-1.0; n];
+            copy_values(&mut dst, &src);
+            assert_eq!(dst, src, "length {n}");
+        }
+    }
+
+    #[test]
+    #[should_panic]
+    fn copy_values_rejects_different_lengths() {
+        copy_values(&mut [0.0; 2], &[1.0; 3]);
+    }
 }

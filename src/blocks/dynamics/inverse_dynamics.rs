@@ -1,7 +1,7 @@
 //! `InverseDynamics`: the model's equations solved for forces and free
 //! accelerations, given some prescribed accelerations.
 
-use crate::blocks::all_finite;
+use crate::blocks::{all_finite, copy_values};
 use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
@@ -154,9 +154,9 @@ impl InverseDynamics {
         if let Err(e) = solve_fixed(&mut a, &mut x) {
             return Err(self.unsolvable(q, e));
         }
-        y.get_mut(0).copy_from_slice(&x[nf..]);
+        copy_values(y.get_mut(0), &x[nf..]);
         if nf > 0 {
-            y.get_mut(1).copy_from_slice(&x[..nf]);
+            copy_values(y.get_mut(1), &x[..nf]);
         }
         Ok(())
     }
@@ -373,9 +373,9 @@ impl Block for InverseDynamics {
         if let Err(e) = self.solver.solve(&mut self.a, &mut self.x) {
             return Err(self.unsolvable(q, e));
         }
-        y.get_mut(0).copy_from_slice(&self.x[nf..]);
+        copy_values(y.get_mut(0), &self.x[nf..]);
         if nf > 0 {
-            y.get_mut(1).copy_from_slice(&self.x[..nf]);
+            copy_values(y.get_mut(1), &self.x[..nf]);
         }
         Ok(())
     }

@@ -1,6 +1,7 @@
 //! `Kinematic`: the purely kinematic prescription of the desired highest
 //! derivative (Eqs. 9a, 9b, 16).
 
+use crate::blocks::copy_values;
 use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
@@ -299,7 +300,7 @@ impl Block for Kinematic {
             *d = acc;
             return Ok(());
         }
-        y.copy_from_slice(u.get(self.top));
+        copy_values(y, u.get(self.top));
         if let Some(c) = self.integral {
             for (d, e) in y.iter_mut().zip(&self.e_int) {
                 *d += c * e;

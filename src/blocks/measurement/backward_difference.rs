@@ -1,5 +1,6 @@
 //! `BackwardDifference`: the first backward difference quotient.
 
+use crate::blocks::copy_values;
 use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, PortProblem, Setup, Signal,
 };
@@ -61,7 +62,7 @@ impl Block for BackwardDifference {
         Ok(())
     }
     fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        self.previous.copy_from_slice(u.get(0));
+        copy_values(&mut self.previous, u.get(0));
         self.started = true;
         Ok(())
     }

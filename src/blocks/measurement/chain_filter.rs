@@ -1,6 +1,6 @@
 //! `ChainFilter`: the chain low-pass filter of Eqs. 10 and 17.
 
-use crate::blocks::{check_finite, check_vector, derivative_signal};
+use crate::blocks::{check_finite, check_vector, copy_values, derivative_signal};
 use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Setup,
     Signal,
@@ -214,7 +214,7 @@ impl Block for ChainFilter {
         let n = self.order;
         let u = u.get(0);
         self.step_into(u);
-        self.next_for.copy_from_slice(u);
+        copy_values(&mut self.next_for, u);
         self.next_valid = true;
         // the outputs are port-major (derivative j of component i at
         // j*dim + i), the state component-major

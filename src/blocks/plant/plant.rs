@@ -1,6 +1,6 @@
 //! `Plant`: a mechanical model integrated by explicit Euler.
 
-use crate::blocks::all_finite;
+use crate::blocks::{all_finite, copy_values};
 use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
@@ -187,9 +187,9 @@ impl Block for Plant {
     }
 
     fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        y.get_mut(0).copy_from_slice(&self.q);
-        y.get_mut(1).copy_from_slice(&self.qd);
-        y.get_mut(2).copy_from_slice(&self.qdd);
+        copy_values(y.get_mut(0), &self.q);
+        copy_values(y.get_mut(1), &self.qd);
+        copy_values(y.get_mut(2), &self.qdd);
         Ok(())
     }
 

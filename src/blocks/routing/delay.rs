@@ -1,6 +1,6 @@
 //! `Delay`: the unit delay `z^-1`.
 
-use crate::blocks::check_vector;
+use crate::blocks::{check_vector, copy_values};
 use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
@@ -68,11 +68,11 @@ impl Block for Delay {
         self.state.extend_from_slice(&self.initial);
     }
     fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        y.get_mut(0).copy_from_slice(&self.state);
+        copy_values(y.get_mut(0), &self.state);
         Ok(())
     }
     fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        self.state.copy_from_slice(u.get(0));
+        copy_values(&mut self.state, u.get(0));
         Ok(())
     }
 }
