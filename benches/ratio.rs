@@ -9,14 +9,19 @@
 //! (the machine is shared, so single runs are noisy).
 //!
 //! It also times Fig. 13 against the same blocks without the engine
-//! (`common/static_fig13.rs`) and each block's marginal cost in the graph.
+//! (`common/static_fig13.rs`), the hand-fused loop cut into ideal blocks
+//! run by the engine (`common/ideal_fig13.rs`) against the fused loop, and
+//! each block's marginal cost in the graph.
 //!
 //! `cargo bench --bench ratio` (`FPIAC_PERF_DOCS=1` writes docs/perf/ratio.csv:
-//! rows Fig. 13, Fig. 5, then Fig. 13 graph / static dispatch in the same
-//! three columns; marginal.csv: one row per Fig. 13 block in graph order)
+//! rows Fig. 13, Fig. 5, then Fig. 13 graph / static dispatch and Fig. 13
+//! ideal blocks in the engine / hand-fused in the same three columns;
+//! marginal.csv: one row per Fig. 13 block in graph order)
 
 #[path = "common/fused.rs"]
 mod fused;
+#[path = "common/ideal_fig13.rs"]
+mod ideal_fig13;
 #[path = "common/static_fig13.rs"]
 mod static_fig13;
 #[path = "common/timing.rs"]
@@ -71,6 +76,41 @@ fn alternate(
         r.push(x / y);
     }
     (median(&mut ta), median(&mut tb), median(&mut r))
+}
+
+/// Each block's marginal cost in `base` (ns per cycle): the graph with a
+/// second copy of the block (same inputs, outputs unused) minus the graph,
+/// alternated.
+fn marginal_costs(base: &Graph) -> Vec<(String, f64)> {
+    let mut out = Vec::new();
+    for b in &base.blocks {
+        let mut g = base.clone();
+        let copy = format!("{}_copy", b.name);
+        g.blocks.push(fpiac::engine::NamedBlock {
+            name: copy.clone(),
+            block: b.block.clone(),
+        });
+        let prefix = format!("{}.", b.name);
+        let extra: Vec<_> = base
+            .wires
+            .iter()
+            .filter_map(|w| {
+                let port = w.to.strip_prefix(&prefix)?;
+                Some((w.from.clone(), format!("{copy}.{port}")))
+            })
+            .collect();
+        for (from, to) in extra {
+            g.connect(&from, &to);
+        }
+        let mut with = g.build().unwrap();
+        with.set_recording(false);
+        let mut plain = base.clone().build().unwrap();
+        plain.set_recording(false);
+        let cycles = plain.cycles() as f64;
+        let (tw, tp, _) = alternate(cycles, || graph_run(&mut with), || graph_run(&mut plain));
+        out.push((b.name.clone(), tw - tp));
+    }
+    out
 }
 
 fn verdict(ok: bool) -> &'static str {
@@ -132,44 +172,52 @@ fn main() {
         "fig13 graph {g13b:7.1} ns/cycle, static dispatch (the same blocks, no engine) {s13:7.1} ns/cycle: graph / static {rgs:.3}"
     );
     rows.push(vec![g13b, s13, rgs]);
+    // the floor of a graph of dynamically dispatched blocks: the fused
+    // loop's own stages as blocks, run by the engine
+    let mut ideal = ideal_fig13::ideal_fig13().build().unwrap();
+    ideal.set_recording(false);
+    let mut f13b = fused::Fig13::new();
+    let (i13, h13b, rif) = alternate(
+        ideal.cycles() as f64,
+        || graph_run(&mut ideal),
+        || {
+            seconds(|| {
+                f13b.reset();
+                f13b.run(|r| {
+                    std::hint::black_box(r);
+                })
+                .unwrap();
+            })
+        },
+    );
+    println!(
+        "fig13 ideal blocks in the engine {i13:7.1} ns/cycle, hand-fused {h13b:7.1} ns/cycle: ideal / hand-fused {rif:.3}"
+    );
+    rows.push(vec![i13, h13b, rif]);
     // each block's cost in context: the graph with a second copy of the
-    // block (same inputs, outputs unused) minus the graph
-    println!("fig13, marginal cost of each block (a copy added; logging off):");
-    let mut marginal = Vec::new();
+    // block (same inputs, outputs unused) minus the graph, for the figure's
+    // graph and for the ideal blocks
+    println!("fig13, marginal cost of each block (a copy added; logging off), graph / ideal:");
     let path = format!(
         "{}/graphs/fig13_springs_affine.ron",
         env!("CARGO_MANIFEST_DIR")
     );
-    let base = Graph::load(&path).unwrap();
-    for b in &base.blocks {
-        let mut g = base.clone();
-        let copy = format!("{}_copy", b.name);
-        g.blocks.push(fpiac::engine::NamedBlock {
-            name: copy.clone(),
-            block: b.block.clone(),
-        });
-        let prefix = format!("{}.", b.name);
-        let extra: Vec<_> = base
-            .wires
+    let real = marginal_costs(&Graph::load(&path).unwrap());
+    let ideal = marginal_costs(&ideal_fig13::ideal_fig13());
+    let mut marginal = Vec::new();
+    for (name, ns) in &real {
+        let i = ideal
             .iter()
-            .filter_map(|w| {
-                let port = w.to.strip_prefix(&prefix)?;
-                Some((w.from.clone(), format!("{copy}.{port}")))
-            })
-            .collect();
-        for (from, to) in extra {
-            g.connect(&from, &to);
-        }
-        let mut with = g.build().unwrap();
-        with.set_recording(false);
-        let mut plain = base.clone().build().unwrap();
-        plain.set_recording(false);
-        let cycles = plain.cycles() as f64;
-        let (tw, tp, _) = alternate(cycles, || graph_run(&mut with), || graph_run(&mut plain));
-        println!("  {:15} {:6.1} ns/cycle", b.name, tw - tp);
-        marginal.push(vec![tw - tp]);
+            .find(|(n, _)| n == name)
+            .map_or(f64::NAN, |(_, v)| *v);
+        println!("  {name:15} {ns:6.1} / {i:6.1} ns/cycle");
+        marginal.push(vec![*ns, i]);
     }
-    timing::write_csv("marginal.csv", "fig13_block_ns_per_cycle", &marginal);
+    timing::write_csv(
+        "marginal.csv",
+        "fig13_block_ns_per_cycle,ideal_block_ns_per_cycle",
+        &marginal,
+    );
     let rate = 1e9 / g13;
     println!(
         "fig13 logging off: {:.3} M cycles/s (target >= 1 M: {})",

@@ -7,12 +7,15 @@
 //! valgrind --tool=callgrind target/release/examples/profile fig13 fused 1
 //! ```
 //!
-//! Arguments: `fig13`, `fig05` or a graph file (`graph` only), `graph` or
-//! `fused`, the number of rounds (default 1; each round is one full run).
+//! Arguments: `fig13`, `fig05` or a graph file (`graph` only), `graph`,
+//! `fused` or `ideal` (Fig. 13 only: the fused loop's stages as blocks in
+//! the engine, `benches/common/ideal_fig13.rs`), the number of rounds (default 1; each round is one full run).
 //! Prints the time per cycle.
 
 #[path = "../benches/common/fused.rs"]
 mod fused;
+#[path = "../benches/common/ideal_fig13.rs"]
+mod ideal_fig13;
 
 use fpiac::engine::Graph;
 
@@ -30,8 +33,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     };
     match what {
-        "graph" => {
-            let mut sim = Graph::load(file)?.build()?;
+        "graph" | "ideal" => {
+            let mut sim = if what == "ideal" {
+                ideal_fig13::ideal_fig13().build()?
+            } else {
+                Graph::load(file)?.build()?
+            };
             sim.set_recording(false);
             let t = std::time::Instant::now();
             for _ in 0..rounds {
@@ -56,7 +63,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
             }
         }
-        other => return Err(format!("unknown workload `{other}` (graph or fused)").into()),
+        other => return Err(format!("unknown workload `{other}` (graph, fused or ideal)").into()),
     }
     Ok(())
 }

@@ -5,17 +5,24 @@
 //! below). In practice they agree to the bit: the baselines perform the
 //! same floating-point operations in the same order. So does the
 //! static-dispatch version of Fig. 13 (`benches/common/static_fig13.rs`: the
-//! graph's own blocks without the engine).
+//! graph's own blocks without the engine), and the fused loop cut into
+//! ideal blocks and run by the engine (`benches/common/ideal_fig13.rs`).
 
 #[path = "../benches/common/fused.rs"]
 mod fused;
+#[path = "../benches/common/ideal_fig13.rs"]
+mod ideal_fig13;
 #[path = "../benches/common/static_fig13.rs"]
 mod static_fig13;
 
 use fpiac::engine::Graph;
 
 fn compare<const W: usize>(graph: &str, columns: &[&str; W], rows: &[[f64; W]]) {
-    let mut sim = Graph::load(graph).unwrap().build().unwrap();
+    compare_with(graph, Graph::load(graph).unwrap(), columns, rows);
+}
+
+fn compare_with<const W: usize>(graph: &str, g: Graph, columns: &[&str; W], rows: &[[f64; W]]) {
+    let mut sim = g.build().unwrap();
     sim.run().unwrap();
     let log = sim.log();
     assert_eq!(log.rows(), rows.len(), "{graph}: number of cycles");
@@ -76,4 +83,17 @@ fn fig13_static_dispatch_matches_the_graph() {
     let mut again = Vec::new();
     s.run(|r| again.push(*r)).unwrap();
     assert_eq!(rows, again);
+}
+
+#[test]
+fn fig13_ideal_blocks_in_the_engine_match_the_hand_fused_loop() {
+    let mut f = fused::Fig13::new();
+    let mut rows = Vec::new();
+    f.run(|r| rows.push(*r)).unwrap();
+    compare_with(
+        "ideal_fig13",
+        ideal_fig13::ideal_fig13(),
+        &fused::FIG13_COLUMNS,
+        &rows,
+    );
 }

@@ -41,7 +41,7 @@ fn binomial(n: usize, k: usize) -> f64 {
 }
 
 /// The chain filter's `lambda^n` and `C(n, j) lambda^(n-j)`.
-fn filter_coefficients<const N: usize>(lambda: f64) -> (f64, [f64; N]) {
+pub(crate) fn filter_coefficients<const N: usize>(lambda: f64) -> (f64, [f64; N]) {
     let mut c = [0.0; N];
     for (j, c) in c.iter_mut().enumerate() {
         *c = binomial(N, j) * lambda.powi((N - j) as i32);
@@ -50,7 +50,7 @@ fn filter_coefficients<const N: usize>(lambda: f64) -> (f64, [f64; N]) {
 }
 
 /// `prod_i (s + lambda_i)` without the leading 1, ascending.
-fn kinematic_coefficients<const M: usize>(poles: [f64; M]) -> [f64; M] {
+pub(crate) fn kinematic_coefficients<const M: usize>(poles: [f64; M]) -> [f64; M] {
     let mut c = vec![1.0];
     for &l in &poles {
         let mut next = vec![0.0; c.len() + 1];
@@ -65,10 +65,36 @@ fn kinematic_coefficients<const M: usize>(poles: [f64; M]) -> [f64; M] {
     out
 }
 
+/// The order-4 chain filter's `z+` on two coordinates, `f[j][i]` the
+/// `j`-th derivative of coordinate `i`, from its state `z[i]`, its
+/// coefficients and the measured `qo`.
+#[inline]
+pub(crate) fn filter_step(
+    z: &[[f64; 4]; 2],
+    gain: f64,
+    fc: &[f64; 4],
+    qo: &[f64; 2],
+    dt: f64,
+) -> [[f64; 2]; 4] {
+    let mut f = [[0.0; 2]; 4];
+    for i in 0..2 {
+        let z = &z[i];
+        let acc = z
+            .iter()
+            .zip(fc)
+            .fold(gain * qo[i], |acc, (z, c)| acc - c * z);
+        for j in 0..3 {
+            f[j][i] = z[j] + dt * z[j + 1];
+        }
+        f[3][i] = z[3] + dt * acc;
+    }
+    f
+}
+
 /// One step of the abstract rotation (`N1 = n + 1`): returns `deformed`
 /// (first `n` components of `out`) in `out` and the angle `phi`.
 #[inline]
-fn rotate<const N: usize, const N1: usize>(
+pub(crate) fn rotate<const N: usize, const N1: usize>(
     r_a: f64,
     lambda_a: f64,
     x: &[f64; N],
@@ -133,7 +159,7 @@ fn rotate<const N: usize, const N1: usize>(
 
 /// Eq. 18's nominal motion and its first three derivatives.
 #[inline]
-fn tanh_sine(t: f64) -> [f64; 4] {
+pub(crate) fn tanh_sine(t: f64) -> [f64; 4] {
     let (t_rise, a_o, a_i, omega, shift) = (3.0, 0.5, 2.0, 2.0, 2.5);
     let tanh_jet = |u: [f64; 4]| {
         let th = u[0].tanh();
@@ -164,23 +190,49 @@ fn tanh_sine(t: f64) -> [f64; 4] {
 }
 
 /// Coupled springs parameters `(l1, l2, m1, m2, k1, k2, b1, b2, g)`.
-#[derive(Clone, Copy)]
-struct Springs {
-    l1: f64,
-    l2: f64,
-    m1: f64,
-    m2: f64,
-    k1: f64,
-    k2: f64,
-    b1: f64,
-    b2: f64,
-    g: f64,
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Springs {
+    pub(crate) l1: f64,
+    pub(crate) l2: f64,
+    pub(crate) m1: f64,
+    pub(crate) m2: f64,
+    pub(crate) k1: f64,
+    pub(crate) k2: f64,
+    pub(crate) b1: f64,
+    pub(crate) b2: f64,
+    pub(crate) g: f64,
 }
+
+/// Fig. 13's plant (Table 3, exact).
+pub(crate) const EXACT_SPRINGS: Springs = Springs {
+    l1: 1.0,
+    l2: 1.5,
+    m1: 1.5,
+    m2: 2.0,
+    k1: 100.0,
+    k2: 200.0,
+    b1: 2.5,
+    b2: 3.0,
+    g: 9.81,
+};
+
+/// Fig. 13's approximate reference model (Table 3, approximate).
+pub(crate) const APPROX_SPRINGS: Springs = Springs {
+    l1: 0.8,
+    l2: 1.3,
+    m1: 2.0,
+    m2: 2.5,
+    k1: 90.0,
+    k2: 190.0,
+    b1: 2.0,
+    b2: 2.5,
+    g: 9.81,
+};
 
 impl Springs {
     /// `h(q, qd)` of Eqs. 14a-b.
     #[inline]
-    fn bias(&self, q: &[f64; 2], qd: &[f64; 2]) -> Result<[f64; 2], String> {
+    pub(crate) fn bias(&self, q: &[f64; 2], qd: &[f64; 2]) -> Result<[f64; 2], String> {
         let x2 = q[1] - q[0];
         if !(q[0] > 0.0 && x2 > 0.0) {
             return Err(format!("spring length not positive: q = {q:?}"));
@@ -193,7 +245,7 @@ impl Springs {
 
 /// All entries finite.
 #[inline]
-fn finite(v: &[f64]) -> bool {
+pub(crate) fn finite(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
@@ -268,28 +320,8 @@ impl Fig13 {
             q: [0.0; 2],
             qd: [0.0; 2],
             qdd: [0.0; 2],
-            exact: Springs {
-                l1: 1.0,
-                l2: 1.5,
-                m1: 1.5,
-                m2: 2.0,
-                k1: 100.0,
-                k2: 200.0,
-                b1: 2.5,
-                b2: 3.0,
-                g: 9.81,
-            },
-            approx: Springs {
-                l1: 0.8,
-                l2: 1.3,
-                m1: 2.0,
-                m2: 2.5,
-                k1: 90.0,
-                k2: 190.0,
-                b1: 2.0,
-                b2: 2.5,
-                g: 9.81,
-            },
+            exact: EXACT_SPRINGS,
+            approx: APPROX_SPRINGS,
         };
         s.reset();
         s
@@ -324,18 +356,7 @@ impl Fig13 {
                     self.q[i] + self.sigma * self.noise[i]
                 };
             }
-            let mut f = [[0.0; 2]; 4];
-            for i in 0..2 {
-                let z = &self.z[i];
-                let acc = z
-                    .iter()
-                    .zip(&self.fc)
-                    .fold(self.gain * qo[i], |acc, (z, c)| acc - c * z);
-                for j in 0..3 {
-                    f[j][i] = z[j] + dt * z[j + 1];
-                }
-                f[3][i] = z[3] + dt * acc;
-            }
+            let f = filter_step(&self.z, self.gain, &self.fc, &qo, dt);
             // kinematic block (Eq. 16) on mass 2
             let qn = tanh_sine(t);
             let c = &self.kc;
