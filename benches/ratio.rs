@@ -14,8 +14,9 @@
 //! each block's marginal cost in the graph.
 //!
 //! `cargo bench --bench ratio` (`FPIAC_PERF_DOCS=1` writes docs/perf/ratio.csv:
-//! rows Fig. 13, Fig. 5, then Fig. 13 graph / static dispatch and Fig. 13
-//! ideal blocks in the engine / hand-fused in the same three columns;
+//! rows Fig. 13, Fig. 5, then Fig. 13 graph / static dispatch, and Fig. 13
+//! ideal blocks in the engine, called statically and inlined, each against
+//! the hand-fused loop, in the same three columns;
 //! marginal.csv: one row per Fig. 13 block in graph order)
 
 #[path = "common/fused.rs"]
@@ -76,6 +77,35 @@ fn alternate(
         r.push(x / y);
     }
     (median(&mut ta), median(&mut tb), median(&mut r))
+}
+
+/// The ideal blocks without the engine, called as `C` says, alternated with
+/// the fused loop: `[static, fused, static / fused]` (ns per cycle).
+fn ideal_floor<C: ideal_fig13::Call>(fused: &mut fused::Fig13) -> Vec<f64> {
+    let mut st = ideal_fig13::StaticIdeal::<C>::new();
+    let (a, b, r) = alternate(
+        st.cycles as f64,
+        || {
+            seconds(|| {
+                st.reset();
+                st.run(|r| {
+                    std::hint::black_box(r);
+                })
+                .unwrap();
+            })
+        },
+        || {
+            seconds(|| {
+                fused.reset();
+                fused
+                    .run(|r| {
+                        std::hint::black_box(r);
+                    })
+                    .unwrap();
+            })
+        },
+    );
+    vec![a, b, r]
 }
 
 /// Each block's marginal cost in `base` (ns per cycle): the graph with a
@@ -194,6 +224,19 @@ fn main() {
         "fig13 ideal blocks in the engine {i13:7.1} ns/cycle, hand-fused {h13b:7.1} ns/cycle: ideal / hand-fused {rif:.3}"
     );
     rows.push(vec![i13, h13b, rif]);
+    // ... and the same blocks without the engine: called, then inlined
+    let called = ideal_floor::<ideal_fig13::Called>(&mut f13b);
+    println!(
+        "fig13 ideal blocks called statically {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
+        called[0], called[1], called[2]
+    );
+    rows.push(called);
+    let inlined = ideal_floor::<ideal_fig13::Inlined>(&mut f13b);
+    println!(
+        "fig13 ideal blocks inlined            {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
+        inlined[0], inlined[1], inlined[2]
+    );
+    rows.push(inlined);
     // each block's cost in context: the graph with a second copy of the
     // block (same inputs, outputs unused) minus the graph, for the figure's
     // graph and for the ideal blocks

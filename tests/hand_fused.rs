@@ -97,3 +97,24 @@ fn fig13_ideal_blocks_in_the_engine_match_the_hand_fused_loop() {
         &rows,
     );
 }
+
+#[test]
+fn fig13_ideal_blocks_without_the_engine_match_the_engine() {
+    fn check<C: ideal_fig13::Call>() {
+        let mut s = ideal_fig13::StaticIdeal::<C>::new();
+        let mut rows = Vec::new();
+        s.run(|r| rows.push(*r)).unwrap();
+        compare_with(
+            "ideal_fig13",
+            ideal_fig13::ideal_fig13(),
+            &ideal_fig13::IDEAL_COLUMNS,
+            &rows,
+        );
+        s.reset();
+        let mut again = Vec::new();
+        s.run(|r| again.push(*r)).unwrap();
+        assert_eq!(rows, again);
+    }
+    check::<ideal_fig13::Inlined>();
+    check::<ideal_fig13::Called>();
+}

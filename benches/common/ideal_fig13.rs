@@ -73,6 +73,7 @@ impl Block for IdealTrajectory {
     fn has_state(&self) -> bool {
         false
     }
+    #[inline(always)]
     fn output(&mut self, c: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let q = tanh_sine(c.t);
         y.all_mut()[..4].copy_from_slice(&q);
@@ -112,6 +113,7 @@ impl Block for IdealPlant {
         self.qd = [0.0, 0.0];
         self.qdd = [0.0, 0.0];
     }
+    #[inline(always)]
     fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let v = y.all_mut();
         v[..2].copy_from_slice(&self.q);
@@ -119,6 +121,7 @@ impl Block for IdealPlant {
         v[4..6].copy_from_slice(&self.qdd);
         Ok(())
     }
+    #[inline(always)]
     fn update(&mut self, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         let deformed = u.get(0)[0];
         if !deformed.is_finite() {
@@ -185,6 +188,7 @@ impl Block for IdealNoise {
             *z = self.rng.normal();
         }
     }
+    #[inline(always)]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let q = get2(u, 0);
         let mut qo = [0.0; 2];
@@ -198,6 +202,7 @@ impl Block for IdealNoise {
         put2(y, 0, qo);
         Ok(())
     }
+    #[inline(always)]
     fn update(&mut self, _: &Cycle, _: &Inputs<'_>) -> Result<(), Fault> {
         for z in &mut self.noise {
             *z = self.rng.normal();
@@ -251,6 +256,7 @@ impl Block for IdealFilter {
     fn reset(&mut self) {
         self.z = [[1.0, 0.0, 0.0, 0.0], [2.5, 0.0, 0.0, 0.0]];
     }
+    #[inline(always)]
     fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         self.f = filter_step(&self.z, self.gain, &self.fc, &get2(u, 0), c.dt);
         let v = y.all_mut();
@@ -259,6 +265,7 @@ impl Block for IdealFilter {
         }
         Ok(())
     }
+    #[inline(always)]
     fn update(&mut self, _: &Cycle, _: &Inputs<'_>) -> Result<(), Fault> {
         for i in 0..2 {
             for j in 0..4 {
@@ -310,6 +317,7 @@ impl Block for IdealKinematic {
     fn reset(&mut self) {
         self.e_int = 0.0;
     }
+    #[inline(always)]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let c = &self.kc;
         let mut desired = u.get(3)[0];
@@ -320,6 +328,7 @@ impl Block for IdealKinematic {
         y.get_mut(0)[0] = desired;
         Ok(())
     }
+    #[inline(always)]
     fn update(&mut self, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         self.e_int += c.dt * (u.get(0)[0] - u.get(4)[0]);
         Ok(())
@@ -345,6 +354,7 @@ impl Block for IdealAffine {
     fn has_state(&self) -> bool {
         false
     }
+    #[inline(always)]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         y.get_mut(0)[0] = 7.0 * u.get(0)[0] + -15.0;
         Ok(())
@@ -374,6 +384,7 @@ impl Block for IdealResponse {
     fn has_state(&self) -> bool {
         false
     }
+    #[inline(always)]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let (q, qd, qdd_p) = (get2(u, 0), get2(u, 1), u.get(2)[0]);
         if !(finite(&q) && finite(&qd) && qdd_p.is_finite()) {
@@ -415,6 +426,7 @@ impl Block for IdealRotation {
     fn has_state(&self) -> bool {
         false
     }
+    #[inline(always)]
     fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let u_des = u.get(0)[0];
         let (deformed, angle) = if c.k < 1 {
@@ -453,10 +465,12 @@ impl Block for IdealDelay {
     fn reset(&mut self) {
         self.value = 0.0;
     }
+    #[inline(always)]
     fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         y.get_mut(0)[0] = self.value;
         Ok(())
     }
+    #[inline(always)]
     fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         self.value = u.get(0)[0];
         Ok(())
@@ -500,3 +514,244 @@ pub fn ideal_fig13() -> Graph {
     }
     g
 }
+
+/// How [`StaticIdeal`] calls a block method: [`Inlined`] or [`Called`].
+pub trait Call {
+    /// `b.output(c, u, y)`.
+    fn output<B: Block>(
+        b: &mut B,
+        c: &Cycle,
+        u: &Inputs<'_>,
+        y: &mut Outputs<'_>,
+    ) -> Result<(), Fault>;
+    /// `b.update(c, u)`.
+    fn update<B: Block>(b: &mut B, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault>;
+}
+
+/// Every block method inlined into the step (what a graph compiler could
+/// emit).
+pub struct Inlined;
+
+/// One out-of-line call per block method (what any engine that runs
+/// separately compiled blocks does, without the dynamic dispatch).
+pub struct Called;
+
+impl Call for Inlined {
+    #[inline(always)]
+    fn output<B: Block>(
+        b: &mut B,
+        c: &Cycle,
+        u: &Inputs<'_>,
+        y: &mut Outputs<'_>,
+    ) -> Result<(), Fault> {
+        b.output(c, u, y)
+    }
+    #[inline(always)]
+    fn update<B: Block>(b: &mut B, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        b.update(c, u)
+    }
+}
+
+impl Call for Called {
+    #[inline(never)]
+    fn output<B: Block>(
+        b: &mut B,
+        c: &Cycle,
+        u: &Inputs<'_>,
+        y: &mut Outputs<'_>,
+    ) -> Result<(), Fault> {
+        b.output(c, u, y)
+    }
+    #[inline(never)]
+    fn update<B: Block>(b: &mut B, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        b.update(c, u)
+    }
+}
+
+/// Length of [`StaticIdeal`]'s signal array.
+pub const IDEAL_LEN: usize = 26;
+
+/// The ideal blocks without the engine: called in the graph's schedule
+/// order by static dispatch over constant port ranges into one fixed-size
+/// signal array, each method inlined or called as `C` says. Between the
+/// fused loop and [`ideal_fig13`] run by the engine, it splits the
+/// engine's cost from the cost of calling blocks at all.
+pub struct StaticIdeal<C> {
+    /// Number of cycles of a run.
+    pub cycles: usize,
+    /// The signals of the last cycle (the graph's layout: blocks in graph
+    /// order, then ports, then components).
+    pub sig: [f64; IDEAL_LEN],
+    nominal: IdealTrajectory,
+    plant: IdealPlant,
+    noise: IdealNoise,
+    filter: IdealFilter,
+    kinematic: IdealKinematic,
+    desired: IdealAffine,
+    response: IdealResponse,
+    deformation: IdealRotation,
+    delay: IdealDelay,
+    call: std::marker::PhantomData<C>,
+}
+
+/// `block.output` writing `sig[o0..o1]`, reading the constant `ins`.
+macro_rules! output {
+    ($s:ident, $block:ident, $c:ident, $o0:expr, $o1:expr, $ins:expr, $outs:expr) => {{
+        const INS: &[(usize, usize)] = $ins;
+        const OUTS: &[(usize, usize)] = $outs;
+        let (lo, rest) = $s.sig.split_at_mut($o0);
+        let (out, hi) = rest.split_at_mut($o1 - $o0);
+        let u = Inputs::split(lo, hi, $o1, INS);
+        let mut y = Outputs::new(out, OUTS);
+        C::output(&mut $s.$block, &$c, &u, &mut y).map_err(|f| f.message)?;
+    }};
+}
+
+/// `block.update` reading the constant `ins`.
+macro_rules! update {
+    ($s:ident, $block:ident, $c:ident, $ins:expr) => {{
+        const INS: &[(usize, usize)] = $ins;
+        let u = Inputs::new(&$s.sig, INS);
+        C::update(&mut $s.$block, &$c, &u).map_err(|f| f.message)?;
+    }};
+}
+
+impl<C: Call> Default for StaticIdeal<C> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<C: Call> StaticIdeal<C> {
+    /// The ideal blocks at cycle 0.
+    pub fn new() -> Self {
+        let mut s = StaticIdeal {
+            cycles: 10_000,
+            sig: [0.0; IDEAL_LEN],
+            nominal: IdealTrajectory,
+            plant: IdealPlant::default(),
+            noise: IdealNoise::default(),
+            filter: IdealFilter::default(),
+            kinematic: IdealKinematic::default(),
+            desired: IdealAffine,
+            response: IdealResponse,
+            deformation: IdealRotation,
+            delay: IdealDelay::default(),
+            call: std::marker::PhantomData,
+        };
+        s.reset();
+        s
+    }
+
+    /// Back to cycle 0.
+    pub fn reset(&mut self) {
+        self.sig = [0.0; IDEAL_LEN];
+        self.plant.reset();
+        self.noise.reset();
+        self.filter.reset();
+        self.kinematic.reset();
+        self.delay.reset();
+    }
+
+    /// Runs every cycle, handing each cycle's signals to `sink`.
+    #[inline]
+    pub fn run(&mut self, mut sink: impl FnMut(&[f64; IDEAL_LEN])) -> Result<(), String> {
+        for k in 0..self.cycles {
+            self.step(k)?;
+            sink(&self.sig);
+        }
+        Ok(())
+    }
+
+    /// Cycle `k`, in the engine's schedule order for [`ideal_fig13`].
+    #[inline]
+    fn step(&mut self, k: usize) -> Result<(), String> {
+        let c = Cycle::new(k, 0.001);
+        let s = self;
+        output!(s, nominal, c, 0, 4, &[], &[(0, 1), (1, 2), (2, 3), (3, 4)]);
+        output!(s, plant, c, 4, 10, &[(23, 24)], &[(0, 2), (2, 4), (4, 6)]);
+        output!(s, noise, c, 10, 12, &[(4, 6)], &[(0, 2)]);
+        output!(
+            s,
+            filter,
+            c,
+            12,
+            20,
+            &[(10, 12)],
+            &[(0, 2), (2, 4), (4, 6), (6, 8)]
+        );
+        output!(
+            s,
+            kinematic,
+            c,
+            20,
+            21,
+            &[(0, 1), (1, 2), (2, 3), (3, 4), (13, 14), (15, 16), (17, 18)],
+            &[(0, 1)]
+        );
+        output!(s, desired, c, 21, 22, &[(20, 21)], &[(0, 1)]);
+        output!(s, delay, c, 25, 26, &[(23, 24)], &[(0, 1)]);
+        output!(
+            s,
+            response,
+            c,
+            22,
+            23,
+            &[(12, 14), (14, 16), (8, 9)],
+            &[(0, 1)]
+        );
+        output!(
+            s,
+            deformation,
+            c,
+            23,
+            25,
+            &[(21, 22), (25, 26), (22, 23)],
+            &[(0, 1), (1, 2)]
+        );
+        if !s.sig.iter().fold(true, |ok, x| ok & x.is_finite()) {
+            return Err(format!("cycle {k}: an output is not finite"));
+        }
+        update!(s, plant, c, &[(23, 24)]);
+        update!(s, noise, c, &[(4, 6)]);
+        update!(s, filter, c, &[(10, 12)]);
+        update!(
+            s,
+            kinematic,
+            c,
+            &[(0, 1), (1, 2), (2, 3), (3, 4), (13, 14), (15, 16), (17, 18)]
+        );
+        update!(s, delay, c, &[(23, 24)]);
+        Ok(())
+    }
+}
+
+/// The columns of [`StaticIdeal::sig`], named as in [`ideal_fig13`]'s log.
+pub const IDEAL_COLUMNS: [&str; IDEAL_LEN] = [
+    "nominal.q[0]",
+    "nominal.qd[0]",
+    "nominal.qdd[0]",
+    "nominal.qddd[0]",
+    "plant.q[0]",
+    "plant.q[1]",
+    "plant.qd[0]",
+    "plant.qd[1]",
+    "plant.qdd[0]",
+    "plant.qdd[1]",
+    "noise.y[0]",
+    "noise.y[1]",
+    "filter.q[0]",
+    "filter.q[1]",
+    "filter.qd[0]",
+    "filter.qd[1]",
+    "filter.qdd[0]",
+    "filter.qdd[1]",
+    "filter.qddd[0]",
+    "filter.qddd[1]",
+    "kinematic.desired[0]",
+    "desired.u[0]",
+    "response.u[0]",
+    "deformation.deformed[0]",
+    "deformation.angle[0]",
+    "delay.y[0]",
+];
