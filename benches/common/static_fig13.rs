@@ -112,14 +112,7 @@ impl StaticFig13 {
         let mut s = StaticFig13 {
             cycles: 10_000,
             sig: [0.0; LEN],
-            nominal: TanhSine {
-                t_rise: 3.0,
-                a_o: 0.5,
-                a_i: 2.0,
-                omega: 2.0,
-                shift: 2.5,
-                kind: Kind::Position,
-            },
+            nominal: TanhSine::new(3.0, 0.5, 2.0, 2.0, 2.5),
             plant: Plant::new(
                 Box::new(CoupledSprings::exact()),
                 vec![0],

@@ -4,7 +4,7 @@
 
 use approx::assert_relative_eq;
 use fpiac::blocks::{Constant, Ramp, Sine, TanhSine};
-use fpiac::engine::{Block, Kind, Probe, Signal};
+use fpiac::engine::{Block, Kind, Probe, Setup, Signal};
 
 fn at<B: Block + Clone>(b: &B, t: f64) -> Vec<Vec<f64>> {
     // a probe with dt = t reaches time t after one update
@@ -62,14 +62,7 @@ fn source_ports_have_shifted_kinds() {
 }
 
 fn paper_tanh_sine() -> TanhSine {
-    TanhSine {
-        t_rise: 3.0,
-        a_o: 0.5,
-        a_i: 2.0,
-        omega: 2.0,
-        shift: 2.5,
-        kind: Kind::Position,
-    }
+    TanhSine::new(3.0, 0.5, 2.0, 2.0, 2.5)
 }
 
 #[test]
@@ -117,4 +110,38 @@ fn bad_source_parameters() {
     let mut t = paper_tanh_sine();
     t.t_rise = 0.0;
     assert_eq!(t.check_parameters()[0].message, "must be positive, got 0");
+}
+
+#[test]
+fn tanh_sine_outputs_are_its_jet_bit_for_bit() {
+    // the block derives 1/T, A_i Omega, ... once in prepare; its outputs
+    // must be exactly what `jet` computes on the fly
+    let b = TanhSine::new(1.7, 0.3, 1.3, 3.1, -0.2);
+    let mut p = Probe::new(b.clone(), &[], 0.01).unwrap();
+    for k in 0..500 {
+        let t = p.cycle().t;
+        let y = p.step(&[]).unwrap();
+        let want = b.jet(t);
+        for (j, w) in want.iter().enumerate() {
+            assert_eq!(y[j][0].to_bits(), w.to_bits(), "cycle {k}, derivative {j}");
+        }
+    }
+}
+
+#[test]
+fn tanh_sine_equality_is_its_parameters() {
+    // the constants derived in prepare are a cache, not part of the value
+    let b = TanhSine::new(3.0, 0.5, 2.0, 2.0, 2.5);
+    let mut prepared = b.clone();
+    prepared
+        .prepare(&Setup {
+            dt: 0.001,
+            inputs: &[],
+        })
+        .unwrap();
+    assert_eq!(prepared, b);
+    let same: TanhSine =
+        ron::from_str("(t_rise: 3.0, a_o: 0.5, a_i: 2.0, omega: 2.0, shift: 2.5)").unwrap();
+    assert_eq!(b, same);
+    assert_ne!(b, TanhSine::new(3.0, 0.5, 2.0, 2.0, 2.6));
 }

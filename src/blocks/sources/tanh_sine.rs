@@ -16,7 +16,9 @@ use serde::{Deserialize, Serialize};
 /// - Parameters: `t_rise` (`T`, s, > 0), `a_o` (`A_o`), `a_i` (`A_i`),
 ///   `omega` (`Omega`, 1/s), `shift` (`S`); `kind` (default `Position`).
 /// - Inputs: none. Outputs: `q`, `qd`, `qdd`, `qddd` (dimension 1).
-/// - State: none.
+/// - State: none. `prepare` derives `1/T`, `A_i Omega`, `-A_i Omega^2` and
+///   `-A_i Omega^3` from the parameters once; the outputs use the values
+///   the parameters had then.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TanhSine {
@@ -33,6 +35,29 @@ pub struct TanhSine {
     /// Kind of `q`.
     #[serde(default = "crate::blocks::default_position")]
     pub kind: Kind,
+    #[serde(skip)]
+    derived: Derived,
+}
+
+/// The constants of [`TanhSine::jet`] that depend on the parameters only.
+/// A cache: two blocks with the same parameters are equal whatever it
+/// holds.
+#[derive(Debug, Clone, Copy, Default)]
+struct Derived {
+    /// `1/T`.
+    inv: f64,
+    /// `A_i Omega`.
+    aw: f64,
+    /// `-A_i Omega^2`.
+    naww: f64,
+    /// `-A_i Omega^3`.
+    nawww: f64,
+}
+
+impl PartialEq for Derived {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// Derivatives 0..=3 of `tanh(u(t))` from those of `u(t)`.
@@ -59,14 +84,42 @@ pub fn product_jet(f: [f64; 4], g: [f64; 4]) -> [f64; 4] {
 }
 
 impl TanhSine {
+    /// Eq. 18 with rise time `t_rise`, amplitudes `a_o` and `a_i`,
+    /// frequency `omega` and shift `shift`; `q` is a position.
+    pub fn new(t_rise: f64, a_o: f64, a_i: f64, omega: f64, shift: f64) -> Self {
+        TanhSine {
+            t_rise,
+            a_o,
+            a_i,
+            omega,
+            shift,
+            kind: Kind::Position,
+            derived: Derived::default(),
+        }
+    }
+
+    fn derived(&self) -> Derived {
+        let (a, w) = (self.a_i, self.omega);
+        Derived {
+            inv: 1.0 / self.t_rise,
+            aw: a * w,
+            naww: -a * w * w,
+            nawww: -a * w * w * w,
+        }
+    }
+
     /// The jet `[q, qd, qdd, qddd]` at time `t`.
     pub fn jet(&self, t: f64) -> [f64; 4] {
-        let inv = 1.0 / self.t_rise;
-        let rise = tanh_jet([t * inv, inv, 0.0, 0.0]);
-        let w = self.omega;
-        let (s, c) = (w * t).sin_cos();
-        let a = self.a_i;
-        let inner = tanh_jet([a * s, a * w * c, -a * w * w * s, -a * w * w * w * c]);
+        self.jet_with(&self.derived(), t)
+    }
+
+    /// [`TanhSine::jet`] with its constants `d` derived beforehand: the
+    /// same operations in the same order, so the same values bit for bit.
+    #[inline]
+    fn jet_with(&self, d: &Derived, t: f64) -> [f64; 4] {
+        let rise = tanh_jet([t * d.inv, d.inv, 0.0, 0.0]);
+        let (s, c) = (self.omega * t).sin_cos();
+        let inner = tanh_jet([self.a_i * s, d.aw * c, d.naww * s, d.nawww * c]);
         let wave = inner.map(|v| self.a_o * v);
         let mut q = product_jet(rise, wave);
         q[0] += self.shift;
@@ -102,6 +155,7 @@ impl Block for TanhSine {
         p
     }
     fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
+        self.derived = self.derived();
         Ok(())
     }
     fn reset(&mut self) {}
@@ -109,7 +163,7 @@ impl Block for TanhSine {
         false
     }
     fn output(&mut self, c: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        write_jet(y, 0, self.jet(c.t));
+        write_jet(y, 0, self.jet_with(&self.derived, c.t));
         Ok(())
     }
 }
@@ -117,12 +171,5 @@ impl Block for TanhSine {
 crate::register_block!(
     TanhSine,
     "Eq. 18: q = tanh(t/T) A_o tanh(A_i sin(Omega t)) + S",
-    || Box::new(TanhSine {
-        t_rise: 3.0,
-        a_o: 0.5,
-        a_i: 2.0,
-        omega: 2.0,
-        shift: 2.5,
-        kind: Kind::Position,
-    })
+    || Box::new(TanhSine::new(3.0, 0.5, 2.0, 2.0, 2.5))
 );
