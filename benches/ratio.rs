@@ -10,17 +10,20 @@
 //!
 //! It also times Fig. 13 against the same blocks without the engine
 //! (`common/static_fig13.rs`), the hand-fused loop cut into ideal blocks
-//! run by the engine (`common/ideal_fig13.rs`) against the fused loop, and
-//! each block's marginal cost in the graph.
+//! run by the engine (`common/ideal_fig13.rs`, `common/ideal_fig05.rs`)
+//! against the fused loop, and each block's marginal cost in the graph.
 //!
 //! `cargo bench --bench ratio` (`FPIAC_PERF_DOCS=1` writes docs/perf/ratio.csv:
-//! rows Fig. 13, Fig. 5, then Fig. 13 graph / static dispatch, and Fig. 13
-//! ideal blocks in the engine, called statically and inlined, each against
-//! the hand-fused loop, in the same three columns;
+//! rows Fig. 13, Fig. 5, then Fig. 13 graph / static dispatch, Fig. 13
+//! ideal blocks in the engine, called statically and inlined, and the same
+//! three for Fig. 5, each against the hand-fused loop, in the same three
+//! columns;
 //! marginal.csv: one row per Fig. 13 block in graph order)
 
 #[path = "common/fused.rs"]
 mod fused;
+#[path = "common/ideal_fig05.rs"]
+mod ideal_fig05;
 #[path = "common/ideal_fig13.rs"]
 mod ideal_fig13;
 #[path = "common/static_fig13.rs"]
@@ -94,18 +97,50 @@ fn ideal_floor<C: ideal_fig13::Call>(fused: &mut fused::Fig13) -> Vec<f64> {
                 .unwrap();
             })
         },
-        || {
-            seconds(|| {
-                fused.reset();
-                fused
-                    .run(|r| {
-                        std::hint::black_box(r);
-                    })
-                    .unwrap();
-            })
-        },
+        || fused13(fused),
     );
     vec![a, b, r]
+}
+
+/// [`ideal_floor`] for the Fig. 5 blocks.
+fn ideal_floor05<C: ideal_fig13::Call>(fused: &mut fused::Fig05) -> Vec<f64> {
+    let mut st = ideal_fig05::StaticIdeal05::<C>::new();
+    let (a, b, r) = alternate(
+        st.cycles as f64,
+        || {
+            seconds(|| {
+                st.reset();
+                st.run(|r| {
+                    std::hint::black_box(r);
+                })
+                .unwrap();
+            })
+        },
+        || fused05(fused),
+    );
+    vec![a, b, r]
+}
+
+/// One full run of the Fig. 13 baseline (s).
+fn fused13(f: &mut fused::Fig13) -> f64 {
+    seconds(|| {
+        f.reset();
+        f.run(|r| {
+            std::hint::black_box(r);
+        })
+        .unwrap();
+    })
+}
+
+/// One full run of the Fig. 5 baseline (s).
+fn fused05(f: &mut fused::Fig05) -> f64 {
+    seconds(|| {
+        f.reset();
+        f.run(|r| {
+            std::hint::black_box(r);
+        })
+        .unwrap();
+    })
 }
 
 /// Each block's marginal cost in `base` (ns per cycle): the graph with a
@@ -154,25 +189,9 @@ fn main() {
     );
     let mut rows = Vec::new();
     let mut f13 = fused::Fig13::new();
-    let (g13, h13, r13) = compare("fig13_springs_affine", || {
-        seconds(|| {
-            f13.reset();
-            f13.run(|r| {
-                std::hint::black_box(r);
-            })
-            .unwrap();
-        })
-    });
+    let (g13, h13, r13) = compare("fig13_springs_affine", || fused13(&mut f13));
     let mut f05 = fused::Fig05::new();
-    let (g05, h05, r05) = compare("fig05_corrupted_arm", || {
-        seconds(|| {
-            f05.reset();
-            f05.run(|r| {
-                std::hint::black_box(r);
-            })
-            .unwrap();
-        })
-    });
+    let (g05, h05, r05) = compare("fig05_corrupted_arm", || fused05(&mut f05));
     for (name, g, h, r) in [("fig13", g13, h13, r13), ("fig05", g05, h05, r05)] {
         println!(
             "{name}: graph {g:7.1} ns/cycle, hand-fused {h:7.1} ns/cycle, ratio {r:.3} (target <= 1.2: {})",
@@ -210,21 +229,25 @@ fn main() {
     let (i13, h13b, rif) = alternate(
         ideal.cycles() as f64,
         || graph_run(&mut ideal),
-        || {
-            seconds(|| {
-                f13b.reset();
-                f13b.run(|r| {
-                    std::hint::black_box(r);
-                })
-                .unwrap();
-            })
-        },
+        || fused13(&mut f13b),
     );
     println!(
         "fig13 ideal blocks in the engine {i13:7.1} ns/cycle, hand-fused {h13b:7.1} ns/cycle: ideal / hand-fused {rif:.3}"
     );
     rows.push(vec![i13, h13b, rif]);
-    // ... and the same blocks without the engine: called, then inlined
+    // the same floor for Fig. 5
+    let mut ideal05 = ideal_fig05::ideal_fig05().build().unwrap();
+    ideal05.set_recording(false);
+    let mut f05b = fused::Fig05::new();
+    let (i05, h05b, rif05) = alternate(
+        ideal05.cycles() as f64,
+        || graph_run(&mut ideal05),
+        || fused05(&mut f05b),
+    );
+    println!(
+        "fig05 ideal blocks in the engine {i05:7.1} ns/cycle, hand-fused {h05b:7.1} ns/cycle: ideal / hand-fused {rif05:.3}"
+    );
+    // ... and the Fig. 13 blocks without the engine: called, then inlined
     let called = ideal_floor::<ideal_fig13::Called>(&mut f13b);
     println!(
         "fig13 ideal blocks called statically {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
@@ -237,6 +260,19 @@ fn main() {
         inlined[0], inlined[1], inlined[2]
     );
     rows.push(inlined);
+    rows.push(vec![i05, h05b, rif05]);
+    let called05 = ideal_floor05::<ideal_fig13::Called>(&mut f05b);
+    println!(
+        "fig05 ideal blocks called statically {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
+        called05[0], called05[1], called05[2]
+    );
+    rows.push(called05);
+    let inlined05 = ideal_floor05::<ideal_fig13::Inlined>(&mut f05b);
+    println!(
+        "fig05 ideal blocks inlined            {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
+        inlined05[0], inlined05[1], inlined05[2]
+    );
+    rows.push(inlined05);
     // each block's cost in context: the graph with a second copy of the
     // block (same inputs, outputs unused) minus the graph, for the figure's
     // graph and for the ideal blocks

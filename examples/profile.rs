@@ -8,12 +8,15 @@
 //! ```
 //!
 //! Arguments: `fig13`, `fig05` or a graph file (`graph` only), `graph`,
-//! `fused` or `ideal` (Fig. 13 only: the fused loop's stages as blocks in
-//! the engine, `benches/common/ideal_fig13.rs`), the number of rounds (default 1; each round is one full run).
+//! `fused` or `ideal` (`fig13` or `fig05`: the fused loop's stages as blocks
+//! in the engine, `benches/common/ideal_fig*.rs`), the number of rounds
+//! (default 1; each round is one full run).
 //! Prints the time per cycle.
 
 #[path = "../benches/common/fused.rs"]
 mod fused;
+#[path = "../benches/common/ideal_fig05.rs"]
+mod ideal_fig05;
 #[path = "../benches/common/ideal_fig13.rs"]
 mod ideal_fig13;
 
@@ -34,7 +37,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     match what {
         "graph" | "ideal" => {
-            let mut sim = if what == "ideal" {
+            let mut sim = if what == "ideal" && figure == "fig05" {
+                ideal_fig05::ideal_fig05().build()?
+            } else if what == "ideal" {
                 ideal_fig13::ideal_fig13().build()?
             } else {
                 Graph::load(file)?.build()?

@@ -6,10 +6,13 @@
 //! same floating-point operations in the same order. So does the
 //! static-dispatch version of Fig. 13 (`benches/common/static_fig13.rs`: the
 //! graph's own blocks without the engine), and the fused loop cut into
-//! ideal blocks and run by the engine (`benches/common/ideal_fig13.rs`).
+//! ideal blocks and run by the engine (`benches/common/ideal_fig13.rs`,
+//! `benches/common/ideal_fig05.rs`).
 
 #[path = "../benches/common/fused.rs"]
 mod fused;
+#[path = "../benches/common/ideal_fig05.rs"]
+mod ideal_fig05;
 #[path = "../benches/common/ideal_fig13.rs"]
 mod ideal_fig13;
 #[path = "../benches/common/static_fig13.rs"]
@@ -114,6 +117,36 @@ fn fig13_ideal_blocks_without_the_engine_match_the_engine() {
         let mut again = Vec::new();
         s.run(|r| again.push(*r)).unwrap();
         assert_eq!(rows, again);
+    }
+    check::<ideal_fig13::Inlined>();
+    check::<ideal_fig13::Called>();
+}
+
+#[test]
+fn fig05_ideal_blocks_in_the_engine_match_the_hand_fused_loop() {
+    let mut f = fused::Fig05::new();
+    let mut rows = Vec::new();
+    f.run(|r| rows.push(*r)).unwrap();
+    compare_with(
+        "ideal_fig05",
+        ideal_fig05::ideal_fig05(),
+        &fused::FIG05_COLUMNS,
+        &rows,
+    );
+}
+
+#[test]
+fn fig05_ideal_blocks_without_the_engine_match_the_engine() {
+    fn check<C: ideal_fig13::Call>() {
+        let mut s = ideal_fig05::StaticIdeal05::<C>::new();
+        let mut rows = Vec::new();
+        s.run(|r| rows.push(*r)).unwrap();
+        compare_with(
+            "ideal_fig05",
+            ideal_fig05::ideal_fig05(),
+            &ideal_fig05::IDEAL05_COLUMNS,
+            &rows,
+        );
     }
     check::<ideal_fig13::Inlined>();
     check::<ideal_fig13::Called>();

@@ -65,28 +65,28 @@ pub(crate) fn kinematic_coefficients<const M: usize>(poles: [f64; M]) -> [f64; M
     out
 }
 
-/// The order-4 chain filter's `z+` on two coordinates, `f[j][i]` the
+/// The chain filter's `z+` (order `O`) on `D` coordinates, `f[j][i]` the
 /// `j`-th derivative of coordinate `i`, from its state `z[i]`, its
 /// coefficients and the measured `qo`.
 #[inline]
-pub(crate) fn filter_step(
-    z: &[[f64; 4]; 2],
+pub(crate) fn filter_step<const D: usize, const O: usize>(
+    z: &[[f64; O]; D],
     gain: f64,
-    fc: &[f64; 4],
-    qo: &[f64; 2],
+    fc: &[f64; O],
+    qo: &[f64; D],
     dt: f64,
-) -> [[f64; 2]; 4] {
-    let mut f = [[0.0; 2]; 4];
-    for i in 0..2 {
+) -> [[f64; D]; O] {
+    let mut f = [[0.0; D]; O];
+    for i in 0..D {
         let z = &z[i];
         let acc = z
             .iter()
             .zip(fc)
             .fold(gain * qo[i], |acc, (z, c)| acc - c * z);
-        for j in 0..3 {
+        for j in 0..O - 1 {
             f[j][i] = z[j] + dt * z[j + 1];
         }
-        f[3][i] = z[3] + dt * acc;
+        f[O - 1][i] = z[O - 1] + dt * acc;
     }
     f
 }
@@ -439,7 +439,7 @@ impl Fig13 {
 
 /// `M(q)` of Eq. 8, row-major.
 #[inline]
-fn arm_mass(p: &Arm3, q: &[f64; 3]) -> [[f64; 3]; 3] {
+pub(crate) fn arm_mass(p: &Arm3, q: &[f64; 3]) -> [[f64; 3]; 3] {
     let Arm3 {
         l2,
         l3,
@@ -464,7 +464,7 @@ fn arm_mass(p: &Arm3, q: &[f64; 3]) -> [[f64; 3]; 3] {
 
 /// `h(q, qd)` of Eq. 8.
 #[inline]
-fn arm_bias(p: &Arm3, q: &[f64; 3], qd: &[f64; 3]) -> [f64; 3] {
+pub(crate) fn arm_bias(p: &Arm3, q: &[f64; 3], qd: &[f64; 3]) -> [f64; 3] {
     let Arm3 {
         l2, l3, m2, m3, g, ..
     } = *p;
@@ -499,7 +499,7 @@ fn arm_bias(p: &Arm3, q: &[f64; 3], qd: &[f64; 3]) -> [f64; 3] {
 /// Fig. 5's inverse dynamics: prescribed `[0, 2]`, actuated `[0, 1]`, free
 /// `[1]`; returns `u = [Q1, Q2]`.
 #[inline]
-fn arm_inverse(
+pub(crate) fn arm_inverse(
     p: &Arm3,
     q: &[f64; 3],
     qd: &[f64; 3],
@@ -525,6 +525,16 @@ fn arm_inverse(
     solve_fixed(&mut a, &mut x).map_err(|e| e.to_string())?;
     Ok([x[1], x[2]])
 }
+
+/// Fig. 5's approximate model (Table 2).
+pub(crate) const APPROX_ARM: Arm3 = Arm3 {
+    l2: 1.0,
+    l3: 2.0,
+    m2: 15.0,
+    m3: 25.0,
+    g: 9.81,
+    theta: 60.0,
+};
 
 /// The Fig. 5 loop (corrupted arm, FPI-based MRAC), adaptive.
 pub struct Fig05 {
@@ -604,14 +614,7 @@ impl Fig05 {
             qd: [0.0; 3],
             qdd: [0.0; 3],
             exact: Arm3::exact(),
-            approx: Arm3 {
-                l2: 1.0,
-                l3: 2.0,
-                m2: 15.0,
-                m3: 25.0,
-                g: 9.81,
-                theta: 60.0,
-            },
+            approx: APPROX_ARM,
         };
         s.reset();
         s
@@ -650,18 +653,7 @@ impl Fig05 {
                     self.q[i] + self.sigma * self.noise[i]
                 };
             }
-            let mut f = [[0.0; 3]; 3];
-            for i in 0..3 {
-                let z = &self.z[i];
-                let acc = z
-                    .iter()
-                    .zip(&self.fc)
-                    .fold(self.gain * qo[i], |acc, (z, c)| acc - c * z);
-                for j in 0..2 {
-                    f[j][i] = z[j] + dt * z[j + 1];
-                }
-                f[2][i] = z[2] + dt * acc;
-            }
+            let f = filter_step(&self.z, self.gain, &self.fc, &qo, dt);
             // kinematic blocks: Eq. 9a on q1, Eq. 9b on q3
             let mut d1 = nqdd[0];
             d1 += self.kc1[0] * (nqd[0] - f[1][0]);

@@ -616,6 +616,8 @@ macro_rules! update {
     }};
 }
 
+pub(crate) use {output, update};
+
 impl<C: Call> Default for StaticIdeal<C> {
     fn default() -> Self {
         Self::new()
