@@ -99,6 +99,73 @@ impl Model for Arm3 {
     }
 
     fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
+        self.mass_into(&Angles::cosines(q), m);
+        Ok(())
+    }
+
+    fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
+        self.bias_into(&Angles::all(q), qd, h);
+        Ok(())
+    }
+
+    fn mass_and_bias(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        m: &mut DMatrix<f64>,
+        h: &mut [f64],
+    ) -> Result<(), DomainError> {
+        let a = Angles::all(q);
+        self.mass_into(&a, m);
+        self.bias_into(&a, qd, h);
+        Ok(())
+    }
+}
+
+/// The sines and cosines of `q2`, `q3` and `q2 + q3` that `M` and `h` use
+/// (`M` only the cosines). Computed once for both by
+/// [`Model::mass_and_bias`]; `sin_cos` gives the same cosine as `cos`.
+struct Angles {
+    s2: f64,
+    c2: f64,
+    s3: f64,
+    c3: f64,
+    s23: f64,
+    c23: f64,
+}
+
+impl Angles {
+    fn all(q: &[f64]) -> Self {
+        let (s2, c2) = q[1].sin_cos();
+        let (s3, c3) = q[2].sin_cos();
+        let (s23, c23) = (q[1] + q[2]).sin_cos();
+        Angles {
+            s2,
+            c2,
+            s3,
+            c3,
+            s23,
+            c23,
+        }
+    }
+
+    /// The cosines only (the sines are left at zero).
+    fn cosines(q: &[f64]) -> Self {
+        Angles {
+            s2: 0.0,
+            c2: q[1].cos(),
+            s3: 0.0,
+            c3: q[2].cos(),
+            s23: 0.0,
+            c23: (q[1] + q[2]).cos(),
+        }
+    }
+}
+
+impl Arm3 {
+    /// `M(q)` of Eq. 8 from the angles.
+    #[inline]
+    fn mass_into(&self, a: &Angles, m: &mut DMatrix<f64>) {
         let Arm3 {
             l2,
             l3,
@@ -107,9 +174,7 @@ impl Model for Arm3 {
             theta,
             ..
         } = *self;
-        let c2 = q[1].cos();
-        let c3 = q[2].cos();
-        let c23 = (q[1] + q[2]).cos();
+        let (c2, c3, c23) = (a.c2, a.c3, a.c23);
         m.as_mut_slice().fill(0.0);
         m[(0, 0)] = theta
             + m2 * l2 * l2 * c2 * c2 / 4.0
@@ -122,16 +187,15 @@ impl Model for Arm3 {
         m[(1, 2)] = m23;
         m[(2, 1)] = m23;
         m[(2, 2)] = m3 * l3 * l3 / 4.0;
-        Ok(())
     }
 
-    fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
+    /// `h(q, qd)` of Eq. 8 from the angles.
+    #[inline]
+    fn bias_into(&self, a: &Angles, qd: &[f64], h: &mut [f64]) {
         let Arm3 {
             l2, l3, m2, m3, g, ..
         } = *self;
-        let (s2, c2) = q[1].sin_cos();
-        let s3 = q[2].sin();
-        let (s23, c23) = (q[1] + q[2]).sin_cos();
+        let (s2, c2, s3, s23, c23) = (a.s2, a.c2, a.s3, a.s23, a.c23);
         let (qd1, qd2, qd3) = (qd[0], qd[1], qd[2]);
         h[0] = (-m2 * l2 * l2 * c2 * s2 * qd2 / 2.0
             - m3 * l3 * l3 * c23 * s23 * (qd2 + qd3) / 2.0
@@ -153,6 +217,5 @@ impl Model for Arm3 {
         h[2] = (m3 * l3 * l3 * c23 * s23 / 4.0 + m3 * l3 * l2 * s23 * c2 / 4.0) * qd1 * qd1
             + m3 * l3 * l2 * s3 * qd2 * qd2 / 4.0
             + m3 * g * l3 * c23 / 2.0;
-        Ok(())
     }
 }

@@ -78,6 +78,22 @@ pub trait Model: ModelClone + fmt::Debug + Send + Sync {
     /// and damping terms) into `h` (`n` components).
     fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError>;
 
+    /// [`Model::mass_matrix`] and [`Model::bias`] at one point, with the
+    /// same values and the same errors as the two calls in that order (the
+    /// default makes them). A model whose two share work (the arm's sines
+    /// and cosines) overrides it to do that work once; `Plant` and
+    /// `InverseDynamics` call this, one dynamic call instead of two.
+    fn mass_and_bias(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        m: &mut DMatrix<f64>,
+        h: &mut [f64],
+    ) -> Result<(), DomainError> {
+        self.mass_matrix(q, m)?;
+        self.bias(q, qd, h)
+    }
+
     /// Whether `M(q)` is diagonal at every `q` (default `false`). Blocks
     /// then divide by the diagonal instead of eliminating: the same values,
     /// since Gaussian elimination with partial pivoting of a diagonal

@@ -21,3 +21,50 @@ impl Rng {
         lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
     }
 }
+
+use fpiac::models::{Arm3, CoupledSprings, LinkMass, Model, PlanarArm};
+use nalgebra::DMatrix;
+
+/// `mass_and_bias` must give what `mass_matrix` then `bias` give, bit for
+/// bit, errors included (the blocks call it instead of the two).
+fn check_mass_and_bias(model: &dyn Model, states: &[(Vec<f64>, Vec<f64>)]) {
+    let n = model.dof();
+    for (q, qd) in states {
+        let (mut m1, mut h1) = (DMatrix::from_element(n, n, 7.0), vec![7.0; n]);
+        let (mut m2, mut h2) = (DMatrix::from_element(n, n, 7.0), vec![7.0; n]);
+        let apart = model
+            .mass_matrix(q, &mut m1)
+            .and_then(|()| model.bias(q, qd, &mut h1));
+        let together = model.mass_and_bias(q, qd, &mut m2, &mut h2);
+        assert_eq!(apart, together, "{model:?} at q = {q:?}");
+        if apart.is_ok() {
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(m1.as_slice()), bits(m2.as_slice()), "M at q = {q:?}");
+            assert_eq!(bits(&h1), bits(&h2), "h at q = {q:?}, qd = {qd:?}");
+        }
+    }
+}
+
+fn random_states(n: usize, lo: f64, hi: f64, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
+    let mut r = Rng::new(seed);
+    (0..200)
+        .map(|_| {
+            let q = (0..n).map(|_| r.uniform(lo, hi)).collect();
+            let qd = (0..n).map(|_| r.uniform(-5.0, 5.0)).collect();
+            (q, qd)
+        })
+        .collect()
+}
+
+#[test]
+fn mass_and_bias_is_mass_matrix_then_bias() {
+    check_mass_and_bias(&Arm3::exact(), &random_states(3, -7.0, 7.0, 1));
+    check_mass_and_bias(&Arm3::approximate(), &random_states(3, -7.0, 7.0, 2));
+    // the springs: inside the domain, and outside it (the bias's error)
+    let mut springs = random_states(2, 0.1, 4.0, 3);
+    springs.push((vec![2.0, 1.0], vec![0.0, 0.0]));
+    springs.push((vec![-1.0, 1.0], vec![0.0, 0.0]));
+    check_mass_and_bias(&CoupledSprings::exact(), &springs);
+    let arm = PlanarArm::uniform(5, 1.0, 2.0, 9.81, LinkMass::Point);
+    check_mass_and_bias(&arm, &random_states(5, -3.0, 3.0, 4));
+}

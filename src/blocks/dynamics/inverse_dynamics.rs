@@ -337,10 +337,7 @@ impl Block for InverseDynamics {
             check_inputs("qdd", qdd_p)?;
         }
         self.model
-            .mass_matrix(q, &mut self.m)
-            .map_err(|e| Fault::new(e.message))?;
-        self.model
-            .bias(q, qd, &mut self.h)
+            .mass_and_bias(q, qd, &mut self.m, &mut self.h)
             .map_err(|e| Fault::new(e.message))?;
         let n = self.h.len();
         let nf = self.free.len();

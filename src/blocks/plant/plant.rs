@@ -202,12 +202,9 @@ impl Block for Plant {
         if !all_finite(u) {
             return Err(self.not_finite_input(u));
         }
-        self.model
-            .mass_matrix(&self.q, &mut self.m)
-            .map_err(|e| Fault::new(e.message))?;
         // acc = B u - h
         self.model
-            .bias(&self.q, &self.qd, &mut self.acc)
+            .mass_and_bias(&self.q, &self.qd, &mut self.m, &mut self.acc)
             .map_err(|e| Fault::new(e.message))?;
         for a in self.acc.iter_mut() {
             *a = -*a;
