@@ -175,18 +175,17 @@ impl Arm3 {
             ..
         } = *self;
         let (c2, c3, c23) = (a.c2, a.c3, a.c23);
-        m.as_mut_slice().fill(0.0);
-        m[(0, 0)] = theta
+        let m11 = theta
             + m2 * l2 * l2 * c2 * c2 / 4.0
             + m3 * l3 * l3 * c23 * c23 / 4.0
             + m3 * l2 * l2 * c2 * c2
             + m3 * l2 * l3 * c23 * c2 / 2.0;
-        m[(1, 1)] =
-            m2 * l2 * l2 / 4.0 + m3 * l3 * l3 / 4.0 + m3 * l2 * l2 + m3 * l3 * l2 * c3 / 2.0;
+        let m22 = m2 * l2 * l2 / 4.0 + m3 * l3 * l3 / 4.0 + m3 * l2 * l2 + m3 * l3 * l2 * c3 / 2.0;
         let m23 = m3 * l3 * l3 / 4.0 + m3 * l3 * l2 * c3 / 4.0;
-        m[(1, 2)] = m23;
-        m[(2, 1)] = m23;
-        m[(2, 2)] = m3 * l3 * l3 / 4.0;
+        let m33 = m3 * l3 * l3 / 4.0;
+        // column-major 3 x 3 (symmetric), written in one pass
+        let entries = [m11, 0.0, 0.0, 0.0, m22, m23, 0.0, m23, m33];
+        m.as_mut_slice().copy_from_slice(&entries);
     }
 
     /// `h(q, qd)` of Eq. 8 from the angles.
