@@ -99,12 +99,12 @@ impl Model for Arm3 {
     }
 
     fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
-        self.mass_into(&Angles::cosines(q), m);
+        self.mass_into([q[1].cos(), q[2].cos(), (q[1] + q[2]).cos()], m);
         Ok(())
     }
 
     fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
-        self.bias_into(&Angles::all(q), qd, h);
+        self.bias_into(&Angles::of(q), qd, h);
         Ok(())
     }
 
@@ -115,15 +115,15 @@ impl Model for Arm3 {
         m: &mut DMatrix<f64>,
         h: &mut [f64],
     ) -> Result<(), DomainError> {
-        let a = Angles::all(q);
-        self.mass_into(&a, m);
+        let a = Angles::of(q);
+        self.mass_into([a.c2, a.c3, a.c23], m);
         self.bias_into(&a, qd, h);
         Ok(())
     }
 }
 
-/// The sines and cosines of `q2`, `q3` and `q2 + q3` that `M` and `h` use
-/// (`M` only the cosines). Computed once for both by
+/// The sines and cosines of `q2`, `q3` and `q2 + q3` that `M` (the
+/// cosines) and `h` use, computed once for both by
 /// [`Model::mass_and_bias`]; `sin_cos` gives the same cosine as `cos`.
 struct Angles {
     s2: f64,
@@ -135,7 +135,7 @@ struct Angles {
 }
 
 impl Angles {
-    fn all(q: &[f64]) -> Self {
+    fn of(q: &[f64]) -> Self {
         let (s2, c2) = q[1].sin_cos();
         let (s3, c3) = q[2].sin_cos();
         let (s23, c23) = (q[1] + q[2]).sin_cos();
@@ -148,24 +148,12 @@ impl Angles {
             c23,
         }
     }
-
-    /// The cosines only (the sines are left at zero).
-    fn cosines(q: &[f64]) -> Self {
-        Angles {
-            s2: 0.0,
-            c2: q[1].cos(),
-            s3: 0.0,
-            c3: q[2].cos(),
-            s23: 0.0,
-            c23: (q[1] + q[2]).cos(),
-        }
-    }
 }
 
 impl Arm3 {
-    /// `M(q)` of Eq. 8 from the angles.
+    /// `M(q)` of Eq. 8 from the cosines of `q2`, `q3` and `q2 + q3`.
     #[inline]
-    fn mass_into(&self, a: &Angles, m: &mut DMatrix<f64>) {
+    fn mass_into(&self, [c2, c3, c23]: [f64; 3], m: &mut DMatrix<f64>) {
         let Arm3 {
             l2,
             l3,
@@ -174,7 +162,6 @@ impl Arm3 {
             theta,
             ..
         } = *self;
-        let (c2, c3, c23) = (a.c2, a.c3, a.c23);
         let m11 = theta
             + m2 * l2 * l2 * c2 * c2 / 4.0
             + m3 * l3 * l3 * c23 * c23 / 4.0
