@@ -28,6 +28,8 @@ mod ideal_fig05;
 mod ideal_fig13;
 #[path = "common/static_fig13.rs"]
 mod static_fig13;
+#[path = "common/static_step.rs"]
+mod static_step;
 #[path = "common/timing.rs"]
 mod timing;
 
@@ -84,7 +86,7 @@ fn alternate(
 
 /// The ideal blocks without the engine, called as `C` says, alternated with
 /// the fused loop: `[static, fused, static / fused]` (ns per cycle).
-fn ideal_floor<C: ideal_fig13::Call>(fused: &mut fused::Fig13) -> Vec<f64> {
+fn ideal_floor<C: static_step::Call>(fused: &mut fused::Fig13) -> Vec<f64> {
     let mut st = ideal_fig13::StaticIdeal::<C>::new();
     let (a, b, r) = alternate(
         st.cycles as f64,
@@ -103,7 +105,7 @@ fn ideal_floor<C: ideal_fig13::Call>(fused: &mut fused::Fig13) -> Vec<f64> {
 }
 
 /// [`ideal_floor`] for the Fig. 5 blocks.
-fn ideal_floor05<C: ideal_fig13::Call>(fused: &mut fused::Fig05) -> Vec<f64> {
+fn ideal_floor05<C: static_step::Call>(fused: &mut fused::Fig05) -> Vec<f64> {
     let mut st = ideal_fig05::StaticIdeal05::<C>::new();
     let (a, b, r) = alternate(
         st.cycles as f64,
@@ -248,26 +250,26 @@ fn main() {
         "fig05 ideal blocks in the engine {i05:7.1} ns/cycle, hand-fused {h05b:7.1} ns/cycle: ideal / hand-fused {rif05:.3}"
     );
     // ... and the Fig. 13 blocks without the engine: called, then inlined
-    let called = ideal_floor::<ideal_fig13::Called>(&mut f13b);
+    let called = ideal_floor::<static_step::Called>(&mut f13b);
     println!(
         "fig13 ideal blocks called statically {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
         called[0], called[1], called[2]
     );
     rows.push(called);
-    let inlined = ideal_floor::<ideal_fig13::Inlined>(&mut f13b);
+    let inlined = ideal_floor::<static_step::Inlined>(&mut f13b);
     println!(
         "fig13 ideal blocks inlined            {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
         inlined[0], inlined[1], inlined[2]
     );
     rows.push(inlined);
     rows.push(vec![i05, h05b, rif05]);
-    let called05 = ideal_floor05::<ideal_fig13::Called>(&mut f05b);
+    let called05 = ideal_floor05::<static_step::Called>(&mut f05b);
     println!(
         "fig05 ideal blocks called statically {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
         called05[0], called05[1], called05[2]
     );
     rows.push(called05);
-    let inlined05 = ideal_floor05::<ideal_fig13::Inlined>(&mut f05b);
+    let inlined05 = ideal_floor05::<static_step::Inlined>(&mut f05b);
     println!(
         "fig05 ideal blocks inlined            {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
         inlined05[0], inlined05[1], inlined05[2]

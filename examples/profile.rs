@@ -19,6 +19,8 @@ mod fused;
 mod ideal_fig05;
 #[path = "../benches/common/ideal_fig13.rs"]
 mod ideal_fig13;
+#[path = "../benches/common/static_step.rs"]
+mod static_step;
 
 use fpiac::engine::Graph;
 

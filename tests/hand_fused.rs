@@ -17,6 +17,8 @@ mod ideal_fig05;
 mod ideal_fig13;
 #[path = "../benches/common/static_fig13.rs"]
 mod static_fig13;
+#[path = "../benches/common/static_step.rs"]
+mod static_step;
 
 use fpiac::engine::Graph;
 
@@ -103,7 +105,7 @@ fn fig13_ideal_blocks_in_the_engine_match_the_hand_fused_loop() {
 
 #[test]
 fn fig13_ideal_blocks_without_the_engine_match_the_engine() {
-    fn check<C: ideal_fig13::Call>() {
+    fn check<C: static_step::Call>() {
         let mut s = ideal_fig13::StaticIdeal::<C>::new();
         let mut rows = Vec::new();
         s.run(|r| rows.push(*r)).unwrap();
@@ -118,8 +120,8 @@ fn fig13_ideal_blocks_without_the_engine_match_the_engine() {
         s.run(|r| again.push(*r)).unwrap();
         assert_eq!(rows, again);
     }
-    check::<ideal_fig13::Inlined>();
-    check::<ideal_fig13::Called>();
+    check::<static_step::Inlined>();
+    check::<static_step::Called>();
 }
 
 #[test]
@@ -137,7 +139,7 @@ fn fig05_ideal_blocks_in_the_engine_match_the_hand_fused_loop() {
 
 #[test]
 fn fig05_ideal_blocks_without_the_engine_match_the_engine() {
-    fn check<C: ideal_fig13::Call>() {
+    fn check<C: static_step::Call>() {
         let mut s = ideal_fig05::StaticIdeal05::<C>::new();
         let mut rows = Vec::new();
         s.run(|r| rows.push(*r)).unwrap();
@@ -148,6 +150,6 @@ fn fig05_ideal_blocks_without_the_engine_match_the_engine() {
             &rows,
         );
     }
-    check::<ideal_fig13::Inlined>();
-    check::<ideal_fig13::Called>();
+    check::<static_step::Inlined>();
+    check::<static_step::Called>();
 }

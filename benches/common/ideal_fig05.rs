@@ -17,7 +17,8 @@ use crate::fused::{
     APPROX_ARM, arm_bias, arm_inverse, arm_mass, filter_coefficients, filter_step, finite,
     kinematic_coefficients, rotate,
 };
-use crate::ideal_fig13::{Call, output, update};
+use crate::ideal_fig13::{SIGMA, get, input, rng, state, through};
+use crate::static_step::{Call, output, update};
 use fpiac::engine::{
     Block, Cycle, Fault, Graph, InputPort, Inputs, Kind, OutputPort, Outputs, PortProblem, Setup,
     Signal,
@@ -26,26 +27,6 @@ use fpiac::linalg::solve_fixed;
 use fpiac::models::Arm3;
 use fpiac::rng::GaussianRng;
 use serde::{Deserialize, Serialize};
-
-fn input(name: &str, dim: usize, kind: Kind) -> InputPort {
-    InputPort::typed(name, Signal::new(dim, kind))
-}
-
-fn through(name: &str, dim: usize, kind: Kind) -> OutputPort {
-    OutputPort::feedthrough(name, Some(Signal::new(dim, kind)))
-}
-
-fn state(name: &str, dim: usize, kind: Kind) -> OutputPort {
-    OutputPort::state(name, Some(Signal::new(dim, kind)))
-}
-
-/// The first `N` components of input port `i`.
-#[inline(always)]
-fn get<const N: usize>(u: &Inputs<'_>, i: usize) -> [f64; N] {
-    let mut out = [0.0; N];
-    out.copy_from_slice(&u.get(i)[..N]);
-    out
-}
 
 /// The nominal motion `[q1_N, q3_N] = [t, -0.3]` and its derivatives.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -156,10 +137,6 @@ pub struct Ideal05Noise {
     noise: [f64; 3],
 }
 
-fn rng() -> GaussianRng {
-    GaussianRng::new(1)
-}
-
 impl Default for Ideal05Noise {
     fn default() -> Self {
         Ideal05Noise {
@@ -168,8 +145,6 @@ impl Default for Ideal05Noise {
         }
     }
 }
-
-const SIGMA: f64 = 0.0;
 
 #[typetag::serde]
 impl Block for Ideal05Noise {
@@ -593,7 +568,7 @@ pub fn ideal_fig05() -> Graph {
 pub const IDEAL05_LEN: usize = 42;
 
 /// The Fig. 5 ideal blocks without the engine, as
-/// [`crate::ideal_fig13::StaticIdeal`] for Fig. 13: static calls in a
+/// [`crate::ideal_fig13::StaticIdeal`] for Fig. 13 (`common/static_step.rs`): static calls in a
 /// schedule order over constant port ranges, each method inlined or called
 /// as `C` says.
 pub struct StaticIdeal05<C> {
@@ -671,12 +646,31 @@ impl<C: Call> StaticIdeal05<C> {
     fn step(&mut self, k: usize) -> Result<(), String> {
         let c = Cycle::new(k, 0.001);
         let s = self;
-        output!(s, nominal, c, 0, 6, &[], &[(0, 2), (2, 4), (4, 6)]);
-        output!(s, plant, c, 6, 15, &[(37, 39)], &[(0, 3), (3, 6), (6, 9)]);
-        output!(s, delay, c, 40, 42, &[(37, 39)], &[(0, 2)]);
-        output!(s, noise, c, 15, 18, &[(6, 9)], &[(0, 3)]);
-        output!(s, filter, c, 18, 27, &[(15, 18)], &[(0, 3), (3, 6), (6, 9)]);
+        output!(C, s, nominal, c, 0, 6, &[], &[(0, 2), (2, 4), (4, 6)]);
         output!(
+            C,
+            s,
+            plant,
+            c,
+            6,
+            15,
+            &[(37, 39)],
+            &[(0, 3), (3, 6), (6, 9)]
+        );
+        output!(C, s, delay, c, 40, 42, &[(37, 39)], &[(0, 2)]);
+        output!(C, s, noise, c, 15, 18, &[(6, 9)], &[(0, 3)]);
+        output!(
+            C,
+            s,
+            filter,
+            c,
+            18,
+            27,
+            &[(15, 18)],
+            &[(0, 3), (3, 6), (6, 9)]
+        );
+        output!(
+            C,
             s,
             kinematic_q1,
             c,
@@ -686,6 +680,7 @@ impl<C: Call> StaticIdeal05<C> {
             &[(0, 1)]
         );
         output!(
+            C,
             s,
             kinematic_q3,
             c,
@@ -694,8 +689,18 @@ impl<C: Call> StaticIdeal05<C> {
             &[(1, 2), (3, 4), (5, 6), (20, 21), (23, 24)],
             &[(0, 1)]
         );
-        output!(s, prescribed, c, 29, 31, &[(27, 28), (28, 29)], &[(0, 2)]);
         output!(
+            C,
+            s,
+            prescribed,
+            c,
+            29,
+            31,
+            &[(27, 28), (28, 29)],
+            &[(0, 2)]
+        );
+        output!(
+            C,
             s,
             desired,
             c,
@@ -704,8 +709,9 @@ impl<C: Call> StaticIdeal05<C> {
             &[(18, 21), (21, 24), (29, 31)],
             &[(0, 2)]
         );
-        output!(s, realised, c, 33, 35, &[(12, 15)], &[(0, 2)]);
+        output!(C, s, realised, c, 33, 35, &[(12, 15)], &[(0, 2)]);
         output!(
+            C,
             s,
             response,
             c,
@@ -715,6 +721,7 @@ impl<C: Call> StaticIdeal05<C> {
             &[(0, 2)]
         );
         output!(
+            C,
             s,
             deformation,
             c,
@@ -726,16 +733,17 @@ impl<C: Call> StaticIdeal05<C> {
         if !s.sig.iter().fold(true, |ok, x| ok & x.is_finite()) {
             return Err(format!("cycle {k}: an output is not finite"));
         }
-        update!(s, plant, c, &[(37, 39)]);
-        update!(s, noise, c, &[(6, 9)]);
-        update!(s, filter, c, &[(15, 18)]);
+        update!(C, s, plant, c, &[(37, 39)]);
+        update!(C, s, noise, c, &[(6, 9)]);
+        update!(C, s, filter, c, &[(15, 18)]);
         update!(
+            C,
             s,
             kinematic_q3,
             c,
             &[(1, 2), (3, 4), (5, 6), (20, 21), (23, 24)]
         );
-        update!(s, delay, c, &[(37, 39)]);
+        update!(C, s, delay, c, &[(37, 39)]);
         Ok(())
     }
 }

@@ -17,6 +17,7 @@ use crate::fused::{
     APPROX_SPRINGS, EXACT_SPRINGS, filter_coefficients, filter_step, finite,
     kinematic_coefficients, rotate, tanh_sine,
 };
+use crate::static_step::{Call, output, update};
 use fpiac::engine::{
     Block, Cycle, Fault, Graph, InputPort, Inputs, Kind, OutputPort, Outputs, PortProblem, Setup,
     Signal,
@@ -24,29 +25,24 @@ use fpiac::engine::{
 use fpiac::rng::GaussianRng;
 use serde::{Deserialize, Serialize};
 
-fn input(name: &str, dim: usize, kind: Kind) -> InputPort {
+pub(crate) fn input(name: &str, dim: usize, kind: Kind) -> InputPort {
     InputPort::typed(name, Signal::new(dim, kind))
 }
 
-fn through(name: &str, dim: usize, kind: Kind) -> OutputPort {
+pub(crate) fn through(name: &str, dim: usize, kind: Kind) -> OutputPort {
     OutputPort::feedthrough(name, Some(Signal::new(dim, kind)))
 }
 
-fn state(name: &str, dim: usize, kind: Kind) -> OutputPort {
+pub(crate) fn state(name: &str, dim: usize, kind: Kind) -> OutputPort {
     OutputPort::state(name, Some(Signal::new(dim, kind)))
 }
 
-/// Writes a 2-vector into output port `i`.
-#[inline]
-fn put2(y: &mut Outputs<'_>, i: usize, v: [f64; 2]) {
-    y.get_mut(i)[..2].copy_from_slice(&v);
-}
-
-/// The first two components of input port `i`.
-#[inline]
-fn get2(u: &Inputs<'_>, i: usize) -> [f64; 2] {
-    let v = u.get(i);
-    [v[0], v[1]]
+/// The first `N` components of input port `i`.
+#[inline(always)]
+pub(crate) fn get<const N: usize>(u: &Inputs<'_>, i: usize) -> [f64; N] {
+    let mut out = [0.0; N];
+    out.copy_from_slice(&u.get(i)[..N]);
+    out
 }
 
 /// Eq. 18's nominal motion (no inputs).
@@ -155,7 +151,7 @@ pub struct IdealNoise {
     noise: [f64; 2],
 }
 
-fn rng() -> GaussianRng {
+pub(crate) fn rng() -> GaussianRng {
     GaussianRng::new(1)
 }
 
@@ -168,7 +164,7 @@ impl Default for IdealNoise {
     }
 }
 
-const SIGMA: f64 = 0.0;
+pub(crate) const SIGMA: f64 = 0.0;
 
 #[typetag::serde]
 impl Block for IdealNoise {
@@ -190,7 +186,7 @@ impl Block for IdealNoise {
     }
     #[inline(always)]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        let q = get2(u, 0);
+        let q = get::<2>(u, 0);
         let mut qo = [0.0; 2];
         for i in 0..2 {
             qo[i] = if SIGMA == 0.0 {
@@ -199,7 +195,7 @@ impl Block for IdealNoise {
                 q[i] + SIGMA * self.noise[i]
             };
         }
-        put2(y, 0, qo);
+        y.get_mut(0)[..2].copy_from_slice(&qo);
         Ok(())
     }
     #[inline(always)]
@@ -258,7 +254,7 @@ impl Block for IdealFilter {
     }
     #[inline(always)]
     fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        self.f = filter_step(&self.z, self.gain, &self.fc, &get2(u, 0), c.dt);
+        self.f = filter_step(&self.z, self.gain, &self.fc, &get::<2>(u, 0), c.dt);
         let v = y.all_mut();
         for j in 0..4 {
             v[2 * j..2 * j + 2].copy_from_slice(&self.f[j]);
@@ -386,7 +382,7 @@ impl Block for IdealResponse {
     }
     #[inline(always)]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        let (q, qd, qdd_p) = (get2(u, 0), get2(u, 1), u.get(2)[0]);
+        let (q, qd, qdd_p) = (get::<2>(u, 0), get::<2>(u, 1), u.get(2)[0]);
         if !(finite(&q) && finite(&qd) && qdd_p.is_finite()) {
             return Err(Fault::new("response input not finite"));
         }
@@ -515,59 +511,6 @@ pub fn ideal_fig13() -> Graph {
     g
 }
 
-/// How [`StaticIdeal`] calls a block method: [`Inlined`] or [`Called`].
-pub trait Call {
-    /// `b.output(c, u, y)`.
-    fn output<B: Block>(
-        b: &mut B,
-        c: &Cycle,
-        u: &Inputs<'_>,
-        y: &mut Outputs<'_>,
-    ) -> Result<(), Fault>;
-    /// `b.update(c, u)`.
-    fn update<B: Block>(b: &mut B, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault>;
-}
-
-/// Every block method inlined into the step (what a graph compiler could
-/// emit).
-pub struct Inlined;
-
-/// One out-of-line call per block method (what any engine that runs
-/// separately compiled blocks does, without the dynamic dispatch).
-pub struct Called;
-
-impl Call for Inlined {
-    #[inline(always)]
-    fn output<B: Block>(
-        b: &mut B,
-        c: &Cycle,
-        u: &Inputs<'_>,
-        y: &mut Outputs<'_>,
-    ) -> Result<(), Fault> {
-        b.output(c, u, y)
-    }
-    #[inline(always)]
-    fn update<B: Block>(b: &mut B, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        b.update(c, u)
-    }
-}
-
-impl Call for Called {
-    #[inline(never)]
-    fn output<B: Block>(
-        b: &mut B,
-        c: &Cycle,
-        u: &Inputs<'_>,
-        y: &mut Outputs<'_>,
-    ) -> Result<(), Fault> {
-        b.output(c, u, y)
-    }
-    #[inline(never)]
-    fn update<B: Block>(b: &mut B, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        b.update(c, u)
-    }
-}
-
 /// Length of [`StaticIdeal`]'s signal array.
 pub const IDEAL_LEN: usize = 26;
 
@@ -593,30 +536,6 @@ pub struct StaticIdeal<C> {
     delay: IdealDelay,
     call: std::marker::PhantomData<C>,
 }
-
-/// `block.output` writing `sig[o0..o1]`, reading the constant `ins`.
-macro_rules! output {
-    ($s:ident, $block:ident, $c:ident, $o0:expr, $o1:expr, $ins:expr, $outs:expr) => {{
-        const INS: &[(usize, usize)] = $ins;
-        const OUTS: &[(usize, usize)] = $outs;
-        let (lo, rest) = $s.sig.split_at_mut($o0);
-        let (out, hi) = rest.split_at_mut($o1 - $o0);
-        let u = Inputs::split(lo, hi, $o1, INS);
-        let mut y = Outputs::new(out, OUTS);
-        C::output(&mut $s.$block, &$c, &u, &mut y).map_err(|f| f.message)?;
-    }};
-}
-
-/// `block.update` reading the constant `ins`.
-macro_rules! update {
-    ($s:ident, $block:ident, $c:ident, $ins:expr) => {{
-        const INS: &[(usize, usize)] = $ins;
-        let u = Inputs::new(&$s.sig, INS);
-        C::update(&mut $s.$block, &$c, &u).map_err(|f| f.message)?;
-    }};
-}
-
-pub(crate) use {output, update};
 
 impl<C: Call> Default for StaticIdeal<C> {
     fn default() -> Self {
@@ -670,10 +589,29 @@ impl<C: Call> StaticIdeal<C> {
     fn step(&mut self, k: usize) -> Result<(), String> {
         let c = Cycle::new(k, 0.001);
         let s = self;
-        output!(s, nominal, c, 0, 4, &[], &[(0, 1), (1, 2), (2, 3), (3, 4)]);
-        output!(s, plant, c, 4, 10, &[(23, 24)], &[(0, 2), (2, 4), (4, 6)]);
-        output!(s, noise, c, 10, 12, &[(4, 6)], &[(0, 2)]);
         output!(
+            C,
+            s,
+            nominal,
+            c,
+            0,
+            4,
+            &[],
+            &[(0, 1), (1, 2), (2, 3), (3, 4)]
+        );
+        output!(
+            C,
+            s,
+            plant,
+            c,
+            4,
+            10,
+            &[(23, 24)],
+            &[(0, 2), (2, 4), (4, 6)]
+        );
+        output!(C, s, noise, c, 10, 12, &[(4, 6)], &[(0, 2)]);
+        output!(
+            C,
             s,
             filter,
             c,
@@ -683,6 +621,7 @@ impl<C: Call> StaticIdeal<C> {
             &[(0, 2), (2, 4), (4, 6), (6, 8)]
         );
         output!(
+            C,
             s,
             kinematic,
             c,
@@ -691,9 +630,10 @@ impl<C: Call> StaticIdeal<C> {
             &[(0, 1), (1, 2), (2, 3), (3, 4), (13, 14), (15, 16), (17, 18)],
             &[(0, 1)]
         );
-        output!(s, desired, c, 21, 22, &[(20, 21)], &[(0, 1)]);
-        output!(s, delay, c, 25, 26, &[(23, 24)], &[(0, 1)]);
+        output!(C, s, desired, c, 21, 22, &[(20, 21)], &[(0, 1)]);
+        output!(C, s, delay, c, 25, 26, &[(23, 24)], &[(0, 1)]);
         output!(
+            C,
             s,
             response,
             c,
@@ -703,6 +643,7 @@ impl<C: Call> StaticIdeal<C> {
             &[(0, 1)]
         );
         output!(
+            C,
             s,
             deformation,
             c,
@@ -714,16 +655,17 @@ impl<C: Call> StaticIdeal<C> {
         if !s.sig.iter().fold(true, |ok, x| ok & x.is_finite()) {
             return Err(format!("cycle {k}: an output is not finite"));
         }
-        update!(s, plant, c, &[(23, 24)]);
-        update!(s, noise, c, &[(4, 6)]);
-        update!(s, filter, c, &[(10, 12)]);
+        update!(C, s, plant, c, &[(23, 24)]);
+        update!(C, s, noise, c, &[(4, 6)]);
+        update!(C, s, filter, c, &[(10, 12)]);
         update!(
+            C,
             s,
             kinematic,
             c,
             &[(0, 1), (1, 2), (2, 3), (3, 4), (13, 14), (15, 16), (17, 18)]
         );
-        update!(s, delay, c, &[(23, 24)]);
+        update!(C, s, delay, c, &[(23, 24)]);
         Ok(())
     }
 }

@@ -9,11 +9,12 @@
 
 #![allow(dead_code)]
 
+use crate::static_step::{Inlined, output, update};
 use fpiac::blocks::{
     AbstractRotation, AffineModel, Base, ChainFilter, Delay, GaussianNoise, InverseDynamics,
     Kinematic, Plant, Sum, TanhSine,
 };
-use fpiac::engine::{Block, Cycle, Inputs, Kind, Outputs, Setup, Signal};
+use fpiac::engine::{Block, Cycle, Kind, Setup, Signal};
 use fpiac::models::CoupledSprings;
 
 const DT: f64 = 0.001;
@@ -72,32 +73,6 @@ pub struct StaticFig13 {
 
 fn prepare(b: &mut dyn Block, inputs: &[Signal]) {
     b.prepare(&Setup { dt: DT, inputs }).unwrap();
-}
-
-/// `block.output` writing `sig[o0..o1]`, reading the constant `ins`.
-macro_rules! output {
-    ($s:ident, $block:ident, $c:ident, $o0:expr, $o1:expr, $ins:expr, $outs:expr) => {{
-        const INS: &[(usize, usize)] = $ins;
-        const OUTS: &[(usize, usize)] = $outs;
-        let (lo, rest) = $s.sig.split_at_mut($o0);
-        let (out, hi) = rest.split_at_mut($o1 - $o0);
-        let u = Inputs::split(lo, hi, $o1, INS);
-        let mut y = Outputs::new(out, OUTS);
-        $s.$block
-            .output(&$c, &u, &mut y)
-            .map_err(|f| format!("{}: {}", stringify!($block), f.message))?;
-    }};
-}
-
-/// `block.update` reading the constant `ins`.
-macro_rules! update {
-    ($s:ident, $block:ident, $c:ident, $ins:expr) => {{
-        const INS: &[(usize, usize)] = $ins;
-        let u = Inputs::new(&$s.sig, INS);
-        $s.$block
-            .update(&$c, &u)
-            .map_err(|f| format!("{}: {}", stringify!($block), f.message))?;
-    }};
 }
 
 impl Default for StaticFig13 {
@@ -182,10 +157,29 @@ impl StaticFig13 {
     fn step(&mut self, k: usize) -> Result<(), String> {
         let c = Cycle::new(k, DT);
         let s = self;
-        output!(s, nominal, c, 0, 4, &[], &[(0, 1), (1, 2), (2, 3), (3, 4)]);
-        output!(s, plant, c, 4, 10, &[(24, 25)], &[(0, 2), (2, 4), (4, 6)]);
-        output!(s, noise, c, 10, 12, &[(4, 6)], &[(0, 2)]);
         output!(
+            Inlined,
+            s,
+            nominal,
+            c,
+            0,
+            4,
+            &[],
+            &[(0, 1), (1, 2), (2, 3), (3, 4)]
+        );
+        output!(
+            Inlined,
+            s,
+            plant,
+            c,
+            4,
+            10,
+            &[(24, 25)],
+            &[(0, 2), (2, 4), (4, 6)]
+        );
+        output!(Inlined, s, noise, c, 10, 12, &[(4, 6)], &[(0, 2)]);
+        output!(
+            Inlined,
             s,
             filter,
             c,
@@ -195,6 +189,7 @@ impl StaticFig13 {
             &[(0, 2), (2, 4), (4, 6), (6, 8)]
         );
         output!(
+            Inlined,
             s,
             kinematic,
             c,
@@ -203,9 +198,10 @@ impl StaticFig13 {
             &[(0, 1), (1, 2), (2, 3), (3, 4), (13, 14), (15, 16), (17, 18)],
             &[(0, 1)]
         );
-        output!(s, desired, c, 21, 22, &[(20, 21)], &[(0, 1)]);
-        output!(s, delay, c, 26, 27, &[(24, 25)], &[(0, 1)]);
+        output!(Inlined, s, desired, c, 21, 22, &[(20, 21)], &[(0, 1)]);
+        output!(Inlined, s, delay, c, 26, 27, &[(24, 25)], &[(0, 1)]);
         output!(
+            Inlined,
             s,
             response,
             c,
@@ -215,6 +211,7 @@ impl StaticFig13 {
             &[(0, 1), (1, 2)]
         );
         output!(
+            Inlined,
             s,
             deformation,
             c,
@@ -223,20 +220,30 @@ impl StaticFig13 {
             &[(21, 22), (26, 27), (22, 23)],
             &[(0, 1), (1, 2)]
         );
-        output!(s, tracking_error, c, 27, 28, &[(0, 1), (5, 6)], &[(0, 1)]);
+        output!(
+            Inlined,
+            s,
+            tracking_error,
+            c,
+            27,
+            28,
+            &[(0, 1), (5, 6)],
+            &[(0, 1)]
+        );
         if !s.sig.iter().fold(true, |ok, x| ok & x.is_finite()) {
             return Err(format!("cycle {k}: an output is not finite"));
         }
-        update!(s, plant, c, &[(24, 25)]);
-        update!(s, noise, c, &[(4, 6)]);
-        update!(s, filter, c, &[(10, 12)]);
+        update!(Inlined, s, plant, c, &[(24, 25)]);
+        update!(Inlined, s, noise, c, &[(4, 6)]);
+        update!(Inlined, s, filter, c, &[(10, 12)]);
         update!(
+            Inlined,
             s,
             kinematic,
             c,
             &[(0, 1), (1, 2), (2, 3), (3, 4), (13, 14), (15, 16), (17, 18)]
         );
-        update!(s, delay, c, &[(24, 25)]);
+        update!(Inlined, s, delay, c, &[(24, 25)]);
         Ok(())
     }
 }
