@@ -49,19 +49,67 @@ fn load(name: &str) -> Simulation {
     Graph::load(&path).unwrap().build().unwrap()
 }
 
-fn graph_run(sim: &mut Simulation) -> f64 {
-    seconds(|| {
-        sim.reset();
-        sim.run().unwrap();
-    })
-}
-
-/// Median graph and fused times per cycle (ns) and the median ratio.
-fn compare(name: &str, fused_run: impl FnMut() -> f64) -> (f64, f64, f64) {
+/// A figure's graph with logging off.
+fn figure(name: &str) -> Simulation {
     let mut sim = load(name);
     sim.set_recording(false);
-    let cycles = sim.cycles() as f64;
-    alternate(cycles, || graph_run(&mut sim), fused_run)
+    sim
+}
+
+/// What the bench times: one full run from cycle 0, signals discarded.
+trait Workload {
+    /// Cycles of one run.
+    fn cycles(&self) -> usize;
+    /// One full run, after a reset.
+    fn run_once(&mut self);
+}
+
+impl Workload for Simulation {
+    fn cycles(&self) -> usize {
+        Simulation::cycles(self)
+    }
+    fn run_once(&mut self) {
+        self.reset();
+        self.run().unwrap();
+    }
+}
+
+/// [`Workload`] for the hand-written loops, which hand each cycle's
+/// signals to a sink.
+macro_rules! sink_workload {
+    ($(impl<$g:ident: $b:path>)? for $t:ty) => {
+        impl$(<$g: $b>)? Workload for $t {
+            fn cycles(&self) -> usize {
+                self.cycles
+            }
+            fn run_once(&mut self) {
+                self.reset();
+                self.run(|r| {
+                    std::hint::black_box(r);
+                })
+                .unwrap();
+            }
+        }
+    };
+}
+
+sink_workload!(for fused::Fig13);
+sink_workload!(for fused::Fig05);
+sink_workload!(for static_fig13::StaticFig13);
+sink_workload!(impl<C: static_step::Call> for ideal_fig13::StaticIdeal<C>);
+sink_workload!(impl<C: static_step::Call> for ideal_fig05::StaticIdeal05<C>);
+
+/// One run of `w` (s).
+fn time(w: &mut impl Workload) -> f64 {
+    seconds(|| w.run_once())
+}
+
+/// `a` and `b` alternated (see [`alternate`]): `[a, b, a / b]`, medians of
+/// ns per cycle and of the ratio.
+fn against(a: &mut impl Workload, b: &mut impl Workload) -> Vec<f64> {
+    let cycles = a.cycles() as f64;
+    let (x, y, r) = alternate(cycles, || time(a), || time(b));
+    vec![x, y, r]
 }
 
 /// Runs `a` and `b` alternately `rounds()` times (after one warm-up each):
@@ -82,67 +130,6 @@ fn alternate(
         r.push(x / y);
     }
     (median(&mut ta), median(&mut tb), median(&mut r))
-}
-
-/// The ideal blocks without the engine, called as `C` says, alternated with
-/// the fused loop: `[static, fused, static / fused]` (ns per cycle).
-fn ideal_floor<C: static_step::Call>(fused: &mut fused::Fig13) -> Vec<f64> {
-    let mut st = ideal_fig13::StaticIdeal::<C>::new();
-    let (a, b, r) = alternate(
-        st.cycles as f64,
-        || {
-            seconds(|| {
-                st.reset();
-                st.run(|r| {
-                    std::hint::black_box(r);
-                })
-                .unwrap();
-            })
-        },
-        || fused13(fused),
-    );
-    vec![a, b, r]
-}
-
-/// [`ideal_floor`] for the Fig. 5 blocks.
-fn ideal_floor05<C: static_step::Call>(fused: &mut fused::Fig05) -> Vec<f64> {
-    let mut st = ideal_fig05::StaticIdeal05::<C>::new();
-    let (a, b, r) = alternate(
-        st.cycles as f64,
-        || {
-            seconds(|| {
-                st.reset();
-                st.run(|r| {
-                    std::hint::black_box(r);
-                })
-                .unwrap();
-            })
-        },
-        || fused05(fused),
-    );
-    vec![a, b, r]
-}
-
-/// One full run of the Fig. 13 baseline (s).
-fn fused13(f: &mut fused::Fig13) -> f64 {
-    seconds(|| {
-        f.reset();
-        f.run(|r| {
-            std::hint::black_box(r);
-        })
-        .unwrap();
-    })
-}
-
-/// One full run of the Fig. 5 baseline (s).
-fn fused05(f: &mut fused::Fig05) -> f64 {
-    seconds(|| {
-        f.reset();
-        f.run(|r| {
-            std::hint::black_box(r);
-        })
-        .unwrap();
-    })
 }
 
 /// Each block's marginal cost in `base` (ns per cycle): the graph with a
@@ -173,9 +160,8 @@ fn marginal_costs(base: &Graph) -> Vec<(String, f64)> {
         with.set_recording(false);
         let mut plain = base.clone().build().unwrap();
         plain.set_recording(false);
-        let cycles = plain.cycles() as f64;
-        let (tw, tp, _) = alternate(cycles, || graph_run(&mut with), || graph_run(&mut plain));
-        out.push((b.name.clone(), tw - tp));
+        let t = against(&mut with, &mut plain);
+        out.push((b.name.clone(), t[0] - t[1]));
     }
     out
 }
@@ -191,90 +177,79 @@ fn main() {
     );
     let mut rows = Vec::new();
     let mut f13 = fused::Fig13::new();
-    let (g13, h13, r13) = compare("fig13_springs_affine", || fused13(&mut f13));
     let mut f05 = fused::Fig05::new();
-    let (g05, h05, r05) = compare("fig05_corrupted_arm", || fused05(&mut f05));
-    for (name, g, h, r) in [("fig13", g13, h13, r13), ("fig05", g05, h05, r05)] {
+    let r13 = against(&mut figure("fig13_springs_affine"), &mut f13);
+    let r05 = against(&mut figure("fig05_corrupted_arm"), &mut f05);
+    let g13 = r13[0];
+    for (name, t) in [("fig13", r13), ("fig05", r05)] {
+        let (g, h, r) = (t[0], t[1], t[2]);
         println!(
             "{name}: graph {g:7.1} ns/cycle, hand-fused {h:7.1} ns/cycle, ratio {r:.3} (target <= 1.2: {})",
             verdict(r <= 1.2)
         );
-        rows.push(vec![g, h, r]);
+        rows.push(t);
     }
     // where the ratio goes: the same blocks without the engine, alternated
     // with the graph itself
-    let mut st = static_fig13::StaticFig13::new();
-    let mut sim13 = load("fig13_springs_affine");
-    sim13.set_recording(false);
-    let (g13b, s13, rgs) = alternate(
-        st.cycles as f64,
-        || graph_run(&mut sim13),
-        || {
-            seconds(|| {
-                st.reset();
-                st.run(|r| {
-                    std::hint::black_box(r);
-                })
-                .unwrap();
-            })
-        },
+    let t = against(
+        &mut figure("fig13_springs_affine"),
+        &mut static_fig13::StaticFig13::new(),
     );
     println!(
-        "fig13 graph {g13b:7.1} ns/cycle, static dispatch (the same blocks, no engine) {s13:7.1} ns/cycle: graph / static {rgs:.3}"
+        "fig13 graph {:7.1} ns/cycle, static dispatch (the same blocks, no engine) {:7.1} ns/cycle: graph / static {:.3}",
+        t[0], t[1], t[2]
     );
-    rows.push(vec![g13b, s13, rgs]);
+    rows.push(t);
     // the floor of a graph of dynamically dispatched blocks: the fused
-    // loop's own stages as blocks, run by the engine
-    let mut ideal = ideal_fig13::ideal_fig13().build().unwrap();
-    ideal.set_recording(false);
-    let mut f13b = fused::Fig13::new();
-    let (i13, h13b, rif) = alternate(
-        ideal.cycles() as f64,
-        || graph_run(&mut ideal),
-        || fused13(&mut f13b),
+    // loops' own stages as blocks, run by the engine, called statically
+    // and inlined, each against its fused loop
+    let mut floor = |label: &str, t: Vec<f64>| {
+        println!(
+            "{label:36} {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
+            t[0], t[1], t[2]
+        );
+        rows.push(t);
+    };
+    let mut ideal13 = ideal_fig13::ideal_fig13().build().unwrap();
+    ideal13.set_recording(false);
+    floor(
+        "fig13 ideal blocks in the engine",
+        against(&mut ideal13, &mut f13),
     );
-    println!(
-        "fig13 ideal blocks in the engine {i13:7.1} ns/cycle, hand-fused {h13b:7.1} ns/cycle: ideal / hand-fused {rif:.3}"
+    floor(
+        "fig13 ideal blocks called statically",
+        against(
+            &mut ideal_fig13::StaticIdeal::<static_step::Called>::new(),
+            &mut f13,
+        ),
     );
-    rows.push(vec![i13, h13b, rif]);
-    // the same floor for Fig. 5
+    floor(
+        "fig13 ideal blocks inlined",
+        against(
+            &mut ideal_fig13::StaticIdeal::<static_step::Inlined>::new(),
+            &mut f13,
+        ),
+    );
     let mut ideal05 = ideal_fig05::ideal_fig05().build().unwrap();
     ideal05.set_recording(false);
-    let mut f05b = fused::Fig05::new();
-    let (i05, h05b, rif05) = alternate(
-        ideal05.cycles() as f64,
-        || graph_run(&mut ideal05),
-        || fused05(&mut f05b),
+    floor(
+        "fig05 ideal blocks in the engine",
+        against(&mut ideal05, &mut f05),
     );
-    println!(
-        "fig05 ideal blocks in the engine {i05:7.1} ns/cycle, hand-fused {h05b:7.1} ns/cycle: ideal / hand-fused {rif05:.3}"
+    floor(
+        "fig05 ideal blocks called statically",
+        against(
+            &mut ideal_fig05::StaticIdeal05::<static_step::Called>::new(),
+            &mut f05,
+        ),
     );
-    // ... and the Fig. 13 blocks without the engine: called, then inlined
-    let called = ideal_floor::<static_step::Called>(&mut f13b);
-    println!(
-        "fig13 ideal blocks called statically {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
-        called[0], called[1], called[2]
+    floor(
+        "fig05 ideal blocks inlined",
+        against(
+            &mut ideal_fig05::StaticIdeal05::<static_step::Inlined>::new(),
+            &mut f05,
+        ),
     );
-    rows.push(called);
-    let inlined = ideal_floor::<static_step::Inlined>(&mut f13b);
-    println!(
-        "fig13 ideal blocks inlined            {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
-        inlined[0], inlined[1], inlined[2]
-    );
-    rows.push(inlined);
-    rows.push(vec![i05, h05b, rif05]);
-    let called05 = ideal_floor05::<static_step::Called>(&mut f05b);
-    println!(
-        "fig05 ideal blocks called statically {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
-        called05[0], called05[1], called05[2]
-    );
-    rows.push(called05);
-    let inlined05 = ideal_floor05::<static_step::Inlined>(&mut f05b);
-    println!(
-        "fig05 ideal blocks inlined            {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
-        inlined05[0], inlined05[1], inlined05[2]
-    );
-    rows.push(inlined05);
     // each block's cost in context: the graph with a second copy of the
     // block (same inputs, outputs unused) minus the graph, for the figure's
     // graph and for the ideal blocks
@@ -315,26 +290,13 @@ fn main() {
         "fig13_springs_affine",
         "fig26_springs_complex",
     ] {
-        let mut off = load(name);
-        off.set_recording(false);
-        let mut on = load(name);
-        let cycles = on.cycles() as f64;
-        graph_run(&mut on);
-        graph_run(&mut off);
-        let (mut a, mut b, mut r) = (Vec::new(), Vec::new(), Vec::new());
-        for _ in 0..rounds() {
-            let ton = graph_run(&mut on);
-            let toff = graph_run(&mut off);
-            a.push(ton / cycles * 1e9);
-            b.push(toff / cycles * 1e9);
-            r.push(ton / toff);
-        }
-        let (a, b, r) = (median(&mut a), median(&mut b), median(&mut r));
+        let t = against(&mut load(name), &mut figure(name));
+        let (a, b, r) = (t[0], t[1], t[2]);
         println!(
             "{name}: on {a:7.1} ns/cycle, off {b:7.1} ns/cycle, ratio {r:.3} (target <= 2: {})",
             verdict(r <= 2.0)
         );
-        log_rows.push(vec![a, b, r]);
+        log_rows.push(t);
     }
     let p = timing::write_csv(
         "ratio.csv",
