@@ -259,6 +259,16 @@ fn per_call_ns(reps: usize, f: &mut dyn FnMut()) -> f64 {
     median(&mut t)
 }
 
+/// The systems the solver series solve: the `n`-link arm's mass matrix at
+/// a fixed pose and a right-hand side `1, 2, ..., n`.
+fn arm_system(n: usize) -> (DMatrix<f64>, Vec<f64>) {
+    let arm = PlanarArm::uniform(n, 1.0 / n as f64, 1.0 / n as f64, 9.81, LinkMass::Rod);
+    let q: Vec<f64> = (0..n).map(|i| 0.3 * (i as f64).sin()).collect();
+    let mut m = DMatrix::zeros(n, n);
+    arm.mass_matrix(&q, &mut m).unwrap();
+    (m, (0..n).map(|i| 1.0 + i as f64).collect())
+}
+
 /// Median ns per solve of the arm's `N x N` mass matrix at a fixed pose on
 /// the stack: fpiac's fixed-size elimination (`linalg::solve_stack`) and
 /// nalgebra's fixed-size LU (`SMatrix::lu`, partial pivoting). A macro: the
@@ -266,12 +276,8 @@ fn per_call_ns(reps: usize, f: &mut dyn FnMut()) -> f64 {
 macro_rules! small_solve_ns {
     ($n:literal) => {{
         const N: usize = $n;
-        let arm = PlanarArm::uniform(N, 1.0 / N as f64, 1.0 / N as f64, 9.81, LinkMass::Rod);
-        let q: Vec<f64> = (0..N).map(|i| 0.3 * (i as f64).sin()).collect();
-        let mut m0 = DMatrix::zeros(N, N);
-        arm.mass_matrix(&q, &mut m0).unwrap();
+        let (m0, b0) = arm_system(N);
         let s0 = nalgebra::SMatrix::<f64, N, N>::from_fn(|r, c| m0[(r, c)]);
-        let b0: Vec<f64> = (0..N).map(|i| 1.0 + i as f64).collect();
         let sb0 = nalgebra::SVector::<f64, N>::from_fn(|i, _| b0[i]);
         let mut b = b0.clone();
         let ours = per_call_ns(200_000, &mut || {
@@ -292,11 +298,7 @@ macro_rules! small_solve_ns {
 
 /// Median ns per solve of the arm's mass matrix at a fixed pose.
 fn solve_ns(n: usize, faer: bool) -> f64 {
-    let arm = PlanarArm::uniform(n, 1.0 / n as f64, 1.0 / n as f64, 9.81, LinkMass::Rod);
-    let q: Vec<f64> = (0..n).map(|i| 0.3 * (i as f64).sin()).collect();
-    let mut m0 = DMatrix::zeros(n, n);
-    arm.mass_matrix(&q, &mut m0).unwrap();
-    let b0: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+    let (m0, b0) = arm_system(n);
     let mut solver = LinearSolver::with_threshold(n, 0);
     let (mut m, mut b) = (m0.clone(), b0.clone());
     let reps = (200_000 / (n * n)).clamp(3, 20_000);
