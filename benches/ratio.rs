@@ -142,7 +142,7 @@ fn marginal_costs(base: &Graph) -> Vec<(String, f64)> {
         let copy = format!("{}_copy", b.name);
         g.blocks.push(fpiac::engine::NamedBlock {
             name: copy.clone(),
-            block: b.block.clone(),
+            node: b.node.clone(),
         });
         let prefix = format!("{}.", b.name);
         let extra: Vec<_> = base

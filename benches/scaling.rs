@@ -125,7 +125,10 @@ fn copies(k: usize, duration: f64) -> Graph {
     let mut g = Graph::new("copies", one.dt, duration);
     for i in 0..k {
         for b in &one.blocks {
-            g.add_boxed(format!("c{i}_{}", b.name), b.block.clone());
+            g.blocks.push(fpiac::engine::NamedBlock {
+                name: format!("c{i}_{}", b.name),
+                node: b.node.clone(),
+            });
         }
         for w in &one.wires {
             g.connect(format!("c{i}_{}", w.from), format!("c{i}_{}", w.to));

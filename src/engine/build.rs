@@ -1,17 +1,17 @@
-//! Checking a [`Graph`] and compiling it into a [`Simulation`]: wires are
-//! resolved, port types inferred and checked, parameters validated,
-//! algebraic loops found and the schedule fixed, all before the first cycle.
-//! Every problem is collected; nothing stops at the first.
+//! Checking a [`Graph`] and compiling it into a [`Simulation`]: the graph
+//! is flattened ([`super::flatten`]), wires are resolved, port types
+//! inferred and checked, parameters validated, algebraic loops found and the
+//! schedule fixed, all before the first cycle. Every problem is collected;
+//! nothing stops at the first.
 
-use super::block::{PortProblem, Setup};
-use super::endpoint;
+use super::block::PortProblem;
 use super::error::{LoadError, Problem, closest};
+use super::flatten::{Flat, FlatEnd};
 use super::graph::Graph;
 use super::port::{InputPort, OutputPort};
 use super::schedule;
 use super::signal::Signal;
-use super::simulation::{BlockIo, Parts, Simulation};
-use super::source::Source;
+use super::simulation::Simulation;
 
 /// A resolved wire feeding one input.
 #[derive(Debug, Clone, Copy)]
@@ -23,13 +23,13 @@ pub(crate) struct Feed {
 }
 
 /// What is known about the graph while it is checked.
-struct Checker<'g> {
-    graph: &'g Graph,
-    src: &'g Source,
-    types: Vec<&'static str>,
-    ins: Vec<Vec<InputPort>>,
-    outs: Vec<Vec<OutputPort>>,
-    feeds: Vec<Vec<Option<Feed>>>,
+pub(crate) struct Checker<'g> {
+    pub graph: &'g Graph,
+    pub flat: Flat<'g>,
+    pub types: Vec<&'static str>,
+    pub ins: Vec<Vec<InputPort>>,
+    pub outs: Vec<Vec<OutputPort>>,
+    pub feeds: Vec<Vec<Option<Feed>>>,
     problems: Vec<Problem>,
     /// Blocks with invalid parameters: their ports are not asked for (a
     /// `Mux` of 10^12 inputs must not allocate them) and wires to them are
@@ -40,21 +40,17 @@ struct Checker<'g> {
 }
 
 impl Checker<'_> {
-    fn label(&self, b: usize) -> String {
-        format!("block `{}` ({})", self.graph.blocks[b].name, self.types[b])
+    pub fn label(&self, b: usize) -> String {
+        format!("block `{}` ({})", self.flat.blocks[b].path, self.types[b])
     }
 
-    fn name(&self, b: usize) -> &str {
-        &self.graph.blocks[b].name
+    pub fn name(&self, b: usize) -> &str {
+        &self.flat.blocks[b].path
     }
 
     fn block_problem(&mut self, b: usize, message: String) {
-        let line = self.src.block_line(self.name(b));
-        self.problems.push(self.src.at_line(line, message));
-    }
-
-    fn find_block(&self, name: &str) -> Option<usize> {
-        self.graph.blocks.iter().position(|b| b.name == name)
+        let p = self.flat.block_problem(b, message);
+        self.problems.push(p);
     }
 
     fn port_list(ports: impl Iterator<Item = String>) -> String {
@@ -66,7 +62,7 @@ impl Checker<'_> {
         }
     }
 
-    fn input_type(&self, b: usize, p: usize) -> Option<Signal> {
+    pub fn input_type(&self, b: usize, p: usize) -> Option<Signal> {
         let f = self.feeds[b][p]?;
         let s = self.outs[f.block].get(f.port)?.signal?;
         match f.range {
@@ -76,7 +72,7 @@ impl Checker<'_> {
         }
     }
 
-    fn input_types(&self, b: usize) -> Vec<Option<Signal>> {
+    pub fn input_types(&self, b: usize) -> Vec<Option<Signal>> {
         (0..self.ins[b].len())
             .map(|p| self.input_type(b, p))
             .collect()
@@ -84,33 +80,33 @@ impl Checker<'_> {
 }
 
 pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
-    let src = &graph.source;
+    let flat = Flat::new(graph);
+    let n = flat.blocks.len();
     let mut c = Checker {
         graph,
-        src,
-        types: graph
-            .blocks
-            .iter()
-            .map(|b| b.block.typetag_name())
-            .collect(),
+        types: flat.blocks.iter().map(|b| b.block.typetag_name()).collect(),
+        flat,
         ins: Vec::new(),
         outs: Vec::new(),
         feeds: Vec::new(),
         problems: Vec::new(),
-        broken: vec![false; graph.blocks.len()],
+        broken: vec![false; n],
         fed_by_broken: Vec::new(),
     };
     check_top_level(&mut c);
+    let hierarchy = std::mem::take(&mut c.flat.problems);
+    c.problems.extend(hierarchy);
     check_parameters(&mut c);
-    for b in 0..graph.blocks.len() {
+    for b in 0..n {
         if c.broken[b] {
             c.ins.push(Vec::new());
             c.outs.push(Vec::new());
             continue;
         }
-        c.ins.push(graph.blocks[b].block.inputs());
+        let block = c.flat.blocks[b].block;
+        c.ins.push(block.inputs());
         let unknown = vec![None; c.ins[b].len()];
-        let outs = match graph.blocks[b].block.outputs(&unknown) {
+        let outs = match block.outputs(&unknown) {
             Ok(o) => o,
             Err(p) => {
                 let msg = format!("{}: input `{}`: {}", c.label(b), p.port, p.message);
@@ -125,23 +121,9 @@ pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
     let wiring_ok = resolve_wires(&mut c);
     infer_types(&mut c);
     check_types(&mut c, wiring_ok);
-    let loops = schedule::algebraic_loops(graph, &c.outs, &c.feeds);
-    for lp in loops {
-        let first = lp.first().map(|e| (e.0.clone(), e.1.clone()));
-        let walk: Vec<String> = lp.iter().map(|(a, b)| format!("{a} -> {b}")).collect();
-        let line = first.and_then(|(a, b)| src.wire_line(&a, &b));
-        c.problems.push(
-            src.at_line(
-                line,
-                format!(
-                    "algebraic loop: {} (every output on this loop is direct feedthrough)",
-                    walk.join(", ")
-                ),
-            )
-            .with_help(
-                "break the loop with a `Delay` (or any block whose output is not feedthrough)",
-            ),
-        );
+    for lp in schedule::algebraic_loops(&c.outs, &c.feeds) {
+        let problem = loop_problem(&c, &lp);
+        c.problems.push(problem);
     }
     let log = resolve_log(&mut c);
     if !c.problems.is_empty() {
@@ -149,72 +131,128 @@ pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
             problems: c.problems,
         });
     }
-    compile(c, log)
+    super::compile::compile(c, log)
+}
+
+/// The problem of an algebraic loop, given as the feeds `(block, input)`
+/// walked around it: the loop port by port, with flat (dotted) paths.
+fn loop_problem(c: &Checker<'_>, lp: &[(usize, usize)]) -> Problem {
+    let mut walk = Vec::new();
+    let mut state_outputs = Vec::new();
+    for &(b, p) in lp {
+        let Some(f) = c.feeds[b][p] else { continue };
+        let from = FlatEnd {
+            block: f.block,
+            port: c.outs[f.block][f.port].name.clone(),
+            range: f.range,
+        };
+        walk.push(format!(
+            "{} -> {}.{}",
+            c.flat.end_text(&from),
+            c.name(b),
+            c.ins[b][p].name
+        ));
+        if !c.outs[f.block][f.port].feedthrough {
+            state_outputs.push(format!("`{}.{}`", c.name(f.block), from.port));
+        }
+    }
+    let why = if state_outputs.is_empty() {
+        "every output on this loop is direct feedthrough".to_string()
+    } else {
+        format!(
+            "the loop passes the state output{} {}, but {} block also has feedthrough outputs: a block computes all its outputs at once, so then every one of its inputs is a same-cycle dependency",
+            if state_outputs.len() == 1 { "" } else { "s" },
+            state_outputs.join(", "),
+            if state_outputs.len() == 1 {
+                "its"
+            } else {
+                "each such"
+            }
+        )
+    };
+    let line_wire = lp.first().and_then(|&(b, p)| c.feeds[b][p]).map(|f| f.wire);
+    let msg = format!("algebraic loop: {} ({why})", walk.join(", "));
+    let p = match line_wire {
+        Some(w) => c.flat.wire_problem(w, msg),
+        None => Problem::new(&c.graph.source.file, msg),
+    };
+    p.with_help("break the loop with a `Delay` (or any block whose output is not feedthrough)")
 }
 
 fn check_top_level(c: &mut Checker<'_>) {
     let g = c.graph;
+    let src = &g.source;
     for (field, v) in [("dt", g.dt), ("duration", g.duration)] {
-        if !(v.is_finite() && v > 0.0) {
-            let line = c.src.field_line(field);
+        if v.is_nan() && src.field_line(field).is_none() {
             c.problems.push(
-                c.src
-                    .at_line(
-                        line,
-                        format!("`{field}` must be a positive, finite number of seconds, got {v}"),
-                    )
-                    .with_help(if field == "dt" {
-                        "the paper's cycle time is `dt: 0.001`"
-                    } else {
-                        "for example `duration: 10.0`"
-                    }),
+                src.at_line(None, format!("the graph has no `{field}`"))
+                    .with_help(format!(
+                        "add `{field}: ...` (a file used as a subsystem may leave it out; run on its own it needs it)"
+                    )),
+            );
+        } else if !(v.is_finite() && v > 0.0) {
+            let line = src.field_line(field);
+            c.problems.push(
+                src.at_line(
+                    line,
+                    format!("`{field}` must be a positive, finite number of seconds, got {v}"),
+                )
+                .with_help(if field == "dt" {
+                    "the paper's cycle time is `dt: 0.001`"
+                } else {
+                    "for example `duration: 10.0`"
+                }),
             );
         }
     }
     if let Some(b) = g.divergence_bound
         && (b.is_nan() || b <= 0.0)
     {
-        c.problems.push(c.src.at_line(
-            c.src.field_line("divergence_bound"),
+        c.problems.push(src.at_line(
+            src.field_line("divergence_bound"),
             format!("`divergence_bound` must be positive, got {b}"),
         ));
     }
-    if g.blocks.is_empty() {
-        c.problems.push(
-            c.src
-                .at_line(c.src.field_line("blocks"), "the graph has no blocks")
-                .with_help("add blocks as `blocks: {\"name\": {\"Type\": (...)}}`"),
-        );
-    }
-    for (i, b) in g.blocks.iter().enumerate() {
-        if g.blocks[..i].iter().any(|o| o.name == b.name) {
-            c.problems.push(c.src.at_line(
-                c.src.block_line(&b.name),
-                format!(
-                    "duplicate block name `{}`: every block needs its own name",
-                    b.name
-                ),
-            ));
+    for level in &c.flat.levels {
+        let lg = level.graph;
+        if lg.blocks.is_empty() {
+            c.problems.push(
+                level
+                    .at_line(lg.source.field_line("blocks"), "the graph has no blocks")
+                    .with_help("add blocks as `blocks: {\"name\": {\"Type\": (...)}}`"),
+            );
         }
-        if b.name.is_empty() || b.name.contains(['.', '[', ']', '"']) {
-            c.problems.push(c.src.at_line(
-                c.src.block_line(&b.name),
-                format!(
-                    "block name `{}` is not usable in wires: use letters, digits and `_`",
-                    b.name
-                ),
-            ));
+        for (i, b) in lg.blocks.iter().enumerate() {
+            let line = lg.source.block_line(&b.name);
+            if lg.blocks[..i].iter().any(|o| o.name == b.name) {
+                c.problems.push(level.at_line(
+                    line,
+                    format!(
+                        "duplicate block name `{}{}`: every block needs its own name",
+                        level.prefix, b.name
+                    ),
+                ));
+            }
+            if b.name.is_empty() || b.name.contains(['.', '[', ']', '"']) {
+                c.problems.push(level.at_line(
+                    line,
+                    format!(
+                        "block name `{}` is not usable in wires: use letters, digits and `_`",
+                        b.name
+                    ),
+                ));
+            }
         }
     }
 }
 
 fn check_parameters(c: &mut Checker<'_>) {
-    for (b, nb) in c.graph.blocks.iter().enumerate() {
-        for p in nb.block.check_parameters() {
+    for b in 0..c.flat.blocks.len() {
+        for p in c.flat.blocks[b].block.check_parameters() {
             c.broken[b] = true;
-            let line = c.src.param_line(&nb.name, &p.param);
             let msg = format!("{}: parameter `{}`: {}", c.label(b), p.param, p.message);
-            c.problems.push(c.src.at_line(line, msg));
+            let problem = c.flat.param_problem(b, &p.param, msg);
+            c.problems.push(problem);
         }
     }
 }
@@ -222,62 +260,33 @@ fn check_parameters(c: &mut Checker<'_>) {
 /// Resolves every wire; returns whether all of them resolved.
 fn resolve_wires(c: &mut Checker<'_>) -> bool {
     let mut ok = true;
-    for (wi, w) in c.graph.wires.iter().enumerate() {
-        let line = c.src.wire_line(&w.from, &w.to);
+    for wi in 0..c.flat.wires.len() {
+        let w = c.flat.wires[wi].written;
         let here = format!("wire (\"{}\", \"{}\")", w.from, w.to);
         let fail = |c: &mut Checker<'_>, msg: String, help: Option<String>| {
-            let mut p = c.src.at_line(line, format!("{here}: {msg}"));
+            let mut p = c.flat.wire_problem(wi, format!("{here}: {msg}"));
             p.help = help;
             c.problems.push(p);
         };
-        let (from, to) = match (endpoint::parse(&w.from), endpoint::parse(&w.to)) {
-            (Ok(f), Ok(t)) => (f, t),
-            (f, t) => {
-                for e in [f.err(), t.err()].into_iter().flatten() {
-                    fail(c, e, None);
+        let (from, dests) = match &c.flat.wires[wi].ends {
+            Ok((f, d)) => (f.clone(), d.clone()),
+            Err(fails) => {
+                for (m, h) in fails.clone() {
+                    fail(c, m, h);
                 }
                 ok = false;
                 continue;
             }
         };
-        if to.range.is_some() {
-            fail(
-                c,
-                format!(
-                    "the destination `{}` selects components; a wire feeds a whole input",
-                    w.to
-                ),
-                Some("select on the source side: (\"a.y[0]\", \"b.u\")".into()),
-            );
-            ok = false;
-            continue;
-        }
-        let mut ends = [None, None];
-        for (side, e) in [from.clone(), to.clone()].into_iter().enumerate() {
-            match c.find_block(e.block) {
-                Some(b) => ends[side] = Some(b),
-                None => {
-                    let names = c.graph.blocks.iter().map(|b| b.name.as_str());
-                    let help = closest(e.block, names).map(|n| format!("did you mean `{n}`?"));
-                    let all = Checker::port_list(c.graph.blocks.iter().map(|b| b.name.clone()));
-                    fail(
-                        c,
-                        format!("unknown block `{}` (the blocks are: {all})", e.block),
-                        help,
-                    );
-                }
-            }
-        }
-        let (Some(sb), Some(db)) = (ends[0], ends[1]) else {
-            ok = false;
-            continue;
-        };
-        if c.broken[sb] || c.broken[db] {
+        let sb = from.block;
+        if c.broken[sb] || dests.iter().any(|d| c.broken[d.block]) {
             // reported as a parameter problem already
-            if !c.broken[db]
-                && let Some(dp) = c.ins[db].iter().position(|p| p.name == to.port)
-            {
-                c.fed_by_broken[db][dp] = true;
+            for d in &dests {
+                if !c.broken[d.block]
+                    && let Some(dp) = c.ins[d.block].iter().position(|p| p.name == d.port)
+                {
+                    c.fed_by_broken[d.block][dp] = true;
+                }
             }
             ok = false;
             continue;
@@ -286,14 +295,15 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
         if sp.is_none() {
             let outs = Checker::port_list(c.outs[sb].iter().map(|p| p.name.clone()));
             let is_input = c.ins[sb].iter().any(|p| p.name == from.port);
+            let path = c.name(sb).to_string();
             let help = if is_input {
                 Some(format!(
                     "`{}` is an input; a wire goes from an output to an input",
                     from.port
                 ))
             } else {
-                closest(from.port, c.outs[sb].iter().map(|p| p.name.as_str()))
-                    .map(|n| format!("did you mean `{}.{n}`?", from.block))
+                closest(&from.port, c.outs[sb].iter().map(|p| p.name.as_str()))
+                    .map(|n| format!("did you mean `{path}.{n}`?"))
             };
             let label = c.label(sb);
             fail(
@@ -305,63 +315,77 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
                 help,
             );
         }
-        let dp = c.ins[db].iter().position(|p| p.name == to.port);
-        if dp.is_none() {
-            let ins = Checker::port_list(c.ins[db].iter().map(|p| p.name.clone()));
-            let is_output = c.outs[db].iter().any(|p| p.name == to.port);
-            let help = if is_output {
-                Some(format!(
-                    "`{}` is an output; a wire goes from an output to an input",
-                    to.port
-                ))
-            } else {
-                closest(to.port, c.ins[db].iter().map(|p| p.name.as_str()))
-                    .map(|n| format!("did you mean `{}.{n}`?", to.block))
+        for to in &dests {
+            let db = to.block;
+            let dp = c.ins[db].iter().position(|p| p.name == to.port);
+            if dp.is_none() {
+                let ins = Checker::port_list(c.ins[db].iter().map(|p| p.name.clone()));
+                let is_output = c.outs[db].iter().any(|p| p.name == to.port);
+                let path = c.name(db).to_string();
+                let help = if is_output {
+                    Some(format!(
+                        "`{}` is an output; a wire goes from an output to an input",
+                        to.port
+                    ))
+                } else {
+                    closest(&to.port, c.ins[db].iter().map(|p| p.name.as_str()))
+                        .map(|n| format!("did you mean `{path}.{n}`?"))
+                };
+                let label = c.label(db);
+                fail(
+                    c,
+                    format!("{label} has no input `{}`; its inputs are: {ins}", to.port),
+                    help,
+                );
+            }
+            let (Some(sp), Some(dp)) = (sp, dp) else {
+                ok = false;
+                continue;
             };
-            let label = c.label(db);
-            fail(
-                c,
-                format!("{label} has no input `{}`; its inputs are: {ins}", to.port),
-                help,
-            );
+            if let Some(prev) = c.feeds[db][dp] {
+                let pw = c.flat.wires[prev.wire].written;
+                let pline = c.flat.wire_problem(prev.wire, "").line;
+                let at = pline.map(|l| format!(" (line {l})")).unwrap_or_default();
+                let input = format!("{}.{}", c.name(db), to.port);
+                let shown = if input == w.to { w.to.clone() } else { input };
+                fail(
+                    c,
+                    format!(
+                        "input `{shown}` is fed twice: by `{}`{at} and by `{}`",
+                        pw.from, w.from
+                    ),
+                    Some(
+                        "an input takes exactly one wire; add the signals with a `Sum` block"
+                            .into(),
+                    ),
+                );
+                ok = false;
+                continue;
+            }
+            c.feeds[db][dp] = Some(Feed {
+                wire: wi,
+                block: sb,
+                port: sp,
+                range: from.range,
+            });
         }
-        let (Some(sp), Some(dp)) = (sp, dp) else {
-            ok = false;
-            continue;
-        };
-        if let Some(prev) = c.feeds[db][dp] {
-            let pw = &c.graph.wires[prev.wire];
-            let pline = c.src.wire_line(&pw.from, &pw.to);
-            let at = pline.map(|l| format!(" (line {l})")).unwrap_or_default();
-            fail(
-                c,
-                format!(
-                    "input `{}` is fed twice: by `{}`{at} and by `{}`",
-                    w.to, pw.from, w.from
-                ),
-                Some("an input takes exactly one wire; add the signals with a `Sum` block".into()),
-            );
-            ok = false;
-            continue;
-        }
-        c.feeds[db][dp] = Some(Feed {
-            wire: wi,
-            block: sb,
-            port: sp,
-            range: from.range,
-        });
     }
     for b in 0..c.ins.len() {
         for p in 0..c.ins[b].len() {
-            if c.feeds[b][p].is_none() && !c.fed_by_broken[b][p] {
+            let excused = c
+                .flat
+                .excused
+                .iter()
+                .any(|(eb, ep)| *eb == b && *ep == c.ins[b][p].name);
+            if c.feeds[b][p].is_none() && !c.fed_by_broken[b][p] && !excused {
                 let port = format!("{}.{}", c.name(b), c.ins[b][p].name);
+                let local = format!("{}.{}", c.flat.blocks[b].local, c.ins[b][p].name);
                 let label = c.label(b);
-                let line = c.src.block_line(c.name(b));
-                c.problems.push(
-                    c.src
-                        .at_line(line, format!("{label}: input `{port}` is not connected"))
-                        .with_help(format!("add a wire (\"<block>.<output>\", \"{port}\")")),
-                );
+                let problem = c
+                    .flat
+                    .block_problem(b, format!("{label}: input `{port}` is not connected"))
+                    .with_help(format!("add a wire (\"<block>.<output>\", \"{local}\")"));
+                c.problems.push(problem);
                 ok = false;
             }
         }
@@ -378,7 +402,7 @@ fn infer_types(c: &mut Checker<'_>) {
                 continue;
             }
             let it = c.input_types(b);
-            if let Ok(outs) = c.graph.blocks[b].block.outputs(&it)
+            if let Ok(outs) = c.flat.blocks[b].block.outputs(&it)
                 && outs != c.outs[b]
                 && outs.len() == c.outs[b].len()
             {
@@ -400,15 +424,14 @@ fn check_types(c: &mut Checker<'_>, wiring_ok: bool) {
             let Some(s) = c.outs[f.block][f.port].signal else {
                 continue;
             };
-            let w = &c.graph.wires[f.wire];
-            let line = c.src.wire_line(&w.from, &w.to);
+            let w = c.flat.wires[f.wire].written;
             let here = format!("wire (\"{}\", \"{}\")", w.from, w.to);
             let from_port = format!("{}.{}", c.name(f.block), c.outs[f.block][f.port].name);
             if let Some((_, e)) = f.range
                 && e > s.dim
             {
-                c.problems.push(c.src.at_line(
-                    line,
+                c.problems.push(c.flat.wire_problem(
+                    f.wire,
                     format!(
                         "{here}: `{}` selects component {} but `{from_port}` has only {} (components count from 0)",
                         w.from,
@@ -425,8 +448,8 @@ fn check_types(c: &mut Checker<'_>, wiring_ok: bool) {
             if let Some(d) = decl.dim
                 && d != got.dim
             {
-                c.problems.push(c.src.at_line(
-                    line,
+                c.problems.push(c.flat.wire_problem(
+                    f.wire,
                     format!(
                         "{here}: dimension mismatch: `{}` has {} component{} but `{}` takes {d}",
                         w.from,
@@ -439,8 +462,8 @@ fn check_types(c: &mut Checker<'_>, wiring_ok: bool) {
             if let Some(k) = decl.kind
                 && k != got.kind
             {
-                c.problems.push(c.src.at_line(
-                    line,
+                c.problems.push(c.flat.wire_problem(
+                    f.wire,
                     format!(
                         "{here}: kind mismatch: `{}` is a {} signal but `{}` takes a {k} signal",
                         w.from, got.kind, w.to
@@ -455,7 +478,7 @@ fn check_types(c: &mut Checker<'_>, wiring_ok: bool) {
             continue;
         }
         let it = c.input_types(b);
-        match c.graph.blocks[b].block.outputs(&it) {
+        match c.flat.blocks[b].block.outputs(&it) {
             Err(PortProblem { port, message }) => {
                 let msg = format!("{}: input `{}.{port}`: {message}", c.label(b), c.name(b));
                 c.block_problem(b, msg);
@@ -477,166 +500,70 @@ fn check_types(c: &mut Checker<'_>, wiring_ok: bool) {
 }
 
 /// The recorded signals: `(block, port, range)`.
-type LogSpec = Vec<(usize, usize, Option<(usize, usize)>)>;
+pub(crate) type LogSpec = Vec<(usize, usize, Option<(usize, usize)>)>;
 
 fn resolve_log(c: &mut Checker<'_>) -> LogSpec {
     let mut spec = Vec::new();
-    match &c.graph.log {
-        None => {
-            for b in 0..c.outs.len() {
-                for p in 0..c.outs[b].len() {
-                    spec.push((b, p, None));
-                }
+    let Some(list) = c.flat.log.as_ref() else {
+        for b in 0..c.outs.len() {
+            for p in 0..c.outs[b].len() {
+                spec.push((b, p, None));
             }
         }
-        Some(list) => {
-            for s in list {
-                let line = c.src.log_line(s);
-                let e = match endpoint::parse(s) {
-                    Ok(e) => e,
-                    Err(m) => {
-                        c.problems.push(c.src.at_line(line, format!("log: {m}")));
-                        continue;
-                    }
-                };
-                if c.find_block(e.block).is_some_and(|b| c.broken[b]) {
-                    continue;
-                }
-                let Some(b) = c.find_block(e.block) else {
-                    let help = closest(e.block, c.graph.blocks.iter().map(|b| b.name.as_str()))
-                        .map(|n| format!("did you mean `{n}`?"));
-                    let mut p = c
-                        .src
-                        .at_line(line, format!("log: unknown block `{}` in `{s}`", e.block));
-                    p.help = help;
-                    c.problems.push(p);
-                    continue;
-                };
-                let Some(p) = c.outs[b].iter().position(|o| o.name == e.port) else {
-                    let outs = Checker::port_list(c.outs[b].iter().map(|p| p.name.clone()));
-                    let label = c.label(b);
-                    c.problems.push(c.src.at_line(
-                        line,
-                        format!(
-                            "log: {label} has no output `{}`; its outputs are: {outs}",
-                            e.port
-                        ),
-                    ));
-                    continue;
-                };
-                if let (Some((_, end)), Some(sig)) = (e.range, c.outs[b][p].signal)
-                    && end > sig.dim
-                {
-                    c.problems.push(c.src.at_line(
-                        line,
-                        format!(
-                            "log: `{s}` selects beyond the {} components of the signal",
-                            sig.dim
-                        ),
-                    ));
-                    continue;
-                }
-                spec.push((b, p, e.range));
-            }
-        }
-    }
-    spec
-}
-
-fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadError> {
-    let g = c.graph;
-    let n = g.blocks.len();
-    // output buffer layout: each block's outputs contiguous
-    let mut offset = 0;
-    let mut out_start = Vec::with_capacity(n);
-    let mut out_ranges: Vec<Vec<(usize, usize)>> = Vec::with_capacity(n);
-    for outs in &c.outs {
-        out_start.push(offset);
-        let mut rel = 0;
-        let mut r = Vec::with_capacity(outs.len());
-        for o in outs {
-            let d = o.signal.map_or(0, |s| s.dim);
-            r.push((rel, rel + d));
-            rel += d;
-        }
-        offset += rel;
-        out_ranges.push(r);
-    }
+        return spec;
+    };
+    let src = &c.graph.source;
     let mut problems = Vec::new();
-    let mut io = Vec::with_capacity(n);
-    let mut blocks: Vec<_> = g.blocks.iter().map(|b| b.block.clone()).collect();
-    for b in 0..n {
-        let types: Vec<Signal> = c.input_types(b).into_iter().flatten().collect();
-        let mut in_ranges = Vec::new();
-        for p in 0..c.ins[b].len() {
-            let Some(f) = c.feeds[b][p] else { continue };
-            let (a, e) = out_ranges[f.block][f.port];
-            let (a, e) = match f.range {
-                Some((ra, re)) => (a + ra, a + re),
-                None => (a, e),
-            };
-            let at = out_start[f.block];
-            in_ranges.push((at + a, at + e));
-        }
-        let setup = Setup {
-            dt: g.dt,
-            inputs: &types,
+    for entry in list {
+        let s = entry.written;
+        let line = src.log_line(s);
+        let e = match &entry.end {
+            Ok(e) => e,
+            Err((m, help)) => {
+                // "unknown block `x` (the blocks are: ...)" reads better short here
+                let text = match m
+                    .strip_prefix("unknown block `")
+                    .and_then(|r| r.split_once('`'))
+                {
+                    Some((name, _)) => format!("log: unknown block `{name}` in `{s}`"),
+                    None => format!("log: {m}"),
+                };
+                let mut p = src.at_line(line, text);
+                p.help = help.clone();
+                problems.push(p);
+                continue;
+            }
         };
-        if let Err(m) = blocks[b].prepare(&setup) {
-            let line = c.src.block_line(&g.blocks[b].name);
-            problems.push(c.src.at_line(line, format!("{}: {m}", c.label(b))));
+        let b = e.block;
+        if c.broken[b] {
+            continue;
         }
-        let end = out_start[b] + out_ranges[b].last().map_or(0, |r| r.1);
-        io.push(BlockIo::new(
-            in_ranges,
-            (out_start[b], end),
-            out_ranges[b].clone(),
-        ));
-    }
-    if !problems.is_empty() {
-        return Err(LoadError { problems });
-    }
-    let order = schedule::order(n, &c.outs, &c.feeds);
-    let mut columns = Vec::new();
-    let mut recorded = Vec::new();
-    for (b, p, range) in log {
-        let (a, e) = out_ranges[b][p];
-        let (a, e) = range.map_or((a, e), |(ra, re)| (a + ra, a + re));
-        let base = range.map_or(0, |r| r.0);
-        for i in 0..(e - a) {
-            columns.push(format!(
-                "{}.{}[{}]",
-                g.blocks[b].name,
-                c.outs[b][p].name,
-                base + i
+        let Some(p) = c.outs[b].iter().position(|o| o.name == e.port) else {
+            let outs = Checker::port_list(c.outs[b].iter().map(|p| p.name.clone()));
+            problems.push(src.at_line(
+                line,
+                format!(
+                    "log: {} has no output `{}`; its outputs are: {outs}",
+                    c.label(b),
+                    e.port
+                ),
             ));
+            continue;
+        };
+        if let (Some((_, end)), Some(sig)) = (e.range, c.outs[b][p].signal)
+            && end > sig.dim
+        {
+            problems.push(src.at_line(
+                line,
+                format!(
+                    "log: `{s}` selects beyond the {} components of the signal",
+                    sig.dim
+                ),
+            ));
+            continue;
         }
-        let (a, e) = (out_start[b] + a, out_start[b] + e);
-        // one copy for neighbouring ranges (recording everything is one)
-        match recorded.last_mut() {
-            Some((_, end)) if *end == a => *end = e,
-            _ => recorded.push((a, e)),
-        }
+        spec.push((b, p, e.range));
     }
-    let names = g.blocks.iter().map(|b| b.name.clone()).collect();
-    let ports = c
-        .outs
-        .iter()
-        .map(|o| o.iter().map(|p| p.name.clone()).collect())
-        .collect();
-    Ok(Simulation::new(Parts {
-        name: g.name.clone(),
-        dt: g.dt,
-        cycles: g.cycles(),
-        blocks,
-        names,
-        types: c.types,
-        ports,
-        io,
-        order,
-        signal_len: offset,
-        columns,
-        recorded,
-        divergence_bound: g.divergence_bound,
-    }))
+    c.problems.extend(problems);
+    spec
 }

@@ -1,10 +1,12 @@
 //! Parsing wire endpoints: `"block.port"`, `"block.port[i]"`,
-//! `"block.port[a..b]"`.
+//! `"block.port[a..b]"`. The block may be a dotted path into subsystems
+//! (`"controller.deformation.deformed[0]"`): the port is what follows the
+//! last dot.
 
 /// A parsed endpoint.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Endpoint<'a> {
-    /// Block name.
+    /// Block name, or dotted path into subsystems.
     pub block: &'a str,
     /// Port name.
     pub port: &'a str,
@@ -15,9 +17,11 @@ pub struct Endpoint<'a> {
 /// Parses `text`; the error says what the form should be.
 pub fn parse(text: &str) -> Result<Endpoint<'_>, String> {
     let form = "write `block.port`, `block.port[i]` or `block.port[a..b]`";
-    let Some((block, rest)) = text.split_once('.') else {
+    let head = text.split_once('[').map_or(text, |(h, _)| h);
+    let Some(dot) = head.rfind('.') else {
         return Err(format!("`{text}` is not an endpoint: {form}"));
     };
+    let (block, rest) = (&text[..dot], &text[dot + 1..]);
     let (port, range) = match rest.split_once('[') {
         None => (rest, None),
         Some((port, sel)) => {
@@ -68,5 +72,9 @@ mod tests {
         assert!(parse("a.y[3..1]").is_err());
         assert!(parse("a.y[x]").is_err());
         assert!(parse(".y").is_err());
+        let nested = parse("controller.deformation.deformed[0]").unwrap();
+        assert_eq!(nested.block, "controller.deformation");
+        assert_eq!(nested.port, "deformed");
+        assert_eq!(nested.range, Some((0, 1)));
     }
 }

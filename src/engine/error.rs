@@ -18,6 +18,9 @@ pub struct Problem {
     pub snippet: Option<String>,
     /// How to fix it, where obvious.
     pub help: Option<String>,
+    /// For a problem inside a file used as a subsystem: where it is
+    /// included, outermost first (`graphs/a.ron:12 (subsystem `controller`)`).
+    pub included_from: Vec<String>,
 }
 
 impl Problem {
@@ -30,6 +33,7 @@ impl Problem {
             message: message.into(),
             snippet: None,
             help: None,
+            included_from: Vec::new(),
         }
     }
 
@@ -52,9 +56,10 @@ impl fmt::Display for Problem {
         write!(f, ": {}", self.message)?;
         if let (Some(line), Some(snippet)) = (self.line, &self.snippet) {
             let gutter = line.to_string().len();
-            write!(f, "\n {:gutter$} |\n {line} | {snippet}", "")?;
-            if let Some(col) = self.column {
-                let pad = snippet
+            let (shown, col) = window(snippet, self.column);
+            write!(f, "\n {:gutter$} |\n {line} | {shown}", "")?;
+            if let Some(col) = col {
+                let pad = shown
                     .chars()
                     .take(col.saturating_sub(1))
                     .map(|c| if c == '\t' { '\t' } else { ' ' })
@@ -62,11 +67,43 @@ impl fmt::Display for Problem {
                 write!(f, "\n {:gutter$} | {pad}^", "")?;
             }
         }
+        for at in self.included_from.iter().rev() {
+            write!(f, "\n  included from {at}")?;
+        }
         if let Some(help) = &self.help {
             write!(f, "\n  help: {help}")?;
         }
         Ok(())
     }
+}
+
+/// At most this many characters of a source line are shown under a problem.
+const SNIPPET_WIDTH: usize = 160;
+
+/// The part of `line` to show, and the column in it: the whole line when it
+/// is short, else a window of [`SNIPPET_WIDTH`] characters around `column`
+/// with `...` where it is cut (a file of one 200,000-character line must not
+/// be echoed whole).
+fn window(line: &str, column: Option<usize>) -> (String, Option<usize>) {
+    let n = line.chars().count();
+    if n <= SNIPPET_WIDTH {
+        return (line.to_string(), column);
+    }
+    let at = column.unwrap_or(1).saturating_sub(1).min(n);
+    let start = at
+        .saturating_sub(SNIPPET_WIDTH / 2)
+        .min(n - SNIPPET_WIDTH.min(n));
+    let end = (start + SNIPPET_WIDTH).min(n);
+    let mut shown = String::new();
+    if start > 0 {
+        shown.push_str("...");
+    }
+    shown.extend(line.chars().skip(start).take(end - start));
+    if end < n {
+        shown.push_str("...");
+    }
+    let offset = if start > 0 { 3 } else { 0 };
+    (shown, column.map(|c| c - start + offset))
 }
 
 /// Every problem found in a graph; loading stops only after all checks ran.
@@ -138,6 +175,22 @@ fn edit_distance(a: &str, b: &str) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_lines_are_shown_as_a_window_around_the_column() {
+        let line = format!("({}x{})", "[".repeat(100_000), "]".repeat(100_000));
+        let mut p = Problem::new("long.ron", "syntax error");
+        p.line = Some(1);
+        p.column = Some(100_002);
+        p.snippet = Some(line);
+        let text = p.to_string();
+        assert!(text.len() < 500, "{} characters", text.len());
+        let lines: Vec<&str> = text.lines().collect();
+        let shown = lines[2].split_once("| ").unwrap().1;
+        let caret = lines[3].split_once("| ").unwrap().1;
+        assert!(shown.starts_with("...") && shown.ends_with("..."));
+        assert_eq!(shown.chars().nth(caret.len() - 1), Some('x'));
+    }
 
     #[test]
     fn closest_finds_typos_and_rejects_strangers() {

@@ -1,22 +1,54 @@
-//! [`Graph`]: a controller as named blocks and wires, loaded from a RON file
-//! or built in code. [`Graph::build`] checks it and compiles a
-//! [`Simulation`](super::Simulation).
+//! [`Graph`]: a controller as named blocks, subsystems and wires, loaded
+//! from a RON file or built in code. [`Graph::build`] flattens its
+//! subsystems, checks it and compiles a [`Simulation`](super::Simulation).
 
 use super::block::Block;
-use super::error::{LoadError, Problem};
 use super::source::Source;
-use serde::Deserialize;
-use serde::de::{self, MapAccess, Visitor};
-use std::fmt;
-use std::path::Path;
+use super::subsystem::Subsystem;
 
-/// A named block of a graph.
+/// What a name in a graph's `blocks` stands for: a block, or a subsystem
+/// (another graph used as a block, flattened when the graph is built).
+#[derive(Debug, Clone)]
+pub enum Node {
+    /// A block.
+    Block(Box<dyn Block>),
+    /// A graph used as a block through its `inputs` / `outputs` interface.
+    Subsystem(Box<Subsystem>),
+}
+
+impl Node {
+    /// The block, if this is one.
+    pub fn as_block(&self) -> Option<&dyn Block> {
+        match self {
+            Node::Block(b) => Some(b.as_ref()),
+            Node::Subsystem(_) => None,
+        }
+    }
+
+    /// The subsystem, if this is one.
+    pub fn as_subsystem(&self) -> Option<&Subsystem> {
+        match self {
+            Node::Subsystem(s) => Some(s),
+            Node::Block(_) => None,
+        }
+    }
+
+    /// The type name written in graph files (`Gain`, `Subsystem`).
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Node::Block(b) => b.typetag_name(),
+            Node::Subsystem(_) => "Subsystem",
+        }
+    }
+}
+
+/// A named block or subsystem of a graph.
 #[derive(Debug, Clone)]
 pub struct NamedBlock {
-    /// The block's name, unique in the graph.
+    /// The name, unique in the graph (letters, digits and `_`).
     pub name: String,
-    /// The block.
-    pub block: Box<dyn Block>,
+    /// The block or subsystem.
+    pub node: Node,
 }
 
 /// A wire from an output (`"block.port"`, or a slice of it:
@@ -54,19 +86,32 @@ pub struct Wire {
 pub struct Graph {
     /// Name of the graph (the default output folder is `out/<name>`).
     pub name: String,
-    /// Length of a digital cycle (s).
+    /// Length of the base cycle (s). `NaN` in a file used as a subsystem
+    /// that gives none (the including graph's applies).
     pub dt: f64,
     /// Simulated duration (s); the run has `round(duration/dt)` cycles.
+    /// `NaN` like `dt` in a subsystem file that gives none.
     pub duration: f64,
-    /// The blocks, in the order given.
+    /// The blocks and subsystems, in the order given.
     pub blocks: Vec<NamedBlock>,
     /// The wires.
     pub wires: Vec<Wire>,
-    /// The signals to record (`"block.port"`); `None` records every output.
+    /// The signals to record (`"block.port"`, dotted paths into
+    /// subsystems); `None` records every output.
     pub log: Option<Vec<String>>,
     /// Divergence bound: a run stops with a fault when any output's absolute
     /// value reaches it. `None`: only non-finite values stop a run.
     pub divergence_bound: Option<f64>,
+    /// The interface inputs, when the graph is used as a subsystem: each
+    /// outer input and the inner inputs (`"block.port"`) it feeds.
+    pub inputs: Vec<(String, Vec<String>)>,
+    /// The interface outputs: each outer output and the inner output
+    /// (`"block.port"`, `"block.port[i]"`) it shows.
+    pub outputs: Vec<(String, String)>,
+    /// Sample rates: a block or subsystem named here runs every `N` base
+    /// cycles (see the [engine documentation](crate::engine)). Blocks not
+    /// named run every cycle.
+    pub rates: Vec<(String, i64)>,
     /// Figure panels drawn from a run (`fpiac run --plots`).
     pub plots: Vec<crate::plot::PlotSpec>,
     /// Which signals sweep metrics use; `None`: the SPEC §8 defaults.
@@ -86,6 +131,9 @@ impl Graph {
             wires: Vec::new(),
             log: None,
             divergence_bound: None,
+            inputs: Vec::new(),
+            outputs: Vec::new(),
+            rates: Vec::new(),
             plots: Vec::new(),
             metrics: None,
             source: Source::code(),
@@ -101,8 +149,48 @@ impl Graph {
     pub fn add_boxed(&mut self, name: impl Into<String>, block: Box<dyn Block>) -> &mut Self {
         self.blocks.push(NamedBlock {
             name: name.into(),
-            block,
+            node: Node::Block(block),
         });
+        self
+    }
+
+    /// Adds `graph` as a subsystem named `name`, used through its
+    /// interface ([`Graph::expose_input`], [`Graph::expose_output`]).
+    pub fn add_subsystem(&mut self, name: impl Into<String>, graph: Graph) -> &mut Self {
+        self.blocks.push(NamedBlock {
+            name: name.into(),
+            node: Node::Subsystem(Box::new(Subsystem::new(graph))),
+        });
+        self
+    }
+
+    /// Declares the interface input `name`, which feeds the inner inputs
+    /// `targets` (`"block.port"`) when the graph is used as a subsystem.
+    pub fn expose_input(
+        &mut self,
+        name: impl Into<String>,
+        targets: impl IntoIterator<Item = impl Into<String>>,
+    ) -> &mut Self {
+        let targets = targets.into_iter().map(Into::into).collect();
+        self.inputs.push((name.into(), targets));
+        self
+    }
+
+    /// Declares the interface output `name`, showing the inner output
+    /// `source` (`"block.port"`, `"block.port[i]"`).
+    pub fn expose_output(
+        &mut self,
+        name: impl Into<String>,
+        source: impl Into<String>,
+    ) -> &mut Self {
+        self.outputs.push((name.into(), source.into()));
+        self
+    }
+
+    /// Runs block or subsystem `name` every `every` base cycles.
+    pub fn rate(&mut self, name: impl Into<String>, every: usize) -> &mut Self {
+        self.rates
+            .push((name.into(), i64::try_from(every).unwrap_or(i64::MAX)));
         self
     }
 
@@ -122,12 +210,18 @@ impl Graph {
         self
     }
 
-    /// The block named `name`.
-    pub fn block(&self, name: &str) -> Option<&dyn Block> {
-        self.blocks
-            .iter()
-            .find(|b| b.name == name)
-            .map(|b| b.block.as_ref())
+    /// The block or subsystem named `name` in this graph (no dots).
+    pub fn node(&self, name: &str) -> Option<&Node> {
+        self.blocks.iter().find(|b| b.name == name).map(|b| &b.node)
+    }
+
+    /// The block at path `path`: a name of this graph, or a dotted path
+    /// into subsystems (`"controller.deformation"`).
+    pub fn block(&self, path: &str) -> Option<&dyn Block> {
+        match path.split_once('.') {
+            None => self.node(path)?.as_block(),
+            Some((sub, rest)) => self.node(sub)?.as_subsystem()?.graph.block(rest),
+        }
     }
 
     /// Number of cycles of a run: `round(duration / dt)`.
@@ -138,99 +232,5 @@ impl Graph {
         } else {
             0
         }
-    }
-
-    /// Reads and parses a RON graph file.
-    pub fn load(path: impl AsRef<Path>) -> Result<Graph, LoadError> {
-        let path = path.as_ref();
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            let hint = match e.kind() {
-                std::io::ErrorKind::NotFound => "check the path; bundled graphs are in `graphs/`",
-                std::io::ErrorKind::PermissionDenied => "check the file's permissions",
-                _ => "the file must be UTF-8 text in RON syntax",
-            };
-            LoadError::single(
-                Problem::new(&file, format!("cannot read the graph file: {e}")).with_help(hint),
-            )
-        })?;
-        Graph::from_ron(&text, &file)
-    }
-
-    /// Parses a graph from RON text; `file` names it in error messages.
-    pub fn from_ron(text: &str, file: &str) -> Result<Graph, LoadError> {
-        let source = Source {
-            file: file.to_string(),
-            text: Some(text.to_string()),
-        };
-        let raw: GraphFile = ron::Options::default()
-            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
-            .from_str(text)
-            .map_err(|e| LoadError::single(super::parse::syntax_problem(&source, &e)))?;
-        Ok(Graph {
-            name: raw.name,
-            dt: raw.dt,
-            duration: raw.duration,
-            blocks: raw.blocks.0,
-            wires: raw
-                .wires
-                .into_iter()
-                .map(|(from, to)| Wire { from, to })
-                .collect(),
-            log: raw.log,
-            divergence_bound: raw.divergence_bound,
-            plots: raw.plots,
-            metrics: raw.metrics,
-            source,
-        })
-    }
-}
-
-/// The serde form of a graph file.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct GraphFile {
-    name: String,
-    dt: f64,
-    duration: f64,
-    blocks: BlockMap,
-    #[serde(default)]
-    wires: Vec<(String, String)>,
-    #[serde(default)]
-    log: Option<Vec<String>>,
-    #[serde(default)]
-    divergence_bound: Option<f64>,
-    #[serde(default)]
-    plots: Vec<crate::plot::PlotSpec>,
-    #[serde(default)]
-    metrics: Option<crate::sweep::MetricsSpec>,
-}
-
-/// The `blocks` map, in file order, rejecting duplicate names.
-struct BlockMap(Vec<NamedBlock>);
-
-impl<'de> Deserialize<'de> for BlockMap {
-    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl<'de> Visitor<'de> for V {
-            type Value = BlockMap;
-            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-                f.write_str("a map from block name to block, like {\"gain\": {\"Gain\": (k: 2.0)}}")
-            }
-            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<BlockMap, A::Error> {
-                let mut blocks: Vec<NamedBlock> = Vec::new();
-                while let Some(name) = map.next_key::<String>()? {
-                    if blocks.iter().any(|b| b.name == name) {
-                        return Err(de::Error::custom(format!(
-                            "duplicate block name `{name}`: every block needs its own name"
-                        )));
-                    }
-                    let block: Box<dyn Block> = map.next_value()?;
-                    blocks.push(NamedBlock { name, block });
-                }
-                Ok(BlockMap(blocks))
-            }
-        }
-        d.deserialize_map(V)
     }
 }

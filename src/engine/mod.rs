@@ -40,9 +40,12 @@
 
 mod block;
 mod build;
+mod compile;
 mod dot;
 mod endpoint;
 mod error;
+mod file;
+mod flatten;
 mod graph;
 mod log;
 mod overrides;
@@ -53,18 +56,20 @@ mod schedule;
 mod signal;
 mod simulation;
 mod source;
+mod subsystem;
 
 pub use block::{
     Block, BlockClone, BlockInfo, Cycle, Fault, ParamProblem, PortProblem, Setup, registered_blocks,
 };
 pub use error::{LoadError, Problem, closest};
-pub use graph::{Graph, NamedBlock, Wire};
+pub use graph::{Graph, NamedBlock, Node, Wire};
 pub use log::{SignalLog, write_atomically, write_number};
 pub use port::{InputPort, Inputs, OutputPort, Outputs};
 pub use probe::Probe;
 pub use signal::{Kind, Signal};
 pub use simulation::{RunFault, Simulation, round_time};
 pub use source::Source;
+pub use subsystem::Subsystem;
 
 impl Graph {
     /// Checks the graph and compiles it into a runnable [`Simulation`].

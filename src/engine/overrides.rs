@@ -7,7 +7,7 @@
 
 use super::block::Block;
 use super::error::{LoadError, Problem, closest};
-use super::graph::Graph;
+use super::graph::{Graph, Node};
 use serde::de::DeserializeSeed as _;
 
 impl Graph {
@@ -22,32 +22,64 @@ impl Graph {
     /// g.set("gain.k", "2.5").unwrap();
     /// assert!(g.set("gain.kk", "2.5").unwrap_err().to_string().contains("did you mean `k`?"));
     /// ```
+    ///
+    /// A path into a subsystem is dotted (`controller.deformation.lambda_a`);
+    /// `rates.NAME` sets the rate of block or subsystem `NAME` (unless the
+    /// graph has a block named `rates`).
     pub fn set(&mut self, path: &str, value: &str) -> Result<(), LoadError> {
         let file = self.source.file.clone();
+        self.set_within(path, "", path, value, &file)
+    }
+
+    /// [`Graph::set`] of `path` (what is left of `full` below `prefix`).
+    fn set_within(
+        &mut self,
+        full: &str,
+        prefix: &str,
+        path: &str,
+        value: &str,
+        file: &str,
+    ) -> Result<(), LoadError> {
         let err = |msg: String| {
-            LoadError::single(Problem::new(&file, format!("--set {path}={value}: {msg}")))
+            LoadError::single(Problem::new(file, format!("--set {full}={value}: {msg}")))
         };
         let Some((name, param)) = path.split_once('.') else {
             return Err(err("the path must be `block.param`".into()));
         };
+        if name == "rates" && self.node("rates").is_none() {
+            return self.set_rate(param, value).map_err(err);
+        }
+        let names: Vec<String> = self.blocks.iter().map(|b| b.name.clone()).collect();
         let Some(slot) = self.blocks.iter_mut().find(|b| b.name == name) else {
-            let names: Vec<&str> = self.blocks.iter().map(|b| b.name.as_str()).collect();
             let mut e = err(format!(
-                "unknown block `{name}` (the blocks are: {})",
+                "unknown block `{prefix}{name}` (the blocks{} are: {})",
+                if prefix.is_empty() {
+                    String::new()
+                } else {
+                    format!(" of subsystem `{}`", prefix.trim_end_matches('.'))
+                },
                 names.join(", ")
             ));
-            if let Some(c) = closest(name, names.iter().copied()) {
-                e.problems[0].help = Some(format!("did you mean `{c}`?"));
+            if let Some(c) = closest(name, names.iter().map(String::as_str)) {
+                e.problems[0].help = Some(format!("did you mean `{prefix}{c}`?"));
             }
             return Err(e);
         };
-        let mut text = ron::to_string(&slot.block)
+        let target: &mut Box<dyn Block> = match &mut slot.node {
+            Node::Subsystem(sub) => {
+                let prefix = format!("{prefix}{name}.");
+                return sub.graph.set_within(full, &prefix, param, value, file);
+            }
+            Node::Block(b) => b,
+        };
+        let name = format!("{prefix}{name}");
+        let mut text = ron::to_string(&*target)
             .map_err(|e| err(format!("cannot serialise the block: {e}")))?;
         let new_value = match ron::from_str::<ron::Value>(value) {
             Ok(v) => v,
             Err(e) => return Err(err(format!("the value is not valid RON: {}", e.code))),
         };
-        let type_name = slot.block.typetag_name();
+        let type_name = target.typetag_name();
         let (a, b) = value_span(&text, param).map_err(|(seg, keys)| {
             let mut e = err(format!(
                 "block `{name}` ({type_name}) has no parameter `{seg}`; its parameters are: {}",
@@ -81,7 +113,26 @@ impl Graph {
                         ))
                     })
             })?;
-        slot.block = block;
+        *target = block;
+        Ok(())
+    }
+
+    /// Sets the rate of block or subsystem `name` to the integer `value`.
+    fn set_rate(&mut self, name: &str, value: &str) -> Result<(), String> {
+        let every: i64 = value.trim().parse().map_err(|_| {
+            format!("a rate is an integer number of base cycles (>= 1), got `{value}`")
+        })?;
+        if self.node(name).is_none() {
+            let names: Vec<&str> = self.blocks.iter().map(|b| b.name.as_str()).collect();
+            return Err(format!(
+                "rates: unknown block `{name}` (the blocks are: {})",
+                names.join(", ")
+            ));
+        }
+        match self.rates.iter_mut().find(|(n, _)| n == name) {
+            Some(r) => r.1 = every,
+            None => self.rates.push((name.to_string(), every)),
+        }
         Ok(())
     }
 }

@@ -2,11 +2,12 @@
 //!
 //! A block's [`output`](super::Block::output) computes all its outputs at
 //! once, so a block with at least one feedthrough output is scheduled after
-//! every block that feeds it. Edges into blocks without feedthrough outputs
-//! (a `Delay`, a `Plant`) carry no same-cycle dependency: they break loops.
+//! every block that feeds it: all its inputs are same-cycle dependencies,
+//! even those that only its state outputs would need. Edges into blocks
+//! without feedthrough outputs (a `Delay`, a `Plant`) carry no same-cycle
+//! dependency: they break loops.
 
 use super::build::Feed;
-use super::graph::Graph;
 use super::port::OutputPort;
 use petgraph::algo::tarjan_scc;
 use petgraph::graph::{DiGraph, NodeIndex};
@@ -18,27 +19,33 @@ fn has_feedthrough(outs: &[OutputPort]) -> bool {
     outs.iter().any(|o| o.feedthrough)
 }
 
-/// The same-cycle dependency graph; edge weights are wire indices.
-fn dependencies(outs: &[Vec<OutputPort>], feeds: &[Vec<Option<Feed>>]) -> DiGraph<usize, usize> {
+/// An edge of the dependency graph: the wire, and the input it feeds
+/// (block, port).
+type Edge = (usize, usize, usize);
+
+/// The same-cycle dependency graph.
+fn dependencies(outs: &[Vec<OutputPort>], feeds: &[Vec<Option<Feed>>]) -> DiGraph<usize, Edge> {
     let mut g = DiGraph::new();
     let nodes: Vec<NodeIndex> = (0..outs.len()).map(|b| g.add_node(b)).collect();
     for (b, fs) in feeds.iter().enumerate() {
         if !has_feedthrough(&outs[b]) {
             continue;
         }
-        for f in fs.iter().flatten() {
-            g.add_edge(nodes[f.block], nodes[b], f.wire);
+        for (p, f) in fs.iter().enumerate() {
+            if let Some(f) = f {
+                g.add_edge(nodes[f.block], nodes[b], (f.wire, b, p));
+            }
         }
     }
     g
 }
 
-/// Every algebraic loop, each as the wires `(from, to)` walked around it.
+/// Every algebraic loop, each as the inputs `(block, port)` walked around
+/// it (the feed of each is the wire walked).
 pub(crate) fn algebraic_loops(
-    graph: &Graph,
     outs: &[Vec<OutputPort>],
     feeds: &[Vec<Option<Feed>>],
-) -> Vec<Vec<(String, String)>> {
+) -> Vec<Vec<(usize, usize)>> {
     let g = dependencies(outs, feeds);
     let mut sccs: Vec<Vec<NodeIndex>> = tarjan_scc(&g)
         .into_iter()
@@ -48,16 +55,13 @@ pub(crate) fn algebraic_loops(
         scc.sort();
     }
     sccs.sort();
-    let wire = |w: usize| {
-        let w = &graph.wires[w];
-        (w.from.clone(), w.to.clone())
-    };
+    let wire = |e: Edge| (e.1, e.2);
     sccs.into_iter()
         .map(|scc| {
             let start = scc[0];
             // breadth-first search inside the component for the shortest
             // way back to `start`
-            let mut prev: Vec<Option<(NodeIndex, usize)>> = vec![None; g.node_count()];
+            let mut prev: Vec<Option<(NodeIndex, Edge)>> = vec![None; g.node_count()];
             let mut queue = VecDeque::from([start]);
             let mut back = None;
             'search: while let Some(n) = queue.pop_front() {

@@ -24,6 +24,9 @@ pub(crate) struct BlockIo {
     /// Scratch space for the outputs of one cycle of a block that reads its
     /// own outputs (empty otherwise).
     pub out_buf: Vec<f64>,
+    /// The block runs every `rate` base cycles and holds its outputs in
+    /// between.
+    pub rate: usize,
 }
 
 impl BlockIo {
@@ -33,6 +36,7 @@ impl BlockIo {
         in_ranges: Vec<(usize, usize)>,
         out: (usize, usize),
         out_ranges: Vec<(usize, usize)>,
+        rate: usize,
     ) -> Self {
         let (o0, o1) = out;
         let reads_own = in_ranges.iter().any(|&(a, e)| a < o1 && o0 < e);
@@ -45,6 +49,24 @@ impl BlockIo {
             } else {
                 Vec::new()
             },
+            rate,
+        }
+    }
+
+    /// Whether the block runs in base cycle `k`, and the cycle it sees then:
+    /// its own index `k / rate`, the time of `k`, and its period.
+    #[inline]
+    fn runs(&self, base: &Cycle) -> Option<Cycle> {
+        if self.rate == 1 {
+            Some(*base)
+        } else if base.k % self.rate == 0 {
+            Some(Cycle {
+                k: base.k / self.rate,
+                t: base.t,
+                dt: super::compile::period(base.dt, self.rate),
+            })
+        } else {
+            None
         }
     }
 }
@@ -255,10 +277,15 @@ impl Simulation {
     /// all state updates. On a fault nothing of the faulty cycle is recorded.
     #[inline]
     pub fn step(&mut self) -> Result<(), RunFault> {
-        let cycle = Cycle::new(self.k, self.dt);
+        let base = Cycle::new(self.k, self.dt);
         for i in 0..self.order.len() {
             let b = self.order[i];
             let io = &mut self.io[b];
+            // a block of rate N runs in cycles k % N == 0 and holds its
+            // outputs (they stay in the signal buffer) in between
+            let Some(cycle) = io.runs(&base) else {
+                continue;
+            };
             let (o0, o1) = io.out;
             let result = if io.out_buf.is_empty() {
                 // in place: the inputs lie before or after the outputs
@@ -277,24 +304,28 @@ impl Simulation {
             if let Err(f) = result {
                 // a non-finite value upstream is the cause, if there is one
                 return Err(self
-                    .first_bad_output(i, &cycle)
-                    .unwrap_or_else(|| self.fault(b, &cycle, f.message)));
+                    .first_bad_output(i, &base)
+                    .unwrap_or_else(|| self.fault(b, &base, f.message)));
             }
         }
         // one pass over every output: NaN, infinities (the default limit)
         // and the bound; the first block in schedule order is the culprit
         if !all_below(&self.signals, self.limit)
-            && let Some(f) = self.first_bad_output(self.order.len(), &cycle)
+            && let Some(f) = self.first_bad_output(self.order.len(), &base)
         {
             return Err(f);
         }
         if self.recording {
-            self.log.push_row(cycle.t, &self.signals, &self.recorded);
+            self.log.push_row(base.t, &self.signals, &self.recorded);
         }
         for &b in &self.stateful {
-            let u = Inputs::new(&self.signals, &self.io[b].in_ranges);
+            let io = &self.io[b];
+            let Some(cycle) = io.runs(&base) else {
+                continue;
+            };
+            let u = Inputs::new(&self.signals, &io.in_ranges);
             if let Err(f) = self.blocks[b].update(&cycle, &u) {
-                return Err(self.fault(b, &cycle, f.message));
+                return Err(self.fault(b, &base, f.message));
             }
         }
         self.k += 1;

@@ -1,0 +1,368 @@
+//! The graph file format: one RON value, parsed into a [`Graph`]. Files
+//! used as subsystems are loaded here too, relative to the including file,
+//! with their `set` overrides applied and include cycles refused.
+
+use super::block::Block;
+use super::error::{LoadError, Problem};
+use super::graph::{Graph, NamedBlock, Node, Wire};
+use super::source::Source;
+use super::subsystem::Subsystem;
+use ron::value::RawValue;
+use serde::Deserialize;
+use serde::de::{self, DeserializeSeed, IntoDeserializer, MapAccess, Visitor};
+use std::fmt;
+use std::marker::PhantomData;
+use std::path::{Path, PathBuf};
+
+impl Graph {
+    /// Reads and parses a RON graph file, and every file it uses as a
+    /// subsystem.
+    pub fn load(path: impl AsRef<Path>) -> Result<Graph, LoadError> {
+        load_file(path.as_ref(), &[])
+    }
+
+    /// Parses a graph from RON text; `file` names it in error messages and
+    /// subsystem files are found relative to it.
+    pub fn from_ron(text: &str, file: &str) -> Result<Graph, LoadError> {
+        from_text(text, file, &[])
+    }
+}
+
+/// The RON options of graph files (and of `--set` values).
+pub(crate) fn ron_options() -> ron::Options {
+    ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+}
+
+/// A file being loaded, and the files that include it (outermost first):
+/// what include-cycle detection and error chains need.
+#[derive(Clone)]
+struct Including {
+    /// The canonical path, for cycle detection.
+    canonical: PathBuf,
+    /// The path as the user sees it.
+    shown: String,
+}
+
+fn load_file(path: &Path, chain: &[Including]) -> Result<Graph, LoadError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        let hint = match e.kind() {
+            std::io::ErrorKind::NotFound => "check the path; bundled graphs are in `graphs/`",
+            std::io::ErrorKind::PermissionDenied => "check the file's permissions",
+            _ => "the file must be UTF-8 text in RON syntax",
+        };
+        LoadError::single(
+            Problem::new(&file, format!("cannot read the graph file: {e}")).with_help(hint),
+        )
+    })?;
+    from_text(&text, &file, chain)
+}
+
+fn from_text(text: &str, file: &str, chain: &[Including]) -> Result<Graph, LoadError> {
+    let source = Source {
+        file: file.to_string(),
+        text: Some(text.to_string()),
+    };
+    let raw: GraphFile = ron_options()
+        .from_str(text)
+        .map_err(|e| LoadError::single(super::parse::syntax_problem(&source, &e)))?;
+    let mut graph = Graph {
+        name: raw.name.unwrap_or_else(|| {
+            Path::new(file)
+                .file_stem()
+                .map_or_else(|| "graph".to_string(), |s| s.to_string_lossy().into_owned())
+        }),
+        dt: raw.dt.unwrap_or(f64::NAN),
+        duration: raw.duration.unwrap_or(f64::NAN),
+        blocks: Vec::new(),
+        wires: raw
+            .wires
+            .into_iter()
+            .map(|(from, to)| Wire { from, to })
+            .collect(),
+        log: raw.log,
+        divergence_bound: raw.divergence_bound,
+        inputs: raw.inputs.0,
+        outputs: raw.outputs.0,
+        rates: raw.rates.0,
+        plots: raw.plots,
+        metrics: raw.metrics,
+        source,
+    };
+    let mut me = chain.to_vec();
+    me.push(Including {
+        canonical: std::fs::canonicalize(file).unwrap_or_else(|_| PathBuf::from(file)),
+        shown: file.to_string(),
+    });
+    let mut problems = Vec::new();
+    for (name, entry) in raw.blocks.0 {
+        let node = match entry {
+            Entry::Block(b) => Node::Block(b),
+            Entry::Subsystem(spec) => match include(&graph.source, &name, spec, &me) {
+                Ok(s) => Node::Subsystem(Box::new(s)),
+                Err(e) => {
+                    problems.extend(e.problems);
+                    continue;
+                }
+            },
+        };
+        graph.blocks.push(NamedBlock { name, node });
+    }
+    if problems.is_empty() {
+        Ok(graph)
+    } else {
+        Err(LoadError { problems })
+    }
+}
+
+/// Loads the subsystem `name` of the file `outer` (being loaded, with the
+/// chain `chain` ending with it): its file relative to `outer`'s folder,
+/// with `set` applied.
+fn include(
+    outer: &Source,
+    name: &str,
+    spec: SubsystemFile,
+    chain: &[Including],
+) -> Result<Subsystem, LoadError> {
+    let line = outer.block_line(name);
+    let here = match line {
+        Some(l) => format!("{}:{l}", outer.file),
+        None => outer.file.clone(),
+    };
+    let dir = Path::new(&outer.file)
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty());
+    let path = match dir {
+        Some(d) => d.join(&spec.file),
+        None => PathBuf::from(&spec.file),
+    };
+    let canonical = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
+    if let Some(i) = chain.iter().position(|c| c.canonical == canonical) {
+        let mut walk: Vec<&str> = chain[i..].iter().map(|c| c.shown.as_str()).collect();
+        let shown = path.display().to_string();
+        walk.push(&shown);
+        return Err(LoadError::single(
+            outer
+                .at_line(
+                    line,
+                    format!(
+                        "subsystem `{name}` includes `{}`, which includes itself: {}",
+                        spec.file,
+                        walk.join(" -> ")
+                    ),
+                )
+                .with_help("a subsystem file cannot use itself, directly or through others"),
+        ));
+    }
+    let within = |mut e: LoadError| {
+        for p in &mut e.problems {
+            p.included_from
+                .insert(0, format!("{here} (subsystem `{name}`)"));
+        }
+        e
+    };
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) => {
+            return Err(LoadError::single(
+                outer
+                    .at_line(
+                        line,
+                        format!(
+                            "subsystem `{name}`: cannot read `{}` (resolved to `{}`): {e}",
+                            spec.file,
+                            path.display()
+                        ),
+                    )
+                    .with_help("the path is relative to the including file's folder"),
+            ));
+        }
+    };
+    let mut graph = from_text(&text, &path.display().to_string(), chain).map_err(within)?;
+    let mut problems = Vec::new();
+    for (param, value) in &spec.set.0 {
+        if let Err(e) = graph.set(param, value.get_ron().trim()) {
+            for mut p in e.problems {
+                p.file = outer.file.clone();
+                p.line = line;
+                p.snippet = line.and_then(|l| outer.line_text(l));
+                p.message = format!("subsystem `{name}`: set: {}", p.message);
+                problems.push(p);
+            }
+        }
+    }
+    if !problems.is_empty() {
+        return Err(LoadError { problems });
+    }
+    Ok(Subsystem {
+        file: Some(spec.file),
+        set: spec
+            .set
+            .0
+            .into_iter()
+            .map(|(p, v)| (p, v.get_ron().trim().to_string()))
+            .collect(),
+        graph,
+    })
+}
+
+/// The serde form of a graph file.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GraphFile {
+    #[serde(default)]
+    name: Option<String>,
+    #[serde(default)]
+    dt: Option<f64>,
+    #[serde(default)]
+    duration: Option<f64>,
+    blocks: OrderedMap<Entry>,
+    #[serde(default)]
+    wires: Vec<(String, String)>,
+    #[serde(default)]
+    log: Option<Vec<String>>,
+    #[serde(default)]
+    divergence_bound: Option<f64>,
+    #[serde(default)]
+    inputs: OrderedMap<Vec<String>>,
+    #[serde(default)]
+    outputs: OrderedMap<String>,
+    #[serde(default)]
+    rates: OrderedMap<i64>,
+    #[serde(default)]
+    plots: Vec<crate::plot::PlotSpec>,
+    #[serde(default)]
+    metrics: Option<crate::sweep::MetricsSpec>,
+}
+
+/// A `{"name": value, ...}` map in file order, rejecting duplicate names.
+struct OrderedMap<V>(Vec<(String, V)>);
+
+/// What the names of an [`OrderedMap`] name, for the duplicate-name error.
+trait Named {
+    const WHAT: &'static str;
+}
+
+impl Named for Entry {
+    const WHAT: &'static str = "block";
+}
+impl Named for Vec<String> {
+    const WHAT: &'static str = "input";
+}
+impl Named for String {
+    const WHAT: &'static str = "output";
+}
+impl Named for i64 {
+    const WHAT: &'static str = "rate";
+}
+impl Named for Box<RawValue> {
+    const WHAT: &'static str = "parameter";
+}
+
+impl<V> Default for OrderedMap<V> {
+    fn default() -> Self {
+        OrderedMap(Vec::new())
+    }
+}
+
+impl<'de, V: Deserialize<'de> + Named> Deserialize<'de> for OrderedMap<V> {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visit<V>(PhantomData<V>);
+        impl<'de, V: Deserialize<'de> + Named> Visitor<'de> for Visit<V> {
+            type Value = OrderedMap<V>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a map from names to values, like {\"name\": ...}")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+                let mut out: Vec<(String, V)> = Vec::new();
+                while let Some(name) = map.next_key::<String>()? {
+                    if out.iter().any(|(n, _)| *n == name) {
+                        let what = V::WHAT;
+                        return Err(de::Error::custom(format!(
+                            "duplicate {what} name `{name}`: every {what} needs its own name"
+                        )));
+                    }
+                    let v = map.next_value()?;
+                    out.push((name, v));
+                }
+                Ok(OrderedMap(out))
+            }
+        }
+        d.deserialize_map(Visit(PhantomData))
+    }
+}
+
+/// One entry of `blocks`: `{"Type": (...)}` for a block,
+/// `{"Subsystem": (file: "...", set: {...})}` for a subsystem.
+enum Entry {
+    Block(Box<dyn Block>),
+    Subsystem(SubsystemFile),
+}
+
+/// The serde form of a subsystem entry.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SubsystemFile {
+    /// The graph file, relative to the including file.
+    file: String,
+    /// Overrides of inner parameters, as for `--set`.
+    #[serde(default)]
+    set: OrderedMap<Box<RawValue>>,
+}
+
+impl<'de> Deserialize<'de> for Entry {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visit;
+        impl<'de> Visitor<'de> for Visit {
+            type Value = Entry;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a block, like {\"Gain\": (k: 2.0)}, or a subsystem, like {\"Subsystem\": (file: \"controller.ron\")}")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Entry, A::Error> {
+                let Some(tag) = map.next_key::<String>()? else {
+                    return Err(de::Error::invalid_length(0, &self));
+                };
+                if tag == "Subsystem" {
+                    let spec: SubsystemFile = map.next_value()?;
+                    if map.next_key::<String>()?.is_some() {
+                        return Err(de::Error::invalid_length(2, &self));
+                    }
+                    return Ok(Entry::Subsystem(spec));
+                }
+                // hand the tag back to typetag, which reads it again
+                let replay = Replay {
+                    tag: Some(tag),
+                    map,
+                };
+                let block: Box<dyn Block> =
+                    Deserialize::deserialize(de::value::MapAccessDeserializer::new(replay))?;
+                Ok(Entry::Block(block))
+            }
+        }
+        d.deserialize_map(Visit)
+    }
+}
+
+/// A map whose first key was read already: yields it again, then the rest.
+struct Replay<A> {
+    tag: Option<String>,
+    map: A,
+}
+
+impl<'de, A: MapAccess<'de>> MapAccess<'de> for Replay<A> {
+    type Error = A::Error;
+
+    fn next_key_seed<K: DeserializeSeed<'de>>(
+        &mut self,
+        seed: K,
+    ) -> Result<Option<K::Value>, A::Error> {
+        match self.tag.take() {
+            Some(tag) => seed.deserialize(tag.into_deserializer()).map(Some),
+            None => self.map.next_key_seed(seed),
+        }
+    }
+
+    fn next_value_seed<V: DeserializeSeed<'de>>(&mut self, seed: V) -> Result<V::Value, A::Error> {
+        self.map.next_value_seed(seed)
+    }
+}
