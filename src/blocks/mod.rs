@@ -9,7 +9,7 @@
 //! | [`kinematic`] | `Kinematic`: the purely kinematic prescription (Eqs. 9a, 9b, 16) |
 //! | [`dynamics`] | `InverseDynamics`, `AffineModel`, `SpringsJerkInverse`: the controller's model boxes |
 //! | [`deformation`] | `AbstractRotation`, `LinearIteration`, `Rfpt`: the adaptive deformation laws |
-//! | [`plant`] | `Plant`: the controlled system, integrated by Euler |
+//! | [`plant`] | `Plant`: the controlled system, integrated by Euler, semi-implicit Euler or RK4 |
 
 pub mod deformation;
 pub mod dynamics;

@@ -48,11 +48,25 @@ pub fn prepare(graph: &mut Graph) -> Result<(), LoadError> {
     if !problems.is_empty() {
         return Err(LoadError { problems });
     }
-    if let Some(log) = &mut graph.log {
-        for p in &graph.plots {
-            for s in &p.signals {
-                if !log.contains(s) {
-                    log.push(s.clone());
+    if graph.log.is_some() {
+        // record what the panels draw, unless the log has it already
+        let logged = graph.build()?;
+        let have = logged.log().columns();
+        let covered = |s: &str| {
+            have.iter()
+                .any(|c| c == s || c.strip_prefix(s).is_some_and(|r| r.starts_with('[')))
+        };
+        let missing: Vec<String> = graph
+            .plots
+            .iter()
+            .flat_map(|p| p.signals.iter())
+            .filter(|s| !covered(s))
+            .cloned()
+            .collect();
+        if let Some(log) = &mut graph.log {
+            for s in missing {
+                if !log.contains(&s) {
+                    log.push(s);
                 }
             }
         }

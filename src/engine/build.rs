@@ -259,7 +259,9 @@ fn check_parameters(c: &mut Checker<'_>) {
 
 /// Resolves every wire; returns whether all of them resolved.
 fn resolve_wires(c: &mut Checker<'_>) -> bool {
-    let mut ok = true;
+    // an unfed subsystem input is reported already; its inner inputs have
+    // no type, which says nothing more
+    let mut ok = c.flat.excused.is_empty();
     for wi in 0..c.flat.wires.len() {
         let w = c.flat.wires[wi].written;
         let here = format!("wire (\"{}\", \"{}\")", w.from, w.to);

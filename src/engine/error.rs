@@ -128,10 +128,20 @@ impl fmt::Display for LoadError {
             writeln!(f, "{p}")?;
         }
         let n = self.problems.len();
+        // the file the user gave: the outermost of an include chain
         let file = self
             .problems
             .first()
-            .map(|p| p.file.as_str())
+            .map(|p| match p.included_from.first() {
+                Some(at) => {
+                    let at = at.split(" (subsystem").next().unwrap_or(at);
+                    match at.rsplit_once(':') {
+                        Some((f, l)) if l.chars().all(|c| c.is_ascii_digit()) => f,
+                        _ => at,
+                    }
+                }
+                None => p.file.as_str(),
+            })
             .unwrap_or("graph");
         write!(
             f,

@@ -84,7 +84,7 @@ fn from_text(text: &str, file: &str, chain: &[Including]) -> Result<Graph, LoadE
         divergence_bound: raw.divergence_bound,
         inputs: raw.inputs.0,
         outputs: raw.outputs.0,
-        rates: raw.rates.0,
+        rates: Vec::new(),
         plots: raw.plots,
         metrics: raw.metrics,
         source,
@@ -95,6 +95,21 @@ fn from_text(text: &str, file: &str, chain: &[Including]) -> Result<Graph, LoadE
         shown: file.to_string(),
     });
     let mut problems = Vec::new();
+    for (name, every) in raw.rates.0 {
+        // written as a number so that `2.5` gets this message, not ron's
+        if every.fract() == 0.0 && every.abs() < 1e15 {
+            graph.rates.push((name, every as i64));
+        } else {
+            problems.push(
+                graph.source.at_line(
+                    graph.source.field_line("rates"),
+                    format!(
+                        "rates: the rate of `{name}` must be an integer >= 1 (it runs every N base cycles), got {every}"
+                    ),
+                ),
+            );
+        }
+    }
     for (name, entry) in raw.blocks.0 {
         let node = match entry {
             Entry::Block(b) => Node::Block(b),
@@ -132,10 +147,10 @@ fn include(
     let dir = Path::new(&outer.file)
         .parent()
         .filter(|p| !p.as_os_str().is_empty());
-    let path = match dir {
+    let path = normalize(&match dir {
         Some(d) => d.join(&spec.file),
         None => PathBuf::from(&spec.file),
-    };
+    });
     let canonical = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
     if let Some(i) = chain.iter().position(|c| c.canonical == canonical) {
         let mut walk: Vec<&str> = chain[i..].iter().map(|c| c.shown.as_str()).collect();
@@ -146,7 +161,7 @@ fn include(
                 .at_line(
                     line,
                     format!(
-                        "subsystem `{name}` includes `{}`, which includes itself: {}",
+                        "include cycle: subsystem `{name}` uses `{}`, which is already being included: {}",
                         spec.file,
                         walk.join(" -> ")
                     ),
@@ -206,6 +221,23 @@ fn include(
     })
 }
 
+/// `path` with `a/../` and `./` removed, as the user would write it (the
+/// file system is not asked: this is for showing and joining paths).
+fn normalize(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out: Vec<Component<'_>> = Vec::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir if matches!(out.last(), Some(Component::Normal(_))) => {
+                out.pop();
+            }
+            c => out.push(c),
+        }
+    }
+    out.iter().collect()
+}
+
 /// The serde form of a graph file.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -228,7 +260,7 @@ struct GraphFile {
     #[serde(default)]
     outputs: OrderedMap<String>,
     #[serde(default)]
-    rates: OrderedMap<i64>,
+    rates: OrderedMap<f64>,
     #[serde(default)]
     plots: Vec<crate::plot::PlotSpec>,
     #[serde(default)]
@@ -252,7 +284,7 @@ impl Named for Vec<String> {
 impl Named for String {
     const WHAT: &'static str = "output";
 }
-impl Named for i64 {
+impl Named for f64 {
     const WHAT: &'static str = "rate";
 }
 impl Named for Box<RawValue> {

@@ -1,7 +1,7 @@
 //! Tests of `src/blocks/plant`.
 
 use approx::assert_relative_eq;
-use fpiac::blocks::Plant;
+use fpiac::blocks::{Integrator, Plant};
 use fpiac::engine::{Block, Kind, Probe, Signal};
 use fpiac::models::{Arm3, CoupledSprings};
 
@@ -234,4 +234,131 @@ fn reads_from_ron() {
     assert_eq!(back.inputs()[0].dim, Some(1));
     let typo = text.replace("qd0", "qdot0");
     assert!(ron::from_str::<Box<dyn Block>>(&typo).is_err());
+}
+
+/// The state `(q, qd)` after one period `t` of a free-swinging 3-DOF arm
+/// (no input; Coriolis, centrifugal and gravity terms all at work) taken in
+/// `substeps` steps of `method`.
+fn free_arm_after(method: Integrator, substeps: usize, t: f64) -> Vec<f64> {
+    let plant = Plant::new(
+        Box::new(Arm3::exact()),
+        vec![],
+        vec![0.0, 0.3, -0.2],
+        vec![0.5, 0.0, 0.0],
+    )
+    .with_integrator(method, substeps);
+    let mut p = Probe::new(plant, &[], t).unwrap();
+    p.update(&[]).unwrap();
+    let y = p.output(&[]).unwrap();
+    [y[0].clone(), y[1].clone()].concat()
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// The error ratios on halving the step, against a reference of RK4 with
+/// 8192 steps over the same second.
+fn halving_ratios(method: Integrator, n: usize) -> Vec<f64> {
+    let reference = free_arm_after(Integrator::Rk4, 8192, 1.0);
+    let errors: Vec<f64> = [n, 2 * n, 4 * n]
+        .iter()
+        .map(|&k| distance(&free_arm_after(method, k, 1.0), &reference))
+        .collect();
+    errors.windows(2).map(|w| w[0] / w[1]).collect()
+}
+
+#[test]
+fn euler_methods_converge_with_order_1() {
+    for method in [Integrator::Euler, Integrator::SemiImplicitEuler] {
+        for r in halving_ratios(method, 400) {
+            assert!((r / 2.0 - 1.0).abs() < 0.15, "{method:?}: ratio {r}, not 2");
+        }
+    }
+}
+
+#[test]
+fn rk4_converges_with_order_4() {
+    for r in halving_ratios(Integrator::Rk4, 64) {
+        assert!((r / 16.0 - 1.0).abs() < 0.15, "ratio {r}, not 16");
+    }
+}
+
+#[test]
+fn one_substep_of_euler_is_the_paper_plant_and_more_substeps_differ() {
+    let paper = free_arm_after(Integrator::Euler, 1, 0.01);
+    let plant = Plant::new(
+        Box::new(Arm3::exact()),
+        vec![],
+        vec![0.0, 0.3, -0.2],
+        vec![0.5, 0.0, 0.0],
+    );
+    let mut p = Probe::new(plant, &[], 0.01).unwrap();
+    p.update(&[]).unwrap();
+    let y = p.output(&[]).unwrap();
+    assert_eq!(paper, [y[0].clone(), y[1].clone()].concat(), "bit for bit");
+    assert_ne!(paper, free_arm_after(Integrator::Euler, 2, 0.01));
+}
+
+#[test]
+fn qdd_is_the_mean_acceleration_over_the_period_with_substeps() {
+    let plant = Plant::new(
+        Box::new(CoupledSprings::exact()),
+        vec![0],
+        vec![1.0, 2.5],
+        vec![0.1, -0.2],
+    )
+    .with_integrator(Integrator::Rk4, 10);
+    let mut p = Probe::new(plant, &[Signal::new(1, Kind::Force)], DT).unwrap();
+    assert_eq!(
+        p.output(&[&[5.0]]).unwrap()[2],
+        vec![0.0, 0.0],
+        "zeros at k = 0"
+    );
+    let before = p.output(&[&[5.0]]).unwrap()[1].clone();
+    p.update(&[&[5.0]]).unwrap();
+    let y = p.output(&[&[5.0]]).unwrap();
+    for i in 0..2 {
+        assert_eq!(y[2][i], (y[1][i] - before[i]) / DT);
+    }
+    // close to the Euler step's acceleration at the start (12.38, 10.26)
+    assert_relative_eq!(y[2][0], 18.565 / 1.5, max_relative = 0.05);
+}
+
+#[test]
+fn a_fault_inside_a_substep_names_it_and_keeps_the_state() {
+    // spring 1 compressed to nothing within the period: ln(x/L) undefined
+    let plant = Plant::new(
+        Box::new(CoupledSprings::exact()),
+        vec![0],
+        vec![0.003, 1.6],
+        vec![-5.0, 0.0],
+    )
+    .with_integrator(Integrator::SemiImplicitEuler, 10);
+    let mut p = Probe::new(plant, &[Signal::new(1, Kind::Force)], DT).unwrap();
+    let e = p.update(&[&[0.0]]).unwrap_err().to_string();
+    // 0.1 ms substeps at about -5 m/s: the length 0.003 m is used up
+    // during the 7th, so the 8th finds it negative
+    assert!(e.starts_with("substep 8 of 10: "), "{e}");
+    assert!(e.contains("spring 1"), "{e}");
+    assert_eq!(p.block.q, vec![0.003, 1.6]);
+    assert_eq!(p.block.qd, vec![-5.0, 0.0]);
+    assert_eq!(p.block.qdd, vec![0.0, 0.0]);
+}
+
+#[test]
+fn substeps_must_be_positive() {
+    let plant = Plant::new(
+        Box::new(CoupledSprings::exact()),
+        vec![0],
+        vec![1.0, 2.5],
+        vec![0.0, 0.0],
+    )
+    .with_integrator(Integrator::Rk4, 0);
+    let e = Probe::new(plant, &[Signal::new(1, Kind::Force)], DT).unwrap_err();
+    assert!(e.contains("substeps"), "{e}");
 }

@@ -1,46 +1,55 @@
-//! `Plant`: a mechanical model integrated by explicit Euler.
+//! `Plant`: a mechanical model integrated over its period by Euler (the
+//! paper's), semi-implicit Euler or RK4, in one or more substeps.
 
+use super::integrator::{Dynamics, Integrator, Stages, Step, not_finite_input};
 use crate::blocks::{all_finite, copy_values};
 use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
 };
-use crate::linalg::LinearSolver;
 use crate::models::{Model, check_indices, check_model};
-use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 /// The plant (SPEC §4.5): a [`Model`] `M(q) qdd + h(q, qd) = B u` with its
-/// *exact* parameters, integrated by explicit Euler as in the paper. `B`
-/// puts component `i` of `u` on coordinate `actuated[i]`; the other
-/// coordinates get no force. Each cycle `k`, the update computes
+/// *exact* parameters. `B` puts component `i` of `u` on coordinate
+/// `actuated[i]`; the other coordinates get no force.
+///
+/// Each update advances the state over the plant's period `T` (the graph's
+/// `dt`, times the plant's rate) by `substeps` steps of its `integrator`
+/// with `u(k)` held (see [`Integrator`] for the methods). With the default,
+/// one step of explicit Euler as in the paper, the update computes
 ///
 /// ```text
 /// qdd(k)   = M(q(k))^-1 (B u(k) - h(q(k), qd(k)))
-/// q(k+1)   = q(k)  + dt qd(k)        (the old velocity)
-/// qd(k+1)  = qd(k) + dt qdd(k)
+/// q(k+1)   = q(k)  + T qd(k)        (the old velocity)
+/// qd(k+1)  = qd(k) + T qdd(k)
 /// ```
 ///
-/// and stores `qdd(k)`, which the `qdd` output shows at cycle `k + 1`: the
-/// acceleration produced by the previous cycle's input (zeros at `k = 0`).
-/// This is what the adaptive deformation compares with the desired value
-/// (SPEC §7). `M^-1` is applied by [`crate::linalg::LinearSolver`], or by a
-/// division when the model's mass matrix is diagonal
-/// ([`Model::diagonal_mass`]; the same values).
+/// and the `qdd` output shows `qdd(k)` at cycle `k + 1`: the acceleration
+/// produced by the previous cycle's input (zeros at `k = 0`). This is what
+/// the adaptive deformation compares with the desired value (SPEC §7). With
+/// any other method or more substeps, `qdd` shows the mean acceleration over
+/// the last period, `(qd(k) - qd(k-1)) / T` (zeros at `k = 0`). `M^-1` is
+/// applied by [`crate::linalg::LinearSolver`], or by a division when the
+/// model's mass matrix is diagonal ([`Model::diagonal_mass`]; the same
+/// values).
 ///
 /// A domain error of the model (a spring length `<= 0`), a singular mass
 /// matrix or a non-finite input, acceleration or next state is a [`Fault`]
-/// naming the problem (the engine adds the block, the cycle and the time);
-/// the state is then left unchanged.
+/// naming the problem, and the substep (and RK4 stage) where there are
+/// several (the engine adds the block, the cycle and the time); the state
+/// is then left unchanged.
 ///
 /// - Parameters: `model` (a [`Model`], e.g. `{"Arm3": (...)}`), `actuated`
 ///   (0-based indices of the actuated coordinates, distinct), `q0`, `qd0`
-///   (initial state, one value per coordinate).
+///   (initial state, one value per coordinate), `integrator` (`Euler`,
+///   `SemiImplicitEuler` or `Rk4`; default `Euler`), `substeps` (>= 1,
+///   default 1).
 /// - Inputs: `u` (force, one component per actuated coordinate; no input if
 ///   `actuated` is empty).
 /// - Outputs: `q` (position), `qd` (velocity), `qdd` (acceleration), each of
 ///   the model's dimension `n`, none feedthrough.
-/// - State: `q`, `qd`, and `qdd` of the previous cycle.
+/// - State: `q`, `qd`, and `qdd` of the previous period.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Plant {
@@ -52,57 +61,104 @@ pub struct Plant {
     pub q0: Vec<f64>,
     /// Initial velocities `qd(0)`.
     pub qd0: Vec<f64>,
+    /// The integration method.
+    #[serde(default)]
+    pub integrator: Integrator,
+    /// Steps of the method per period (>= 1).
+    #[serde(default = "one")]
+    pub substeps: usize,
     /// State: coordinates `q(k)`.
     #[serde(skip)]
     pub q: Vec<f64>,
     /// State: velocities `qd(k)`.
     #[serde(skip)]
     pub qd: Vec<f64>,
-    /// State: the acceleration `qdd(k-1)` computed by the previous update
-    /// (zeros at `k = 0`).
+    /// State: the acceleration of the previous period (zeros at `k = 0`).
     #[serde(skip)]
     pub qdd: Vec<f64>,
     #[serde(skip)]
-    m: DMatrix<f64>,
+    dynamics: Dynamics,
     #[serde(skip)]
-    acc: Vec<f64>,
+    stages: Stages,
+    /// Two buffer pairs the substeps alternate between.
     #[serde(skip)]
-    next_q: Vec<f64>,
+    next: [(Vec<f64>, Vec<f64>); 2],
     #[serde(skip)]
-    next_qd: Vec<f64>,
-    #[serde(skip)]
-    dt: f64,
-    #[serde(skip)]
-    solver: LinearSolver,
+    period: f64,
+}
+
+fn one() -> usize {
+    1
 }
 
 impl Plant {
     /// A plant of `model` actuated on the coordinates `actuated`, starting
-    /// at `q0`, `qd0`.
+    /// at `q0`, `qd0`, integrated by one Euler step per period.
     pub fn new(model: Box<dyn Model>, actuated: Vec<usize>, q0: Vec<f64>, qd0: Vec<f64>) -> Self {
         Plant {
             model,
             actuated,
             q0,
             qd0,
+            integrator: Integrator::Euler,
+            substeps: 1,
             q: Vec::new(),
             qd: Vec::new(),
             qdd: Vec::new(),
-            m: DMatrix::zeros(0, 0),
-            acc: Vec::new(),
-            next_q: Vec::new(),
-            next_qd: Vec::new(),
-            dt: 0.0,
-            solver: LinearSolver::default(),
+            dynamics: Dynamics::default(),
+            stages: Stages::default(),
+            next: Default::default(),
+            period: 0.0,
         }
     }
-}
 
-/// The first non-finite component of `v`, as `name[i] = value`.
-fn non_finite(name: &str, v: &[f64]) -> Option<String> {
-    v.iter()
-        .position(|x| !x.is_finite())
-        .map(|i| format!("{name}[{i}] = {}", v[i]))
+    /// The same plant integrated by `substeps` steps of `integrator` per
+    /// period.
+    pub fn with_integrator(mut self, integrator: Integrator, substeps: usize) -> Self {
+        self.integrator = integrator;
+        self.substeps = substeps;
+        self
+    }
+
+    /// Several steps of the method over one period with `u` held; the
+    /// result in `self.next[last]`, which is returned.
+    fn substeps(&mut self, u: &[f64]) -> Result<usize, Fault> {
+        let n = self.substeps;
+        let h = if n == 1 {
+            self.period
+        } else {
+            self.period / n as f64
+        };
+        let mut step = Step {
+            model: self.model.as_ref(),
+            actuated: &self.actuated,
+            u,
+            dynamics: &mut self.dynamics,
+            stages: &mut self.stages,
+        };
+        let [a, b] = &mut self.next;
+        let named = |s: usize| {
+            move |f: Fault| {
+                if n == 1 {
+                    f
+                } else {
+                    Fault::new(format!("substep {} of {n}: {f}", s + 1))
+                }
+            }
+        };
+        step.take(self.integrator, h, &self.q, &self.qd, &mut a.0, &mut a.1)
+            .map_err(named(0))?;
+        for s in 1..n {
+            let (from, to) = if s % 2 == 1 {
+                (&*a, &mut *b)
+            } else {
+                (&*b, &mut *a)
+            };
+            step.take(self.integrator, h, &from.0, &from.1, &mut to.0, &mut to.1)
+                .map_err(named(s))?;
+        }
+        Ok((n - 1) % 2)
+    }
 }
 
 #[typetag::serde]
@@ -131,6 +187,12 @@ impl Block for Plant {
         let n = self.model.dof();
         check_model(self.model.as_ref(), &mut p);
         check_indices("actuated", &self.actuated, n, &mut p);
+        if self.substeps == 0 {
+            p.push(ParamProblem::new(
+                "substeps",
+                "must be at least 1 (steps of the integrator per period)",
+            ));
+        }
         let mut state_ok = true;
         for (name, v) in [("q0", &self.q0), ("qd0", &self.qd0)] {
             if v.len() != n {
@@ -163,19 +225,13 @@ impl Block for Plant {
 
     fn prepare(&mut self, setup: &Setup<'_>) -> Result<(), String> {
         let n = self.model.dof();
-        self.dt = setup.dt;
+        self.period = setup.dt;
         self.q = vec![0.0; n];
         self.qd = vec![0.0; n];
         self.qdd = vec![0.0; n];
-        self.m = DMatrix::zeros(n, n);
-        self.acc = vec![0.0; n];
-        self.next_q = vec![0.0; n];
-        self.next_qd = vec![0.0; n];
-        self.solver = if self.model.diagonal_mass() {
-            LinearSolver::diagonal(n)
-        } else {
-            LinearSolver::new(n)
-        };
+        self.next = [(vec![0.0; n], vec![0.0; n]), (vec![0.0; n], vec![0.0; n])];
+        self.dynamics = Dynamics::new(self.model.as_ref());
+        self.stages = Stages::new(n, self.integrator);
         self.reset();
         Ok(())
     }
@@ -200,83 +256,28 @@ impl Block for Plant {
             u.get(0)
         };
         if !all_finite(u) {
-            return Err(self.not_finite_input(u));
+            return Err(not_finite_input(u));
         }
-        // acc = B u - h
-        self.model
-            .mass_and_bias(&self.q, &self.qd, &mut self.m, &mut self.acc)
-            .map_err(|e| Fault::new(e.message))?;
-        for a in self.acc.iter_mut() {
-            *a = -*a;
+        let last = self.substeps(u)?;
+        let (q, qd) = &mut self.next[last];
+        if self.integrator == Integrator::Euler && self.substeps == 1 {
+            // the paper's: the acceleration of the one Euler step
+            std::mem::swap(&mut self.qdd, &mut self.stages.a1);
+        } else {
+            // the mean acceleration over the period
+            for ((a, new), old) in self.qdd.iter_mut().zip(qd.iter()).zip(&self.qd) {
+                *a = (new - old) / self.period;
+            }
         }
-        for (&i, &ui) in self.actuated.iter().zip(u) {
-            self.acc[i] += ui;
-        }
-        if let Err(e) = self.solver.solve(&mut self.m, &mut self.acc) {
-            return Err(self.singular(e));
-        }
-        if !all_finite(&self.acc) {
-            return Err(self.not_finite_acceleration(u));
-        }
-        let dt = self.dt;
-        let mut finite = true;
-        for (((q, qd), nq), (nqd, a)) in self
-            .q
-            .iter()
-            .zip(&self.qd)
-            .zip(&mut self.next_q)
-            .zip(self.next_qd.iter_mut().zip(&self.acc))
-        {
-            *nq = q + dt * qd;
-            *nqd = qd + dt * a;
-            finite &= nq.is_finite() & nqd.is_finite();
-        }
-        if !finite {
-            return Err(self.not_finite_state());
-        }
-        std::mem::swap(&mut self.q, &mut self.next_q);
-        std::mem::swap(&mut self.qd, &mut self.next_qd);
-        std::mem::swap(&mut self.qdd, &mut self.acc);
+        std::mem::swap(&mut self.q, q);
+        std::mem::swap(&mut self.qd, qd);
         Ok(())
-    }
-}
-
-impl Plant {
-    #[cold]
-    fn not_finite_input(&self, u: &[f64]) -> Fault {
-        let s = non_finite("u", u).unwrap_or_default();
-        Fault::new(format!("input {s} is not finite"))
-    }
-
-    #[cold]
-    fn singular(&self, e: crate::linalg::Singular) -> Fault {
-        Fault::new(format!(
-            "the mass matrix at q = {:?} cannot be inverted: {e}",
-            self.q
-        ))
-    }
-
-    #[cold]
-    fn not_finite_acceleration(&self, u: &[f64]) -> Fault {
-        let s = non_finite("qdd", &self.acc).unwrap_or_default();
-        Fault::new(format!(
-            "the acceleration {s} is not finite (q = {:?}, qd = {:?}, u = {u:?})",
-            self.q, self.qd
-        ))
-    }
-
-    #[cold]
-    fn not_finite_state(&self) -> Fault {
-        let s = non_finite("q", &self.next_q)
-            .or_else(|| non_finite("qd", &self.next_qd))
-            .unwrap_or_default();
-        Fault::new(format!("the next state {s} is not finite"))
     }
 }
 
 crate::register_block!(
     Plant,
-    "M(q) qdd + h(q, qd) = B u, explicit Euler; qdd output is the previous cycle's (SPEC 4.5)",
+    "M(q) qdd + h(q, qd) = B u, integrated by Euler (default, as the paper), semi-implicit Euler or RK4 in substeps; qdd is the previous period's (SPEC 4.5)",
     || Box::new(Plant::new(
         Box::new(crate::models::CoupledSprings::exact()),
         vec![0],
