@@ -498,9 +498,18 @@ impl<'g> Flat<'g> {
                     continue;
                 };
                 for (port, targets) in &self.levels[inner].graph.inputs {
-                    let fed = level.graph.wires.iter().any(|w| {
-                        endpoint::parse(&w.to).is_ok_and(|e| e.block == nb.name && e.port == port)
-                    });
+                    let feeds = |t: &str| {
+                        endpoint::parse(t).is_ok_and(|e| e.block == nb.name && e.port == port)
+                    };
+                    // by a wire, or by the level's own interface (then it is
+                    // checked one level up)
+                    let fed = level.graph.wires.iter().any(|w| feeds(&w.to))
+                        || (lv > 0
+                            && level
+                                .graph
+                                .inputs
+                                .iter()
+                                .any(|(_, ts)| ts.iter().any(|t| feeds(t))));
                     if fed {
                         continue;
                     }

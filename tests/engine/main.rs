@@ -8,6 +8,8 @@ mod graph;
 mod log;
 mod overrides;
 mod probe;
+mod rates;
+mod subsystems;
 
 use fpiac::engine::Graph;
 
