@@ -206,3 +206,178 @@ fn fig05_tolerates_noise_of_1e5_rad() {
         "clean {c:?} noisy {n:?}"
     );
 }
+
+// ---- The open claims, settled (docs/REPRODUCTION.md) ----
+
+const FIG05_FAST: &str = "fig05_corrupted_arm_fast";
+const FIG05_GENERAL: &str = "fig05_corrupted_arm_general";
+const FIG26_MEASURED_JERK: &str = "fig26_springs_complex_measured_jerk";
+const NOISE: &str = "noise.sigma=1e-6";
+
+/// Largest |nominal - realised| of qd1 and q3 for `t0 <= t < t1`, from the
+/// graphs' `tracking_error_*` helpers (valid for any nominal motion).
+fn arm_tracking_errors(log: &SignalLog, t0: f64, t1: f64) -> (f64, f64) {
+    let max_abs = |name| {
+        window(log, name, t0, t1)
+            .iter()
+            .map(|v| v.abs())
+            .fold(0.0, f64::max)
+    };
+    (
+        max_abs("tracking_error_qd1.y[0]"),
+        max_abs("tracking_error_q3.y[0]"),
+    )
+}
+
+/// Duration of the initial swinging: the last time before 3 s at which
+/// `name` changes by more than `threshold` from one cycle to the next.
+fn swing_end(log: &SignalLog, name: &str, threshold: f64) -> f64 {
+    let v = window(log, name, 0.0, 3.0);
+    let t = log.time();
+    (1..v.len())
+        .filter(|&k| (v[k] - v[k - 1]).abs() > threshold)
+        .map(|k| t[k])
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn fig05_general_graph_with_zero_sine_is_fig05_bit_for_bit() {
+    let (fig05, _) = run(FIG05, &[]);
+    let (general, fault) = run(FIG05_GENERAL, &[]);
+    assert!(fault.is_none());
+    for c in [
+        "plant.q[0]",
+        "plant.q[1]",
+        "plant.q[2]",
+        "plant.qd[0]",
+        "deformation.deformed[0]",
+        "deformation.deformed[1]",
+        "deformation.angle[0]",
+    ] {
+        assert_eq!(fig05.column(c), general.column(c), "{c}");
+    }
+}
+
+#[test]
+fn fig05_fast_rotation_diverges_without_adaptivity_and_holds_with_it() {
+    // qd1_N = 3 rad/s (instead of 1), q3_N = -0.3 rad, Table 2's settings.
+    let (with, fault) = run(FIG05_FAST, &[]);
+    assert!(fault.is_none(), "{fault:?}");
+    let (qd1, q3) = arm_tracking_errors(&with, 10.0, 20.0);
+    assert!(qd1 < 1e-2 && q3 < 1e-3, "adaptive: qd1 {qd1}, q3 {q3}");
+
+    let (without, fault) = run(FIG05_FAST, &[OFF]);
+    let fault = fault.expect("the non-adaptive controller did not diverge");
+    assert_eq!(fault.block, "plant");
+    assert!(fault.message.contains("is not finite"), "{fault}");
+    // it holds for a while (the errors stay far above the adaptive ones
+    // but bounded), then axle 2 whirls up: an escape, not a slow drift
+    let t_fault = without.time()[without.rows() - 1];
+    assert!(t_fault > 10.0 && t_fault < 20.0, "fault at {t_fault} s");
+    let (qd1_n, q3_n) = arm_tracking_errors(&without, 3.0, t_fault - 1.0);
+    assert!(
+        qd1_n > 10.0 * qd1 && qd1_n < 1.0,
+        "non-adaptive qd1 {qd1_n}"
+    );
+    assert!(q3_n > 10.0 * q3 && q3_n < 0.5, "non-adaptive q3 {q3_n}");
+    let (_, q3_end) = arm_tracking_errors(&without, t_fault - 0.05, t_fault);
+    assert!(q3_end > 1.0, "q3 error before the fault {q3_end}");
+}
+
+#[test]
+fn fig05_paper_default_rate_stays_bounded_without_adaptivity() {
+    // the boundary of the claim: at SPEC §5's qd1_N = 1 rad/s the
+    // non-adaptive run does not diverge in 20 s (docs/REPRODUCTION.md)
+    let (without, fault) = run(FIG05_GENERAL, &[OFF]);
+    assert!(fault.is_none(), "{fault:?}");
+    let (qd1, q3) = arm_tracking_errors(&without, 10.0, 20.0);
+    assert!(qd1 < 0.2 && q3 < 0.1, "qd1 {qd1}, q3 {q3}");
+}
+
+#[test]
+fn fig26_measured_jerk_only_the_response_force_changes() {
+    // noise-free, the filter's third derivative is a delayed version of
+    // the exact jerk: the run tracks like Fig. 26's
+    let (exact, _) = run(FIG26, &[]);
+    let (measured, fault) = run(FIG26_MEASURED_JERK, &[]);
+    assert!(fault.is_none());
+    let (e0, e1) = (springs_rms_error(&exact), springs_rms_error(&measured));
+    assert!((e1 - e0).abs() < 0.05 * e0, "rms exact {e0}, measured {e1}");
+    let (lo, hi) = range(&window(&measured, "deformation.deformed[0]", 3.0, 10.0));
+    assert!(lo > -130.0 && hi < 15.0, "applied after 3 s [{lo}, {hi}]");
+}
+
+#[test]
+fn fig15_29_affine_model_shortens_the_swinging_under_table4_lambdas() {
+    // Table 4: lambda_a = 0.9 for the affine model, 0.05 for the complex one.
+    let (affine, _) = run(FIG13, &[]);
+    let (complex, _) = run(FIG26, &[]);
+    let (measured, _) = run(FIG26_MEASURED_JERK, &[]);
+    let swing = |log: &SignalLog| swing_end(log, "plant.qdd[0]", 1.0);
+    let (sa, sc, sm) = (swing(&affine), swing(&complex), swing(&measured));
+    assert!(
+        sa < 0.6 * sc && sa < 0.6 * sm,
+        "swinging of q1 ends at {sa} s (affine), {sc} s (complex), {sm} s (measured jerk)"
+    );
+    // but not its amplitude: the affine model's first-second force range
+    // is the widest
+    let span = |log: &SignalLog| {
+        let (lo, hi) = range(&window(log, "deformation.deformed[0]", 0.0, 1.0));
+        hi - lo
+    };
+    assert!(span(&affine) > 2.0 * span(&measured) && span(&measured) > span(&complex));
+    // with one lambda_a for both (0.2, where both are stable) it reverses
+    let (affine, fault) = run(FIG13, &["deformation.lambda_a=0.2"]);
+    assert!(fault.is_none());
+    let (measured, fault) = run(FIG26_MEASURED_JERK, &["deformation.lambda_a=0.2"]);
+    assert!(fault.is_none());
+    let (sa, sm) = (swing(&affine), swing(&measured));
+    assert!(
+        sa > 5.0 * sm,
+        "lambda_a = 0.2: affine {sa} s, measured {sm} s"
+    );
+}
+
+#[test]
+fn fig30_measured_jerk_makes_the_complex_model_the_noise_sensitive_one() {
+    let (affine, _) = run(FIG13, &[NOISE]);
+    let (measured, fault) = run(FIG26_MEASURED_JERK, &[NOISE]);
+    assert!(fault.is_none());
+    let (clean, _) = run(FIG26_MEASURED_JERK, &[]);
+    // tracking survives the noise
+    let (ec, en) = (springs_rms_error(&clean), springs_rms_error(&measured));
+    assert!(en < 1.1 * ec, "rms clean {ec}, noisy {en}");
+    // "the response force has huge noise": no MRAC illusion for the complex
+    // model, whose response force jumps far more than its desired force;
+    // the affine model's response is as calm as its desired force
+    let ratio = |log: &SignalLog| jitter(log, "response.u[0]") / jitter(log, "desired.u[0]");
+    assert!(ratio(&measured) > 10.0, "complex {}", ratio(&measured));
+    assert!(ratio(&affine) < 2.0, "affine {}", ratio(&affine));
+    assert!(jitter(&measured, "response.u[0]") > 5.0 * jitter(&affine, "response.u[0]"));
+    // "the exerted forces are not too high" at Table 4's lambda_a = 0.05
+    let (lm, hm) = range(&window(&measured, "deformation.deformed[0]", 3.0, 10.0));
+    let (la, ha) = range(&window(&affine, "deformation.deformed[0]", 3.0, 10.0));
+    assert!(
+        hm - lm < 0.5 * (ha - la),
+        "measured [{lm}, {hm}], affine [{la}, {ha}]"
+    );
+    // at one lambda_a for both the complex model's applied force is the
+    // noisier one by far; with SPEC's exact jerk it is the calmer one
+    let l02 = "deformation.lambda_a=0.2";
+    let (affine, _) = run(FIG13, &[NOISE, l02]);
+    let (measured, fault) = run(FIG26_MEASURED_JERK, &[NOISE, l02]);
+    assert!(fault.is_none());
+    let (exact, _) = run(FIG26, &[NOISE, l02]);
+    let applied = |log: &SignalLog| jitter(log, "deformation.deformed[0]");
+    assert!(applied(&measured) > 5.0 * applied(&affine));
+    assert!(applied(&exact) < applied(&affine));
+}
+
+#[test]
+fn fig26_measured_jerk_needs_a_small_lambda_a() {
+    // stable for lambda_a <= 0.25, a run-time fault from 0.3 on
+    let (_, fault) = run(FIG26_MEASURED_JERK, &["deformation.lambda_a=0.25"]);
+    assert!(fault.is_none(), "{fault:?}");
+    let (_, fault) = run(FIG26_MEASURED_JERK, &["deformation.lambda_a=0.3"]);
+    assert!(fault.is_some());
+}

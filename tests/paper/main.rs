@@ -21,6 +21,9 @@ const FIG13: &str = "fig13_springs_affine";
 const FIG26: &str = "fig26_springs_complex";
 const FIG05: &str = "fig05_corrupted_arm";
 const OFF: &str = "deformation.adaptive=false";
+const FIG05_FAST: &str = "fig05_corrupted_arm_fast";
+const FIG05_GENERAL: &str = "fig05_corrupted_arm_general";
+const FIG26_MEASURED_JERK: &str = "fig26_springs_complex_measured_jerk";
 const LAMBDA8: [&str; 2] = [
     "kinematic_q1.poles=[8.0]",
     "kinematic_q3.poles=[8.0,8.0,8.0]",
@@ -106,6 +109,31 @@ pub const CONFIGS: &[Config] = &[
     Config {
         name: "fig30_complex_noise",
         graph: FIG26,
+        set: &["noise.sigma=1e-6"],
+    },
+    // The open claims (docs/REPRODUCTION.md, "The open claims, settled"):
+    // Fig. 5 with qd1_N = 3 rad/s, where only the adaptive controller holds
+    // (the non-adaptive run is a run-time fault, asserted in claims.rs) ...
+    Config {
+        name: "fig05_fast_qd1_3",
+        graph: FIG05_FAST,
+        set: &[],
+    },
+    // ... Fig. 5 with a sinusoidal q3_N = -0.3 + 0.3 sin(1.5 t) rad ...
+    Config {
+        name: "fig05_general_q3_sine",
+        graph: FIG05_GENERAL,
+        set: &["sine.amplitude=[0.0,0.3]", "sine.omega=[1.0,1.5]"],
+    },
+    // ... and Fig. 26 with the response jerk from the filter (Figs. 27-30).
+    Config {
+        name: "fig27_29_complex_measured_jerk",
+        graph: FIG26_MEASURED_JERK,
+        set: &[],
+    },
+    Config {
+        name: "fig30_complex_measured_jerk_noise",
+        graph: FIG26_MEASURED_JERK,
         set: &["noise.sigma=1e-6"],
     },
 ];
