@@ -212,6 +212,7 @@ fn fig05_tolerates_noise_of_1e5_rad() {
 const FIG05_FAST: &str = "fig05_corrupted_arm_fast";
 const FIG05_GENERAL: &str = "fig05_corrupted_arm_general";
 const FIG26_MEASURED_JERK: &str = "fig26_springs_complex_measured_jerk";
+const FIG26_JERK_DIFFERENCE: &str = "fig26_springs_complex_measured_jerk_difference";
 const NOISE: &str = "noise.sigma=1e-6";
 
 /// Largest |nominal - realised| of qd1 and q3 for `t0 <= t < t1`, from the
@@ -379,5 +380,23 @@ fn fig26_measured_jerk_needs_a_small_lambda_a() {
     let (_, fault) = run(FIG26_MEASURED_JERK, &["deformation.lambda_a=0.25"]);
     assert!(fault.is_none(), "{fault:?}");
     let (_, fault) = run(FIG26_MEASURED_JERK, &["deformation.lambda_a=0.3"]);
+    assert!(fault.is_some());
+}
+
+#[test]
+fn fig30_both_measured_jerk_wirings_agree_at_table4_lambda_a() {
+    // the filter's qddd and the backward difference of the filtered qdd2
+    // give the same noise picture at lambda_a = 0.05 (within 10 %)
+    let (qddd, _) = run(FIG26_MEASURED_JERK, &[NOISE]);
+    let (difference, fault) = run(FIG26_JERK_DIFFERENCE, &[NOISE]);
+    assert!(fault.is_none());
+    for name in ["response.u[0]", "deformation.deformed[0]"] {
+        let (a, b) = (jitter(&qddd, name), jitter(&difference, name));
+        assert!((a - b).abs() < 0.1 * a, "{name}: qddd {a}, difference {b}");
+    }
+    // the difference wiring is stable only up to lambda_a = 0.15
+    let (_, fault) = run(FIG26_JERK_DIFFERENCE, &["deformation.lambda_a=0.15"]);
+    assert!(fault.is_none(), "{fault:?}");
+    let (_, fault) = run(FIG26_JERK_DIFFERENCE, &["deformation.lambda_a=0.2"]);
     assert!(fault.is_some());
 }

@@ -24,6 +24,7 @@ const OFF: &str = "deformation.adaptive=false";
 const FIG05_FAST: &str = "fig05_corrupted_arm_fast";
 const FIG05_GENERAL: &str = "fig05_corrupted_arm_general";
 const FIG26_MEASURED_JERK: &str = "fig26_springs_complex_measured_jerk";
+const FIG26_JERK_DIFFERENCE: &str = "fig26_springs_complex_measured_jerk_difference";
 const LAMBDA8: [&str; 2] = [
     "kinematic_q1.poles=[8.0]",
     "kinematic_q3.poles=[8.0,8.0,8.0]",
@@ -134,6 +135,17 @@ pub const CONFIGS: &[Config] = &[
     Config {
         name: "fig30_complex_measured_jerk_noise",
         graph: FIG26_MEASURED_JERK,
+        set: &["noise.sigma=1e-6"],
+    },
+    // ... or from the backward difference of the filtered acceleration.
+    Config {
+        name: "fig27_29_complex_jerk_difference",
+        graph: FIG26_JERK_DIFFERENCE,
+        set: &[],
+    },
+    Config {
+        name: "fig30_complex_jerk_difference_noise",
+        graph: FIG26_JERK_DIFFERENCE,
         set: &["noise.sigma=1e-6"],
     },
 ];
