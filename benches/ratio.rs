@@ -189,6 +189,25 @@ fn main() {
         );
         rows.push(t);
     }
+    // subsystems are flattened at build: the figures with their controller
+    // as a subsystem file cost what the flat figures cost
+    for (flat, composed) in [
+        ("fig13_springs_affine", "fig13"),
+        ("fig05_corrupted_arm", "fig05"),
+    ] {
+        let mut nested = fpiac::engine::Graph::load(format!(
+            "tests/engine/graphs/subsystems/{composed}_composed.ron"
+        ))
+        .unwrap()
+        .build()
+        .unwrap();
+        nested.set_recording(false);
+        let t = against(&mut nested, &mut figure(flat));
+        println!(
+            "{composed}: controller as a subsystem {:7.1} ns/cycle, flat {:7.1} ns/cycle, ratio {:.3}",
+            t[0], t[1], t[2]
+        );
+    }
     // where the ratio goes: the same blocks without the engine, alternated
     // with the graph itself
     let t = against(

@@ -87,6 +87,13 @@ pub struct Setup<'a> {
 /// See the [engine documentation](crate::engine) for the evaluation order. `output`
 /// takes `&mut self` so that a block can use preallocated scratch space, but
 /// it must not change the block's *state*: only `update` does.
+///
+/// Direct feedthrough is declared per output ([`OutputPort::feedthrough`]),
+/// but `output` computes all outputs at once: a block with at least one
+/// feedthrough output is scheduled after everything that feeds *any* of its
+/// inputs. A block that has both a state output and a feedthrough output
+/// therefore cannot close a loop through its state output; split it into
+/// two blocks (the algebraic-loop error says so when it happens).
 #[typetag::serde]
 pub trait Block: BlockClone + fmt::Debug + Send + Sync {
     /// The input ports, in order. Called at load time only.

@@ -10,7 +10,9 @@
 //! output ports. In every cycle the engine
 //!
 //! 1. calls [`Block::output`] of every block, in an order in which each
-//!    *feedthrough* output is computed after every output it reads, then
+//!    *feedthrough* output is computed after every output it reads (a block
+//!    computes all its outputs in one call, so if any of them is
+//!    feedthrough, all its inputs must be ready), then
 //! 2. calls [`Block::update`] of every block with the inputs of cycle `k`
 //!    (blocks whose [`Block::has_state`] is `false` are skipped).
 //!
@@ -29,6 +31,43 @@
 //! What does a delay output at cycle 0? Its `initial` value: the state it was
 //! reset to. This is the semantics of Simulink's discrete sample time and of
 //! Drake's discrete systems.
+//!
+//! # Sample rates (what runs when, what is held)
+//!
+//! `dt` is the *base* cycle. A graph may give blocks or subsystems a rate,
+//! `rates: {"controller": 10, "planner": 100}`: an integer `N >= 1`, the
+//! block runs every `N` base cycles. In base cycle `k` a block of rate `N`
+//! computes its outputs (step 1) and its update (step 2) only if
+//! `k % N == 0`; it then sees the [`Cycle`] `k / N` (its own cycle index),
+//! at time `t = k dt`, with `Cycle.dt = N dt`, and it was prepared with
+//! [`Setup::dt`] `= N dt`, its own period. In the other cycles its outputs
+//! keep their last values (a zero-order hold) and its state does not change.
+//! Readers of a slow block see the held value; a slow block reading a fast
+//! one samples it at its own instants. Inside a subsystem of rate `N`, an
+//! inner rate `M` means every `N M` base cycles. The order of step 1 is the
+//! same in every cycle; the log has one row per base cycle. Rates are
+//! checked at load time (integers, `>= 1`, naming a block of that graph)
+//! and can be set like parameters: `--set rates.controller=20`.
+//!
+//! # Subsystems
+//!
+//! A graph file that declares `inputs` and `outputs` can be used as a
+//! block of another graph (see [`Subsystem`]). Subsystems are flattened
+//! when the graph is built: inner blocks become blocks named by their dotted
+//! paths (`controller.deformation`), everywhere a name appears (`--set`,
+//! `log`, CSV columns, sweeps, faults, `fpiac check`), so a graph with
+//! subsystems runs exactly as the same graph written flat, checked by the
+//! same rules (feedthrough and algebraic loops included).
+//!
+//! # Continuous plants
+//!
+//! Integration is the plant's business, not the engine's: a
+//! [`Plant`](crate::blocks::Plant) advances over its period by `substeps`
+//! steps of its [`Integrator`](crate::blocks::Integrator) (Euler, as the
+//! paper, semi-implicit Euler or RK4) with its input held. A plant of rate 1
+//! on a fine base cycle, with a controller subsystem of rate `N`, is a
+//! sampled-data system: the controller samples the plant every `N dt` and
+//! holds its force in between.
 //!
 //! # Writing a block
 //!
