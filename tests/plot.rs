@@ -39,11 +39,12 @@ fn every_figure_graph_declares_panels_with_known_signals() {
         "fig26_springs_complex",
     ] {
         let mut g = Graph::load(format!("graphs/{name}.ron")).unwrap();
-        assert!(g.plots.len() >= 4, "{name}");
-        assert!(g.metrics.is_some(), "{name}");
+        let plots = fpiac::plot::plots_of(&g).unwrap();
+        assert!(plots.len() >= 4, "{name}");
+        assert!(fpiac::sweep::metrics_of(&g).unwrap().is_some(), "{name}");
         g.duration = 0.01;
         let sim = g.build().unwrap();
-        for p in &g.plots {
+        for p in &plots {
             p.lines(sim.log().columns()).unwrap();
         }
     }
@@ -53,7 +54,8 @@ fn every_figure_graph_declares_panels_with_known_signals() {
 fn a_panel_is_a_valid_png_of_the_stated_size_and_an_svg() {
     let (g, log) = fig13_log(1.0);
     let dir = temp_dir("png");
-    let spec = g.plots.iter().find(|p| p.file == "force").unwrap();
+    let plots = fpiac::plot::plots_of(&g).unwrap();
+    let spec = plots.iter().find(|p| p.file == "force").unwrap();
     let files = write_panel(spec, &log, &dir, &[Format::Png, Format::Svg], Some("test")).unwrap();
     assert_eq!(files.len(), 2);
     let png = std::fs::read(dir.join("force.png")).unwrap();
@@ -77,7 +79,8 @@ fn a_panel_is_a_valid_png_of_the_stated_size_and_an_svg() {
 #[test]
 fn a_panel_is_not_blank() {
     let (g, log) = fig13_log(1.0);
-    let spec = g.plots.iter().find(|p| p.file == "tracking").unwrap();
+    let plots = fpiac::plot::plots_of(&g).unwrap();
+    let spec = plots.iter().find(|p| p.file == "tracking").unwrap();
     let buf = draw_rgb(spec, &log).unwrap();
     assert_eq!(buf.len(), 800 * 500 * 3);
     let mut colours: Vec<[u8; 3]> = buf.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
@@ -91,7 +94,7 @@ fn a_panel_is_not_blank() {
 #[test]
 fn an_unknown_signal_names_the_plot_and_lists_the_columns() {
     let (g, log) = fig13_log(0.01);
-    let mut spec = g.plots[0].clone();
+    let mut spec = fpiac::plot::plots_of(&g).unwrap()[0].clone();
     spec.signals.push("plant.qq[0]".into());
     spec.labels.clear();
     let e = write_panels(
@@ -110,24 +113,27 @@ fn an_unknown_signal_names_the_plot_and_lists_the_columns() {
 }
 
 #[test]
-fn the_plots_section_is_checked_when_the_file_is_read() {
+fn the_plots_section_is_checked_by_the_plot_layer() {
     let base = "(name: \"p\", dt: 0.1, duration: 1.0, blocks: {\"c\": {\"Constant\": (value: [1.0])}}, plots: [PLOT])";
     let ok = base.replace(
         "PLOT",
         "(file: \"c\", title: \"C\", signals: [\"c.q\"], y_label: \"c (m)\", window: (0.0, 0.5))",
     );
     let g = Graph::from_ron(&ok, "p.ron").unwrap();
-    assert_eq!(g.plots[0].window, Some((0.0, 0.5)));
-    assert_eq!(g.plots[0].x_label, "t (s)");
+    let plots = fpiac::plot::plots_of(&g).unwrap();
+    assert_eq!(plots[0].window, Some((0.0, 0.5)));
+    assert_eq!(plots[0].x_label, "t (s)");
     let typo = base.replace(
         "PLOT",
         "(file: \"c\", title: \"C\", signal: [\"c.q\"], y_label: \"c\")",
     );
-    let e = Graph::from_ron(&typo, "p.ron").unwrap_err().to_string();
+    let typo = Graph::from_ron(&typo, "p.ron").expect("the engine keeps the section as text");
+    let e = fpiac::plot::plots_of(&typo).unwrap_err().to_string();
+    assert!(e.starts_with("error: p.ron:1: plots: "), "{e}");
     assert!(e.contains("signal"), "{e}");
     let spec = PlotSpec {
         window: Some((1.0, 0.5)),
-        ..g.plots[0].clone()
+        ..plots[0].clone()
     };
     assert_eq!(
         spec.check().unwrap_err(),

@@ -197,8 +197,9 @@ fn panels(out: &std::path::Path, v: &Variant) -> Result<usize, (i32, String)> {
     }
     let dir = out.join(v.dir);
     std::fs::create_dir_all(&dir).map_err(|e| input(format!("{}: {e}", dir.display())))?;
+    let plots = fpiac::plot::plots_of(&graph).map_err(|e| input(e.to_string()))?;
     let mut n = 0;
-    for p in &graph.plots {
+    for p in &plots {
         if v.plots.is_empty() || v.plots.contains(&p.file.as_str()) {
             write_panel(p, sim.log(), &dir, &[Format::Png], Some(v.label)).map_err(input)?;
             n += 1;
@@ -207,7 +208,7 @@ fn panels(out: &std::path::Path, v: &Variant) -> Result<usize, (i32, String)> {
     if let Some(missing) = v
         .plots
         .iter()
-        .find(|f| !graph.plots.iter().any(|p| p.file == **f))
+        .find(|f| !plots.iter().any(|p| p.file == **f))
     {
         return Err(input(format!(
             "{}: the graph has no plot `{missing}`",

@@ -2,7 +2,7 @@
 //! sure its signals are recorded.
 
 use fpiac::engine::{Graph, LoadError, Problem};
-use fpiac::plot::Format;
+use fpiac::plot::{Format, PlotSpec};
 
 /// The formats `fpiac run --plots` writes.
 pub const FORMATS: [Format; 2] = [Format::Png, Format::Svg];
@@ -14,11 +14,12 @@ fn plot_line(graph: &Graph, name: &str) -> Option<usize> {
     Some(text[..at].matches('\n').count() + 1)
 }
 
-/// Checks the `plots` section against every signal the graph has, and adds
-/// the plotted signals to a restricted `log`. Errors name the plot and list
-/// the graph's columns.
-pub fn prepare(graph: &mut Graph) -> Result<(), LoadError> {
-    if graph.plots.is_empty() {
+/// Checks the `plots` section against every signal the graph has, adds
+/// the plotted signals to a restricted `log`, and returns the panels. Errors
+/// name the plot and list the graph's columns.
+pub fn prepare(graph: &mut Graph) -> Result<Vec<PlotSpec>, LoadError> {
+    let plots = fpiac::plot::plots_of(graph)?;
+    if plots.is_empty() {
         return Err(LoadError::single(
             Problem::new(&graph.source.file, "`--plots`: the graph has no `plots` section")
                 .with_help("add `plots: [(file: ..., title: ..., signals: [...], y_label: ...)]`; see `fpiac::plot::PlotSpec`"),
@@ -29,12 +30,12 @@ pub fn prepare(graph: &mut Graph) -> Result<(), LoadError> {
     let sim = all.build()?;
     let columns = sim.log().columns();
     let mut problems = Vec::new();
-    for p in &graph.plots {
+    for p in &plots {
         if let Err(m) = p.lines(columns) {
             problems.push(graph.source.at_line(plot_line(graph, &p.file), m));
         }
-        if let Some(i) = graph.plots.iter().position(|q| q.file == p.file)
-            && !std::ptr::eq(&graph.plots[i], p)
+        if let Some(i) = plots.iter().position(|q| q.file == p.file)
+            && !std::ptr::eq(&plots[i], p)
             && !problems
                 .iter()
                 .any(|q: &Problem| q.message.contains("twice"))
@@ -56,8 +57,7 @@ pub fn prepare(graph: &mut Graph) -> Result<(), LoadError> {
             have.iter()
                 .any(|c| c == s || c.strip_prefix(s).is_some_and(|r| r.starts_with('[')))
         };
-        let missing: Vec<String> = graph
-            .plots
+        let missing: Vec<String> = plots
             .iter()
             .flat_map(|p| p.signals.iter())
             .filter(|s| !covered(s))
@@ -71,5 +71,5 @@ pub fn prepare(graph: &mut Graph) -> Result<(), LoadError> {
             }
         }
     }
-    Ok(())
+    Ok(plots)
 }

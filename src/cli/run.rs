@@ -17,14 +17,18 @@ pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>, plots
     if matches!(log, Some(LogChoice::All)) {
         graph.log = None;
     }
+    let mut panels = Vec::new();
     if plots {
         if matches!(log, Some(LogChoice::None)) {
             eprintln!("error: `--plots` needs recorded signals: drop `--log none`");
             return EXIT_INPUT;
         }
-        if let Err(e) = super::plots::prepare(&mut graph) {
-            eprintln!("{e}");
-            return EXIT_INPUT;
+        match super::plots::prepare(&mut graph) {
+            Ok(p) => panels = p,
+            Err(e) => {
+                eprintln!("{e}");
+                return EXIT_INPUT;
+            }
         }
     }
     let mut sim = match graph.build() {
@@ -61,8 +65,7 @@ pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>, plots
         None
     };
     if plots {
-        match fpiac::plot::write_panels(&graph.plots, sim.log(), &dir, &super::plots::FORMATS, None)
-        {
+        match fpiac::plot::write_panels(&panels, sim.log(), &dir, &super::plots::FORMATS, None) {
             Ok(files) => println!("plots: {} files in {}", files.len(), dir.display()),
             Err(e) => {
                 eprintln!("error: {}: {e}", graph.source.file);

@@ -205,6 +205,18 @@ fn check_top_level(c: &mut Checker<'_>) {
             );
         }
     }
+    if !is_folder_name(&g.name) {
+        c.problems.push(
+            src.at_line(
+                src.field_line("name"),
+                format!(
+                    "graph name `{}` is not usable as the output folder `out/<name>`: use letters, digits, `_`, `-` and `.`, without `/` and not `.` or `..`",
+                    g.name
+                ),
+            )
+            .with_help("a graph writes only under `out/` (or the `--out` folder given)"),
+        );
+    }
     if let Some(b) = g.divergence_bound
         && (b.is_nan() || b <= 0.0)
     {
@@ -244,6 +256,17 @@ fn check_top_level(c: &mut Checker<'_>) {
             }
         }
     }
+}
+
+/// Whether `name` is one plain folder name: no path separators, not `.`
+/// or `..`, nothing that would let a graph write outside `out/`.
+fn is_folder_name(name: &str) -> bool {
+    !name.is_empty()
+        && name != "."
+        && name != ".."
+        && name
+            .chars()
+            .all(|c| c.is_alphanumeric() || matches!(c, '_' | '-' | '.'))
 }
 
 fn check_parameters(c: &mut Checker<'_>) {

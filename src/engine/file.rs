@@ -85,8 +85,11 @@ fn from_text(text: &str, file: &str, chain: &[Including]) -> Result<Graph, LoadE
         inputs: raw.inputs.0,
         outputs: raw.outputs.0,
         rates: Vec::new(),
-        plots: raw.plots,
-        metrics: raw.metrics,
+        sections: raw
+            .sections
+            .into_iter()
+            .map(|(name, v)| (name, v.get_ron().to_string()))
+            .collect(),
         source,
     };
     let mut me = chain.to_vec();
@@ -110,7 +113,7 @@ fn from_text(text: &str, file: &str, chain: &[Including]) -> Result<Graph, LoadE
             );
         }
     }
-    for (name, entry) in raw.blocks.0 {
+    for (name, entry) in raw.blocks.map_or_else(Vec::new, |b| b.0) {
         let node = match entry {
             Entry::Block(b) => Node::Block(b),
             Entry::Subsystem(spec) => match include(&graph.source, &name, spec, &me) {
@@ -238,33 +241,95 @@ fn normalize(path: &Path) -> PathBuf {
     out.iter().collect()
 }
 
-/// The serde form of a graph file.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
+/// The serde form of a graph file. Sections that other layers own (the
+/// figure panels, the sweep metrics) are kept as RON text for them
+/// ([`super::section`]); any other name is an unknown section.
+#[derive(Default)]
 struct GraphFile {
-    #[serde(default)]
     name: Option<String>,
-    #[serde(default)]
     dt: Option<f64>,
-    #[serde(default)]
     duration: Option<f64>,
-    blocks: OrderedMap<Entry>,
-    #[serde(default)]
+    blocks: Option<OrderedMap<Entry>>,
     wires: Vec<(String, String)>,
-    #[serde(default)]
     log: Option<Vec<String>>,
-    #[serde(default)]
     divergence_bound: Option<f64>,
-    #[serde(default)]
     inputs: OrderedMap<Vec<String>>,
-    #[serde(default)]
     outputs: OrderedMap<String>,
-    #[serde(default)]
     rates: OrderedMap<f64>,
-    #[serde(default)]
-    plots: Vec<crate::plot::PlotSpec>,
-    #[serde(default)]
-    metrics: Option<crate::sweep::MetricsSpec>,
+    sections: Vec<(String, Box<RawValue>)>,
+}
+
+/// The engine's own top-level fields of a graph file.
+const FIELDS: &[&str] = &[
+    "name",
+    "dt",
+    "duration",
+    "blocks",
+    "wires",
+    "log",
+    "divergence_bound",
+    "inputs",
+    "outputs",
+    "rates",
+];
+
+/// Every top-level name a graph file may use: the engine's and the
+/// registered sections'.
+fn all_fields() -> &'static [&'static str] {
+    static ALL: std::sync::OnceLock<&'static [&'static str]> = std::sync::OnceLock::new();
+    ALL.get_or_init(|| {
+        let mut v: Vec<&'static str> = FIELDS.to_vec();
+        v.extend(super::section::registered_sections().iter().map(|s| s.name));
+        Box::leak(v.into_boxed_slice())
+    })
+}
+
+impl<'de> Deserialize<'de> for GraphFile {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visit;
+        impl<'de> Visitor<'de> for Visit {
+            type Value = GraphFile;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(
+                    "a graph: (name: ..., dt: ..., duration: ..., blocks: {...}, wires: [...])",
+                )
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<GraphFile, A::Error> {
+                let mut g = GraphFile::default();
+                let mut seen: Vec<String> = Vec::new();
+                while let Some(key) = map.next_key::<String>()? {
+                    if seen.contains(&key) {
+                        return Err(de::Error::custom(format!(
+                            "`{key}` is given twice: write each section once"
+                        )));
+                    }
+                    match key.as_str() {
+                        "name" => g.name = Some(map.next_value()?),
+                        "dt" => g.dt = Some(map.next_value()?),
+                        "duration" => g.duration = Some(map.next_value()?),
+                        "blocks" => g.blocks = Some(map.next_value()?),
+                        "wires" => g.wires = map.next_value()?,
+                        "log" => g.log = map.next_value()?,
+                        "divergence_bound" => g.divergence_bound = map.next_value()?,
+                        "inputs" => g.inputs = map.next_value()?,
+                        "outputs" => g.outputs = map.next_value()?,
+                        "rates" => g.rates = map.next_value()?,
+                        other if all_fields().contains(&other) => {
+                            let raw: Box<RawValue> = map.next_value()?;
+                            g.sections.push((key.clone(), raw));
+                        }
+                        other => return Err(de::Error::unknown_field(other, all_fields())),
+                    }
+                    seen.push(key);
+                }
+                if g.blocks.is_none() {
+                    return Err(de::Error::missing_field("blocks"));
+                }
+                Ok(g)
+            }
+        }
+        d.deserialize_struct("GraphFile", all_fields(), Visit)
+    }
 }
 
 /// A `{"name": value, ...}` map in file order, rejecting duplicate names.

@@ -112,10 +112,9 @@ pub struct Graph {
     /// cycles (see the [engine documentation](crate::engine)). Blocks not
     /// named run every cycle.
     pub rates: Vec<(String, i64)>,
-    /// Figure panels drawn from a run (`fpiac run --plots`).
-    pub plots: Vec<crate::plot::PlotSpec>,
-    /// Which signals sweep metrics use; `None`: the SPEC §8 defaults.
-    pub metrics: Option<crate::sweep::MetricsSpec>,
+    /// Sections of the file that other layers read (`plots`, `metrics`),
+    /// as `(name, RON text)`: the engine keeps them and knows no more.
+    pub sections: Vec<(String, String)>,
     /// Where the graph came from, for error messages.
     pub source: Source,
 }
@@ -134,8 +133,7 @@ impl Graph {
             inputs: Vec::new(),
             outputs: Vec::new(),
             rates: Vec::new(),
-            plots: Vec::new(),
-            metrics: None,
+            sections: Vec::new(),
             source: Source::code(),
         }
     }
@@ -222,6 +220,15 @@ impl Graph {
             None => self.node(path)?.as_block(),
             Some((sub, rest)) => self.node(sub)?.as_subsystem()?.graph.block(rest),
         }
+    }
+
+    /// The RON text of section `name` (`plots`, `metrics`), if the file has
+    /// it.
+    pub fn section(&self, name: &str) -> Option<&str> {
+        self.sections
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_str())
     }
 
     /// Number of cycles of a run: `round(duration / dt)`.

@@ -5,78 +5,177 @@ use super::error::{Problem, closest};
 use super::source::Source;
 use ron::error::{Error as RonError, SpannedError};
 
-/// The problem for a RON error of `source`.
+/// The problem for a RON error of `source`, by the error's kind (ron's
+/// [`RonError`] variants carry the names involved; typetag's errors reach
+/// ron through serde's own `unknown_variant` and `missing_field`, so they
+/// arrive as the same variants).
 pub fn syntax_problem(source: &Source, err: &SpannedError) -> Problem {
+    syntax_problem_of(source, err, err.code.clone())
+}
+
+/// [`syntax_problem`] for the error `code` at `err`'s position.
+fn syntax_problem_of(source: &Source, err: &SpannedError, code: RonError) -> Problem {
     let (line, column) = token_start(source, err.span.start.line, err.span.start.col);
-    let text = err.code.to_string();
     let block = source.block_before(line);
     let within = block
         .as_ref()
         .map(|(name, ty)| format!("block `{name}` ({ty}): "))
         .unwrap_or_default();
-    let (message, help) = if let Some(field) = missing_field(&text) {
-        (
+    let top_level = |outer: &Option<String>| outer.as_deref() == Some("GraphFile");
+    let (message, help) = match &code {
+        RonError::MissingStructField { field, outer } if top_level(outer) => (
+            format!("missing `{field}`"),
+            Some(format!("add `{field}: ...` at the top level of the graph")),
+        ),
+        RonError::MissingStructField { field, .. } => (
             format!("{within}missing parameter `{field}`"),
             Some(format!(
                 "add `{field}: ...` (see `fpiac blocks` for an example)"
             )),
-        )
-    } else if let Some((found, expected)) = named_and_expected(&text, "field") {
-        (
-            format!(
-                "{within}unknown parameter `{found}`; the parameters are: {}",
-                expected.join(", ")
-            ),
-            did_you_mean(&found, &expected),
-        )
-    } else if let Some((found, expected)) = named_and_expected(&text, "enum variant") {
-        let what = if expected.iter().any(|e| e == "Constant") {
-            "block type"
-        } else if expected.iter().any(|e| e == "Arm3") {
-            "model type"
-        } else {
-            "variant"
-        };
-        (
-            format!(
-                "{}unknown {what} `{found}`; the known ones are: {}",
-                if what == "block type" {
-                    block
-                        .as_ref()
-                        .map(|(n, _)| format!("block `{n}`: "))
-                        .unwrap_or_default()
-                } else {
-                    within.clone()
-                },
-                expected.join(", ")
-            ),
-            did_you_mean(&found, &expected),
-        )
-    } else if let Some(field) = missing_field(&text) {
-        (
-            format!("{within}missing parameter `{field}`"),
-            Some(format!(
-                "add `{field}: ...` (see `fpiac blocks` for an example)"
-            )),
-        )
-    } else {
-        let m = match &err.code {
-            RonError::Message(_) => format!("{within}{text}"),
-            // a syntax error sits between blocks as often as inside one
-            _ => format!("syntax error: {text}"),
-        };
-        (m, hint(&err.code).or_else(|| hint_from_text(&text)))
+        ),
+        RonError::NoSuchStructField {
+            expected,
+            found,
+            outer,
+        } => {
+            let what = if top_level(outer) {
+                "section"
+            } else {
+                "parameter"
+            };
+            let at = if top_level(outer) {
+                ""
+            } else {
+                within.as_str()
+            };
+            (
+                format!(
+                    "{at}unknown {what} `{found}`; the {what}s are: {}",
+                    expected.join(", ")
+                ),
+                did_you_mean(found, expected),
+            )
+        }
+        RonError::NoSuchEnumVariant {
+            expected, found, ..
+        } => {
+            let blocks: Vec<&str> = registered_block_names();
+            let is_block = !expected.is_empty() && expected.iter().all(|e| blocks.contains(e));
+            let is_model = !is_block
+                && source.line_text(line).is_some_and(|l| {
+                    let before: String = l.chars().take(column.saturating_sub(1)).collect();
+                    before.contains("model")
+                });
+            let (what, at, extra) = if is_block {
+                let at = block
+                    .as_ref()
+                    .map(|(n, _)| format!("block `{n}`: "))
+                    .unwrap_or_default();
+                (
+                    "block type",
+                    at,
+                    ", and Subsystem (a graph file used as a block)",
+                )
+            } else if is_model {
+                ("model type", within.clone(), "")
+            } else {
+                ("variant", within.clone(), "")
+            };
+            (
+                format!(
+                    "{at}unknown {what} `{found}`; the known ones are: {}{extra}",
+                    expected.join(", ")
+                ),
+                did_you_mean(found, expected),
+            )
+        }
+        // ron's errors raised inside a block (behind typetag) come back
+        // through erased-serde as text, ron's `Display` of the same
+        // variants: read the names back from it
+        RonError::Message(text) => {
+            if let Some(field) = missing_field(text) {
+                return syntax_problem_of(
+                    source,
+                    err,
+                    RonError::MissingStructField {
+                        field: leak(field),
+                        outer: None,
+                    },
+                );
+            }
+            for (what, variant) in [("field", true), ("enum variant", false)] {
+                if let Some((found, expected)) = named_and_expected(text, what) {
+                    let expected: &'static [&'static str] = Box::leak(
+                        expected
+                            .into_iter()
+                            .map(leak)
+                            .collect::<Vec<_>>()
+                            .into_boxed_slice(),
+                    );
+                    let code = if variant {
+                        RonError::NoSuchStructField {
+                            expected,
+                            found,
+                            outer: None,
+                        }
+                    } else {
+                        RonError::NoSuchEnumVariant {
+                            expected,
+                            found,
+                            outer: None,
+                        }
+                    };
+                    return syntax_problem_of(source, err, code);
+                }
+            }
+            (format!("{within}{text}"), hint_from_text(text))
+        }
+        // a syntax error sits between blocks as often as inside one
+        code => (format!("syntax error: {code}"), hint(code)),
     };
     let mut p = source.at(line, column, message);
     p.help = help;
     p
 }
 
-fn did_you_mean(found: &str, expected: &[String]) -> Option<String> {
-    closest(found, expected.iter().map(String::as_str)).map(|c| format!("did you mean `{c}`?"))
+/// A name read back from an error's text, for the error variants' static
+/// names (a load error happens once per run; the few bytes stay).
+fn leak(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
 }
 
-/// Hints for errors that reach us as text only (through typetag).
+/// From "Unexpected <what> named `X`, expected one of `a`, `b`" (ron's
+/// `Display` of `NoSuchStructField` and `NoSuchEnumVariant`): `X` and the
+/// expected names.
+fn named_and_expected(text: &str, what: &str) -> Option<(String, Vec<String>)> {
+    let rest = text.split_once(&format!("{what} named `"))?.1;
+    let (found, rest) = rest.split_once('`')?;
+    let rest = rest.split_once("expected").map_or("", |r| r.1);
+    let expected = rest
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect();
+    Some((found.to_string(), expected))
+}
+
+/// From "Unexpected missing field named `X` in `Y`" (ron's `Display` of
+/// `MissingStructField`): `X`.
+fn missing_field(text: &str) -> Option<String> {
+    let rest = text.split_once("missing field named `")?.1;
+    Some(rest.split_once('`')?.0.to_string())
+}
+
+/// The type names of the registered blocks.
+fn registered_block_names() -> Vec<&'static str> {
+    super::block::registered_blocks()
+        .iter()
+        .map(|b| b.name)
+        .collect()
+}
+
+/// Hints for ron's errors that reach us as text only (through typetag).
 fn hint_from_text(text: &str) -> Option<String> {
     if text.contains("Expected comma") {
         Some("entries are separated by commas; or is a bracket not closed?".into())
@@ -91,28 +190,8 @@ fn hint_from_text(text: &str) -> Option<String> {
     }
 }
 
-/// From "Unexpected <what> named `X`, expected one of `a`, `b`" (the form
-/// ron and serde give, also through typetag): `X` and the expected names.
-fn named_and_expected(text: &str, what: &str) -> Option<(String, Vec<String>)> {
-    let rest = text.split_once(&format!("{what} named `"))?.1;
-    let (found, rest) = rest.split_once('`')?;
-    let expected = rest
-        .split('`')
-        .skip(1)
-        .step_by(2)
-        .map(str::to_string)
-        .collect();
-    Some((found.to_string(), expected))
-}
-
-/// From "Unexpected missing field named `X` in `Y`" (ron) or "missing
-/// field `X`" (serde): `X`.
-fn missing_field(text: &str) -> Option<String> {
-    let rest = text
-        .split_once("missing field named `")
-        .or_else(|| text.split_once("missing field `"))?
-        .1;
-    Some(rest.split_once('`')?.0.to_string())
+fn did_you_mean(found: &str, expected: &[&str]) -> Option<String> {
+    closest(found, expected.iter().copied()).map(|c| format!("did you mean `{c}`?"))
 }
 
 fn hint(code: &RonError) -> Option<String> {

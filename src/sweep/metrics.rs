@@ -161,3 +161,15 @@ impl MetricSignals {
         }
     }
 }
+
+crate::register_section!(
+    "metrics",
+    "which signals the sweep metrics use (fpiac sweep); see MetricsSpec"
+);
+
+/// The `metrics` section of `graph`, if it has one.
+pub fn metrics_of(
+    graph: &crate::engine::Graph,
+) -> Result<Option<MetricsSpec>, crate::engine::LoadError> {
+    crate::engine::parse_section(graph, "metrics")
+}

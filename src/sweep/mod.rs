@@ -11,6 +11,6 @@ mod table;
 
 pub use grid::{Axis, Grid, Shard, format_number};
 pub use map::{MapSpec, render_map};
-pub use metrics::{METRIC_NAMES, MetricSignals, Metrics, MetricsSpec};
+pub use metrics::{METRIC_NAMES, MetricSignals, Metrics, MetricsSpec, metrics_of};
 pub use run::{SweepOptions, header, metric_signals, run};
 pub use table::SweepTable;

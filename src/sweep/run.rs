@@ -44,8 +44,8 @@ pub fn metric_signals(graph: &Graph) -> Result<MetricSignals, LoadError> {
     all.log = None;
     let sim = all.build()?;
     let columns = sim.log().columns();
-    let (spec, strict) = match &graph.metrics {
-        Some(m) => (m.clone(), true),
+    let (spec, strict) = match super::metrics::metrics_of(graph)? {
+        Some(m) => (m, true),
         None => (MetricsSpec::default(), false),
     };
     MetricSignals::resolve(&spec, columns, strict)
