@@ -60,7 +60,9 @@ fn syntax_problem_of(source: &Source, err: &SpannedError, code: RonError) -> Pro
             expected, found, ..
         } => {
             let blocks: Vec<&str> = registered_block_names();
-            let is_block = !expected.is_empty() && expected.iter().all(|e| blocks.contains(e));
+            // typetag lists every block type linked in, registered for
+            // `fpiac blocks` or not: all the registered ones are there
+            let is_block = !blocks.is_empty() && blocks.iter().all(|b| expected.contains(b));
             let is_model = !is_block
                 && source.line_text(line).is_some_and(|l| {
                     let before: String = l.chars().take(column.saturating_sub(1)).collect();

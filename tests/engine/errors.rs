@@ -140,3 +140,14 @@ fn a_missing_file_is_an_error_not_a_panic() {
         "{e}"
     );
 }
+
+#[test]
+fn a_syntax_error_on_a_very_long_line_shows_a_window_around_it() {
+    let text = format!("({}{})", "[".repeat(100_000), "]".repeat(100_000));
+    let e = fpiac::engine::Graph::from_ron(&text, "long.ron")
+        .unwrap_err()
+        .to_string();
+    assert!(e.len() < 1_000, "{} characters:\n{e}", e.len());
+    assert!(e.starts_with("error: long.ron:1:"), "{e}");
+    assert!(e.contains("..."), "{e}");
+}

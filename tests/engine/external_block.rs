@@ -55,3 +55,56 @@ fn a_users_block_works_in_a_ron_file() {
     );
     assert!(registered_blocks().iter().any(|b| b.name == "Square"));
 }
+
+/// A user's block with a state output `held` (the input of the previous
+/// cycle) and a feedthrough output `now` (the input itself).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HoldAndPass {
+    #[serde(skip)]
+    last: Vec<f64>,
+}
+
+#[typetag::serde]
+impl Block for HoldAndPass {
+    fn inputs(&self) -> Vec<InputPort> {
+        vec![InputPort::any("u")]
+    }
+    fn outputs(&self, _: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem> {
+        let s = Some(Signal::new(1, fpiac::engine::Kind::Scalar));
+        Ok(vec![
+            OutputPort::state("held", s),
+            OutputPort::feedthrough("now", s),
+        ])
+    }
+    fn prepare(&mut self, setup: &Setup<'_>) -> Result<(), String> {
+        self.last = vec![0.0; setup.inputs[0].dim];
+        Ok(())
+    }
+    fn reset(&mut self) {
+        self.last.fill(0.0);
+    }
+    fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        y.get_mut(0).copy_from_slice(&self.last);
+        y.get_mut(1).copy_from_slice(u.get(0));
+        Ok(())
+    }
+    fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        self.last.copy_from_slice(u.get(0));
+        Ok(())
+    }
+}
+
+#[test]
+fn a_loop_through_a_state_output_of_a_block_with_feedthrough_says_why_it_is_refused() {
+    let mut g = Graph::new("mixed", 0.1, 1.0);
+    g.add("mixed", HoldAndPass::default())
+        .add("gain", fpiac::blocks::Gain::new(0.5))
+        .connect("mixed.held", "gain.u")
+        .connect("gain.y", "mixed.u");
+    let e = g.build().unwrap_err().to_string();
+    assert!(
+        e.contains("algebraic loop: mixed.held -> gain.u, gain.y -> mixed.u (the loop passes the state output `mixed.held`, but its block also has feedthrough outputs: a block computes all its outputs at once, so then every one of its inputs is a same-cycle dependency)"),
+        "{e}"
+    );
+}
