@@ -280,6 +280,47 @@ fn check_parameters(c: &mut Checker<'_>) {
     }
 }
 
+/// The problem of a wire naming `port`, which block `b` lacks (among its
+/// inputs if `input`, else its outputs): the ports it has, and a hint.
+fn no_such_port(c: &Checker<'_>, b: usize, port: &str, input: bool) -> (String, Option<String>) {
+    let (what, other, own, others) = if input {
+        (
+            "input",
+            "output",
+            &c.ins[b].iter().map(|p| p.name.as_str()).collect::<Vec<_>>(),
+            c.outs[b]
+                .iter()
+                .map(|p| p.name.as_str())
+                .collect::<Vec<_>>(),
+        )
+    } else {
+        (
+            "output",
+            "input",
+            &c.outs[b]
+                .iter()
+                .map(|p| p.name.as_str())
+                .collect::<Vec<_>>(),
+            c.ins[b].iter().map(|p| p.name.as_str()).collect::<Vec<_>>(),
+        )
+    };
+    let help = if others.contains(&port) {
+        Some(format!(
+            "`{port}` is an {other}; a wire goes from an output to an input"
+        ))
+    } else {
+        closest(port, own.iter().copied()).map(|n| format!("did you mean `{}.{n}`?", c.name(b)))
+    };
+    let list = Checker::port_list(own.iter().map(|p| p.to_string()));
+    (
+        format!(
+            "{} has no {what} `{port}`; its {what}s are: {list}",
+            c.label(b)
+        ),
+        help,
+    )
+}
+
 /// Resolves every wire; returns whether all of them resolved.
 fn resolve_wires(c: &mut Checker<'_>) -> bool {
     // an unfed subsystem input is reported already; its inner inputs have
@@ -318,50 +359,15 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
         }
         let sp = c.outs[sb].iter().position(|p| p.name == from.port);
         if sp.is_none() {
-            let outs = Checker::port_list(c.outs[sb].iter().map(|p| p.name.clone()));
-            let is_input = c.ins[sb].iter().any(|p| p.name == from.port);
-            let path = c.name(sb).to_string();
-            let help = if is_input {
-                Some(format!(
-                    "`{}` is an input; a wire goes from an output to an input",
-                    from.port
-                ))
-            } else {
-                closest(&from.port, c.outs[sb].iter().map(|p| p.name.as_str()))
-                    .map(|n| format!("did you mean `{path}.{n}`?"))
-            };
-            let label = c.label(sb);
-            fail(
-                c,
-                format!(
-                    "{label} has no output `{}`; its outputs are: {outs}",
-                    from.port
-                ),
-                help,
-            );
+            let (m, h) = no_such_port(c, sb, &from.port, false);
+            fail(c, m, h);
         }
         for to in &dests {
             let db = to.block;
             let dp = c.ins[db].iter().position(|p| p.name == to.port);
             if dp.is_none() {
-                let ins = Checker::port_list(c.ins[db].iter().map(|p| p.name.clone()));
-                let is_output = c.outs[db].iter().any(|p| p.name == to.port);
-                let path = c.name(db).to_string();
-                let help = if is_output {
-                    Some(format!(
-                        "`{}` is an output; a wire goes from an output to an input",
-                        to.port
-                    ))
-                } else {
-                    closest(&to.port, c.ins[db].iter().map(|p| p.name.as_str()))
-                        .map(|n| format!("did you mean `{path}.{n}`?"))
-                };
-                let label = c.label(db);
-                fail(
-                    c,
-                    format!("{label} has no input `{}`; its inputs are: {ins}", to.port),
-                    help,
-                );
+                let (m, h) = no_such_port(c, db, &to.port, true);
+                fail(c, m, h);
             }
             let (Some(sp), Some(dp)) = (sp, dp) else {
                 ok = false;

@@ -54,10 +54,12 @@ impl BlockIo {
     }
 
     /// Whether the block runs in base cycle `k`, and the cycle it sees then:
-    /// its own index `k / rate`, the time of `k`, and its period.
-    #[inline]
-    fn runs(&self, base: &Cycle) -> Option<Cycle> {
-        if self.rate == 1 {
+    /// its own index `k / rate`, the time of `k`, and its period. `MULTI`
+    /// is false when every block of the graph has rate 1: then every block
+    /// runs, with no test.
+    #[inline(always)]
+    fn runs<const MULTI: bool>(&self, base: &Cycle) -> Option<Cycle> {
+        if !MULTI || self.rate == 1 {
             Some(*base)
         } else if base.k % self.rate == 0 {
             Some(Cycle {
@@ -166,6 +168,8 @@ pub struct Simulation {
     order: Vec<usize>,
     /// The blocks with a state ([`Block::has_state`]), in graph order.
     stateful: Vec<usize>,
+    /// Whether some block has a rate other than 1.
+    multirate: bool,
     signals: Vec<f64>,
     recorded: Vec<(usize, usize)>,
     log: SignalLog,
@@ -176,6 +180,7 @@ pub struct Simulation {
 impl Simulation {
     pub(crate) fn new(parts: Parts) -> Self {
         let log = SignalLog::with_capacity(parts.columns, parts.cycles);
+        let multirate = parts.io.iter().any(|io| io.rate != 1);
         let stateful = (0..parts.blocks.len())
             .filter(|&b| parts.blocks[b].has_state())
             .collect();
@@ -191,6 +196,7 @@ impl Simulation {
             io: parts.io,
             order: parts.order,
             stateful,
+            multirate,
             signals: vec![0.0; parts.signal_len],
             recorded: parts.recorded,
             log,
@@ -277,13 +283,23 @@ impl Simulation {
     /// all state updates. On a fault nothing of the faulty cycle is recorded.
     #[inline]
     pub fn step(&mut self) -> Result<(), RunFault> {
+        if self.multirate {
+            self.step_with::<true>()
+        } else {
+            self.step_with::<false>()
+        }
+    }
+
+    /// [`Simulation::step`], with the rate tests compiled in only if `MULTI`.
+    #[inline(always)]
+    fn step_with<const MULTI: bool>(&mut self) -> Result<(), RunFault> {
         let base = Cycle::new(self.k, self.dt);
         for i in 0..self.order.len() {
             let b = self.order[i];
             let io = &mut self.io[b];
             // a block of rate N runs in cycles k % N == 0 and holds its
             // outputs (they stay in the signal buffer) in between
-            let Some(cycle) = io.runs(&base) else {
+            let Some(cycle) = io.runs::<MULTI>(&base) else {
                 continue;
             };
             let (o0, o1) = io.out;
@@ -320,7 +336,7 @@ impl Simulation {
         }
         for &b in &self.stateful {
             let io = &self.io[b];
-            let Some(cycle) = io.runs(&base) else {
+            let Some(cycle) = io.runs::<MULTI>(&base) else {
                 continue;
             };
             let u = Inputs::new(&self.signals, &io.in_ranges);
