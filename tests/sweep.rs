@@ -33,26 +33,29 @@ fn sweep(g: &Graph, grid: &Grid, shard: Option<Shard>, threads: usize) -> SweepT
 fn ranges_and_lists_parse() {
     let a = Axis::parse("deformation.lambda_a=0.1:1.0:10").unwrap();
     assert_eq!(
-        a.values,
+        a.values.to_vec(),
         [
             "0.1", "0.2", "0.3", "0.4", "0.5", "0.6", "0.7", "0.8", "0.9", "1.0"
         ]
     );
     let a = Axis::parse("desired.a = [7.0, 5.0, 0.4]").unwrap();
     assert_eq!(
-        (a.name.as_str(), a.values),
+        (a.name.as_str(), a.values.to_vec()),
         ("desired.a", vec!["7.0".into(), "5.0".into(), "0.4".into()])
     );
     let a = Axis::parse("noise.sigma=[0.0,1e-6]").unwrap();
-    assert_eq!(a.values, ["0.0", "1e-6"]);
+    assert_eq!(a.values.to_vec(), ["0.0", "1e-6"]);
     let a = Axis::parse("x=-1:1:3").unwrap();
-    assert_eq!(a.values, ["-1.0", "0.0", "1.0"]);
+    assert_eq!(a.values.to_vec(), ["-1.0", "0.0", "1.0"]);
     assert!(!a.is_parameter());
     assert_eq!(
-        Axis::parse("p.q=[[4.0],[8.0, 8.0]]").unwrap().values,
+        Axis::parse("p.q=[[4.0],[8.0, 8.0]]")
+            .unwrap()
+            .values
+            .to_vec(),
         ["[4.0]", "[8.0, 8.0]"]
     );
-    assert_eq!(Axis::parse("p.q=2:2:1").unwrap().values, ["2.0"]);
+    assert_eq!(Axis::parse("p.q=2:2:1").unwrap().values.to_vec(), ["2.0"]);
 }
 
 #[test]

@@ -1,32 +1,92 @@
-//! Ctrl-C: a run that is interrupted stops between two cycles and keeps
-//! what it has; the signals are then written as for a fault.
+//! SIGINT, SIGTERM and SIGHUP: a run or a sweep that gets one stops at the
+//! next cycle boundary (a sweep: between runs, or inside one which is then
+//! discarded), keeps what it has and exits with 128 + the signal's number
+//! (130, 143, 129). A second signal aborts at once (`_exit`), keeping what
+//! was already flushed to disk.
+//!
+//! The handler only stores the signal's number in an atomic (and, the
+//! second time, writes a fixed message and calls `_exit`): both are
+//! async-signal-safe.
 
 use fpiac::engine::{RunFault, Simulation};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicI32, Ordering};
 
-/// Exit code of an interrupted run (128 + SIGINT).
-pub const EXIT_INTERRUPTED: i32 = 130;
+/// The first signal received (0: none).
+static SIGNAL: AtomicI32 = AtomicI32::new(0);
 
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+extern "C" fn on_signal(sig: libc::c_int) {
+    if SIGNAL
+        .compare_exchange(0, sig, Ordering::SeqCst, Ordering::SeqCst)
+        .is_err()
+    {
+        let msg = b"\nsecond interrupt: aborting now; the rows flushed so far are kept\n";
+        // SAFETY: write(2) and _exit(2) are async-signal-safe; the buffer is static.
+        unsafe {
+            libc::write(2, msg.as_ptr().cast(), msg.len());
+            libc::_exit(128 + sig);
+        }
+    }
+}
+
+/// Installs the handler for SIGINT, SIGTERM and SIGHUP (idempotent).
+pub fn install() {
+    for sig in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
+        // SAFETY: a zeroed sigaction is valid; the handler is an
+        // `extern "C" fn(c_int)` that only does async-signal-safe work.
+        unsafe {
+            let mut action: libc::sigaction = std::mem::zeroed();
+            action.sa_sigaction = on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
+            action.sa_flags = libc::SA_RESTART;
+            libc::sigemptyset(&mut action.sa_mask);
+            libc::sigaction(sig, &action, std::ptr::null_mut());
+        }
+    }
+}
+
+/// The signal received, if any.
+#[inline]
+pub fn received() -> Option<i32> {
+    match SIGNAL.load(Ordering::Relaxed) {
+        0 => None,
+        s => Some(s),
+    }
+}
+
+/// The exit code for signal `sig`: 128 + its number.
+pub fn exit_code(sig: i32) -> i32 {
+    128 + sig
+}
+
+/// The name of a termination signal.
+pub fn name(sig: i32) -> &'static str {
+    match sig {
+        libc::SIGINT => "SIGINT",
+        libc::SIGTERM => "SIGTERM",
+        libc::SIGHUP => "SIGHUP",
+        _ => "a signal",
+    }
+}
 
 /// Why a run stopped early.
 pub enum Stop {
     /// A block's run-time fault.
     Fault(RunFault),
-    /// Ctrl-C (SIGINT or SIGTERM).
-    Interrupted,
+    /// SIGINT, SIGTERM or SIGHUP (its number).
+    Interrupted(i32),
 }
 
-/// Runs `sim` to its end, a fault, or an interrupt, whichever comes first.
-pub fn run(sim: &mut Simulation) -> Result<(), Stop> {
-    // a second registration (tests running several commands in one
-    // process) fails harmlessly: the first handler sets the same flag
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+/// Runs `sim` to its end, a fault, or a signal, whichever comes first;
+/// `tick(cycle)` is called every 4096 cycles (a progress bar).
+pub fn run(sim: &mut Simulation, mut tick: impl FnMut(usize)) -> Result<(), Stop> {
+    install();
     while sim.cycle() < sim.cycles() {
-        if INTERRUPTED.load(Ordering::Relaxed) {
-            return Err(Stop::Interrupted);
+        if let Some(sig) = received() {
+            return Err(Stop::Interrupted(sig));
         }
         sim.step().map_err(Stop::Fault)?;
+        if sim.cycle() % 4096 == 0 {
+            tick(sim.cycle());
+        }
     }
     Ok(())
 }

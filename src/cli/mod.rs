@@ -4,6 +4,7 @@ mod blocks;
 mod figures;
 mod interrupt;
 mod plots;
+mod progress;
 mod run;
 mod sweep;
 
@@ -55,19 +56,7 @@ enum LogChoice {
 #[derive(Subcommand)]
 enum Command {
     /// Run a graph and write its signals as CSV.
-    Run {
-        #[command(flatten)]
-        graph: GraphArgs,
-        /// Output folder (default `out/<graph name>`).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Which signals to record (default: the graph's `log`, or all).
-        #[arg(long, value_enum)]
-        log: Option<LogChoice>,
-        /// Also draw the graph's `plots` panels (PNG and SVG) in the output folder.
-        #[arg(long)]
-        plots: bool,
-    },
+    Run(run::RunArgs),
     /// Run a graph over a grid of parameters, in parallel; write sweep.csv.
     Sweep(Box<sweep::SweepArgs>),
     /// Regenerate every figure panel and both stability maps (docs/figures).
@@ -127,12 +116,7 @@ fn load_with(args: &GraphArgs, sets: &[String]) -> Result<Graph, LoadError> {
 pub fn main() -> i32 {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run {
-            graph,
-            out,
-            log,
-            plots,
-        } => run::run(&graph, out, log, plots),
+        Command::Run(args) => run::run(&args),
         Command::Sweep(args) => sweep::main(*args),
         Command::Figures(args) => figures::main(args),
 

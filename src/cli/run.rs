@@ -1,13 +1,53 @@
-//! `fpiac run`: run a graph, write its signals, print a summary.
+//! `fpiac run`: run a graph, stream its signals to disk, print a summary.
+//!
+//! The rows go to `<out>/signals.csv.partial` as the run goes (a
+//! [`StreamLog`]: memory does not grow with the duration), and the file is
+//! renamed to `signals.csv` at the end, after a fault, or after SIGINT /
+//! SIGTERM / SIGHUP (exit 130 / 143 / 129). Killed outright, the `.partial`
+//! file holds every complete row up to the last flush (at most about a
+//! second old). With `--plots` the signals are kept in memory instead (the
+//! panels need them), and written at the end.
 
-use super::interrupt::{self, EXIT_INTERRUPTED, Stop};
+use super::interrupt::{self, Stop};
+use super::progress::RunProgress;
 use super::{EXIT_FAULT, EXIT_INPUT, GraphArgs, LogChoice, load};
+use fpiac::engine::{Simulation, StreamLog, round_time};
 use std::path::PathBuf;
 use std::time::Instant;
 
+/// A log larger than this (estimated) is announced before the run.
+const BIG_LOG_BYTES: f64 = 1e9;
+/// Estimated bytes of one value in the CSV (digits, sign, exponent, comma).
+const BYTES_PER_VALUE: f64 = 20.0;
+
+/// `fpiac run` arguments.
+#[derive(clap::Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    graph: GraphArgs,
+    /// Output folder (default `out/<graph name>`).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Which signals to record (default: the graph's `log`, or all).
+    #[arg(long, value_enum)]
+    log: Option<LogChoice>,
+    /// Keep one row in N of the log (cycles 0, N, 2N, ...).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    log_every: usize,
+    /// Also draw the graph's `plots` panels (PNG and SVG) in the output folder.
+    #[arg(long)]
+    plots: bool,
+}
+
 /// Runs the graph; returns the exit code.
-pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>, plots: bool) -> i32 {
-    let mut graph = match load(args) {
+pub fn run(args: &RunArgs) -> i32 {
+    let log = args.log;
+    let plots = args.plots;
+    if args.log_every == 0 {
+        eprintln!("error: --log-every 0: keep one row in N needs N >= 1");
+        return EXIT_INPUT;
+    }
+    let mut graph = match load(&args.graph) {
         Ok(g) => g,
         Err(e) => {
             eprintln!("{e}");
@@ -20,6 +60,10 @@ pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>, plots
     if plots {
         if matches!(log, Some(LogChoice::None)) {
             eprintln!("error: `--plots` needs recorded signals: drop `--log none`");
+            return EXIT_INPUT;
+        }
+        if args.log_every != 1 {
+            eprintln!("error: `--plots` draws every cycle: drop `--log-every`");
             return EXIT_INPUT;
         }
         if let Err(e) = super::plots::prepare(&mut graph) {
@@ -36,7 +80,10 @@ pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>, plots
     };
     let recording = !matches!(log, Some(LogChoice::None));
     sim.set_recording(recording);
-    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&graph.name));
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&graph.name));
     if recording && let Err(e) = std::fs::create_dir_all(&dir) {
         eprintln!(
             "error: cannot create the output folder `{}`: {e}\n  help: choose another with `--out DIR`",
@@ -44,13 +91,31 @@ pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>, plots
         );
         return EXIT_INPUT;
     }
+    let csv = dir.join("signals.csv");
+    if recording && !plots {
+        warn_if_big(&sim, args.log_every);
+        let columns = sim.recorder().columns().to_vec();
+        match StreamLog::create(&csv, columns, args.log_every) {
+            Ok(s) => drop(sim.set_recorder(Box::new(s))),
+            Err(e) => {
+                eprintln!("error: cannot write `{}`: {e}", csv.display());
+                return EXIT_INPUT;
+            }
+        }
+    }
     let start = Instant::now();
-    let result = interrupt::run(&mut sim);
+    let mut progress = RunProgress::new(sim.cycles(), sim.dt());
+    let result = interrupt::run(&mut sim, |k| progress.tick(k));
+    progress.finish();
     let wall = start.elapsed().as_secs_f64();
     let cycles = sim.cycle();
-    let csv = dir.join("signals.csv");
     let written = if recording {
-        match sim.log().write_csv(&csv) {
+        let done = if plots {
+            sim.log().write_csv(&csv)
+        } else {
+            sim.recorder_mut().finish()
+        };
+        match done {
             Ok(()) => Some(csv.display().to_string()),
             Err(e) => {
                 eprintln!("error: cannot write `{}`: {e}", csv.display());
@@ -80,11 +145,13 @@ pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>, plots
         sim.name(),
         cycles as f64 * sim.dt(),
     );
+    let rows = sim.recorder().rows();
+    let width = sim.recorder().columns().len() + 1;
     match result {
         Ok(()) => {
             println!("{summary}");
             if let Some(p) = written {
-                println!("signals: {p} ({} columns)", sim.log().columns().len() + 1);
+                println!("signals: {p} ({width} columns, {rows} rows)");
             }
             0
         }
@@ -94,29 +161,52 @@ pub fn run(args: &GraphArgs, out: Option<PathBuf>, log: Option<LogChoice>, plots
                     eprintln!("error: {fault}");
                     EXIT_FAULT
                 }
-                Stop::Interrupted => {
+                Stop::Interrupted(sig) => {
                     eprintln!(
-                        "interrupted at cycle {cycles} (t = {} s)",
-                        fpiac::engine::round_time(cycles as f64 * sim.dt())
+                        "interrupted at cycle {cycles} (t = {} s) by {}",
+                        round_time(cycles as f64 * sim.dt()),
+                        interrupt::name(sig)
                     );
-                    EXIT_INTERRUPTED
+                    interrupt::exit_code(sig)
                 }
             };
             println!("{summary} (stopped)");
-            match (written, sim.log().rows()) {
-                (Some(p), 0) => {
-                    eprintln!("  note: no cycle was recorded; `{p}` holds the header only")
-                }
-                (Some(p), k) => eprintln!(
-                    "  note: the signals of cycles 0..{} (t <= {} s) were written to `{p}`",
-                    k - 1,
-                    fpiac::engine::round_time((k - 1) as f64 * sim.dt())
-                ),
-                (None, _) => {
-                    eprintln!("  note: recording was off (`--log none`): no signals written")
-                }
-            }
+            note_written(written.as_deref(), rows, args.log_every, sim.dt());
             code
         }
+    }
+}
+
+/// The note after a stop: which cycles the file holds.
+fn note_written(written: Option<&str>, rows: usize, every: usize, dt: f64) {
+    match (written, rows) {
+        (Some(p), 0) => eprintln!("  note: no cycle was recorded; `{p}` holds the header only"),
+        (Some(p), k) => {
+            let last = (k - 1) * every;
+            let step = if every > 1 {
+                format!(", one in {every}")
+            } else {
+                String::new()
+            };
+            eprintln!(
+                "  note: the signals of cycles 0..{last}{step} (t <= {} s) were written to `{p}`",
+                round_time(last as f64 * dt)
+            )
+        }
+        (None, _) => eprintln!("  note: recording was off (`--log none`): no signals written"),
+    }
+}
+
+/// Warns before a run whose log would exceed [`BIG_LOG_BYTES`].
+fn warn_if_big(sim: &Simulation, every: usize) {
+    let rows = sim.cycles().div_ceil(every);
+    let width = sim.recorder().columns().len() + 1;
+    let bytes = rows as f64 * width as f64 * BYTES_PER_VALUE;
+    if bytes > BIG_LOG_BYTES {
+        let keep = (bytes / BIG_LOG_BYTES).ceil() as usize * every;
+        eprintln!(
+            "warning: the log will be about {:.1} GB ({rows} rows of {width} columns, ~{BYTES_PER_VALUE} bytes a value)\n  help: keep one row in N with `--log-every {keep}` (or more), record fewer signals with the graph's `log` list, or none with `--log none`",
+            bytes / 1e9
+        );
     }
 }

@@ -2,12 +2,16 @@
 //! `sweep.csv`, optionally a stability map; `fpiac sweep merge` joins the
 //! outputs of shards.
 
+use super::interrupt;
+use super::progress::sweep_bar;
 use super::{EXIT_INPUT, GraphArgs, load_with};
 use clap::Subcommand;
 use fpiac::plot::Format;
-use fpiac::sweep::{Axis, Grid, MapSpec, Shard, SweepOptions, SweepTable, render_map};
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
+use fpiac::sweep::{
+    Axis, Ended, Grid, Journal, MapSpec, Shard, SweepOptions, SweepTable, fingerprint, header,
+    journal_path, render_map, run_points, shard_len,
+};
+use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -48,6 +52,10 @@ pub struct SweepArgs {
     /// Number of threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
+    /// Continue an interrupted sweep from its journal
+    /// (`<output>.journal`), with the same graph, grid and options.
+    #[arg(long)]
+    resume: bool,
     #[command(flatten)]
     map: MapArgs,
 }
@@ -97,19 +105,42 @@ pub struct Job<'a> {
     pub title: Option<String>,
     /// Formats of the map.
     pub formats: &'a [Format],
+    /// Continue from the journal (`--resume`).
+    pub resume: bool,
 }
 
-fn progress_bar() -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
+/// The key of a sweep in its journal: a hash of the graph file's bytes and
+/// of every option that changes the rows.
+fn sweep_key(job: &Job<'_>) -> Result<String, String> {
+    let g = &job.graph;
+    let bytes = std::fs::read(&g.graph)
+        .map_err(|e| format!("error: cannot read `{}`: {e}", g.graph.display()))?;
+    let mut parts: Vec<Vec<u8>> = vec![env!("CARGO_PKG_VERSION").into(), bytes];
+    parts.extend(job.grid.iter().map(|a| format!("grid {a}").into_bytes()));
+    parts.extend(g.set.iter().map(|a| format!("set {a}").into_bytes()));
+    parts.push(format!("duration {:?} dt {:?}", g.duration, g.dt).into_bytes());
+    parts.push(format!("settle {:?} shard {:?}", job.opts.settle, job.opts.shard).into_bytes());
+    Ok(fingerprint(parts.iter().map(Vec::as_slice)))
+}
+
+/// The command line to resume: this one with `--resume`.
+fn resume_command() -> String {
+    let mut args: Vec<String> = std::env::args().collect();
+    if !args.iter().any(|a| a == "--resume") {
+        args.push("--resume".into());
     }
-    let pb = ProgressBar::new(0);
-    if let Ok(style) = ProgressStyle::with_template(
-        "{elapsed_precise} [{bar:40}] {pos}/{len} runs, {per_sec}, ETA {eta}",
-    ) {
-        pb.set_style(style.progress_chars("=> "));
-    }
-    pb
+    args.iter()
+        .map(|a| {
+            if a.chars()
+                .all(|c| c.is_alphanumeric() || "-_./=:,".contains(c))
+            {
+                a.clone()
+            } else {
+                format!("'{}'", a.replace('\'', "'\\''"))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 fn parse_map(text: &str, metric: &str) -> Result<(String, String, String), String> {
@@ -155,39 +186,99 @@ pub fn run_job(job: &Job<'_>) -> i32 {
         );
         return EXIT_INPUT;
     }
-    let pb = progress_bar();
-    let start = Instant::now();
-    let result = match job.threads {
-        Some(n) => match rayon::ThreadPoolBuilder::new().num_threads(n).build() {
-            Ok(pool) => pool.install(|| fpiac::sweep::run(&graph, &grid, &job.opts, &pb)),
-            Err(e) => {
-                eprintln!("error: --threads {n}: {e}");
-                return EXIT_INPUT;
-            }
-        },
-        None => fpiac::sweep::run(&graph, &grid, &job.opts, &pb),
-    };
-    pb.finish_and_clear();
-    let table = match result {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!("{e}");
-            return EXIT_INPUT;
-        }
-    };
-    let wall = start.elapsed().as_secs_f64();
     let file = match job.opts.shard {
         Some(s) => format!("sweep-shard-{}-of-{}.csv", s.index, s.count),
         None => "sweep.csv".to_string(),
     };
     let path = dir.join(file);
+    let key = match sweep_key(job) {
+        Ok(k) => k,
+        Err(m) => {
+            eprintln!("{m}");
+            return EXIT_INPUT;
+        }
+    };
+    let header = header(&grid);
+    let jpath = journal_path(&path);
+    let (mut journal, done) = match open_journal(&jpath, &key, &header, job.resume) {
+        Ok(j) => j,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_INPUT;
+        }
+    };
+    let done: HashSet<usize> = done
+        .iter()
+        .filter_map(|r| r.first().and_then(|i| i.parse().ok()))
+        .collect();
+    interrupt::install();
+    let total = shard_len(grid.len(), job.opts.shard);
+    let pb = sweep_bar(total as u64);
+    pb.set_position(done.len() as u64);
+    let threads = job.threads.unwrap_or_else(rayon::current_num_threads);
+    let start = Instant::now();
+    let mut write_error = None;
+    let mut stopped_runs = 0usize;
+    let status = header.iter().position(|h| h == "status").unwrap_or(0);
+    let ended = run_points(
+        &graph,
+        &grid,
+        &job.opts,
+        threads,
+        &|i| done.contains(&i),
+        &|| interrupt::received().is_some(),
+        |_, row| {
+            if write_error.is_none()
+                && let Err(e) = journal.append(&row)
+            {
+                write_error = Some(e);
+            }
+            if row[status] != "ok" {
+                stopped_runs += 1;
+                pb.set_message(format!("{stopped_runs} stopped"));
+            }
+            pb.inc(1);
+        },
+    );
+    pb.finish_and_clear();
+    let ended = match ended {
+        Ok(e) => e,
+        Err(e) => {
+            eprintln!("{e}");
+            return EXIT_INPUT;
+        }
+    };
+    if let Some(e) = write_error {
+        eprintln!("error: cannot write `{}`: {e}", jpath.display());
+        return EXIT_INPUT;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    if ended == Ended::Stopped {
+        let sig = interrupt::received().unwrap_or(libc::SIGINT);
+        let rows = journal.rows().map_or(0, |r| r.len());
+        eprintln!(
+            "interrupted by {} after {wall:.2} s: {rows} of {total} runs are done, kept in `{}`\n  resume with: {}",
+            interrupt::name(sig),
+            jpath.display(),
+            resume_command()
+        );
+        return interrupt::exit_code(sig);
+    }
+    let mut rows = match journal.rows() {
+        Ok(r) => r,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_INPUT;
+        }
+    };
+    rows.sort_by_key(|r| r[0].parse::<usize>().unwrap_or(usize::MAX));
+    let table = SweepTable { header, rows };
     if let Err(e) = fpiac::engine::write_atomically(&path, table.to_csv().as_bytes()) {
         eprintln!("error: cannot write `{}`: {e}", path.display());
         return EXIT_INPUT;
     }
-    let status = table.column("status").unwrap_or(0);
+    let _ = std::fs::remove_file(&jpath);
     let ok = table.rows.iter().filter(|r| r[status] == "ok").count();
-    let threads = job.threads.unwrap_or_else(rayon::current_num_threads);
     println!(
         "{}: {} runs ({ok} ok, {} stopped or invalid) in {wall:.2} s wall on {threads} threads",
         graph.name,
@@ -202,6 +293,41 @@ pub fn run_job(job: &Job<'_>) -> i32 {
         }
         None => 0,
     }
+}
+
+/// The journal to append to and the rows it already holds: a new one, or
+/// (`resume`) the one left by an interrupted run of the same sweep.
+fn open_journal(
+    path: &Path,
+    key: &str,
+    header: &[String],
+    resume: bool,
+) -> Result<(Journal, Vec<Vec<String>>), String> {
+    let exists = path.exists();
+    if exists && !resume {
+        return Err(format!(
+            "`{}` holds the finished runs of an interrupted sweep\n  help: add `--resume` to continue it, or delete the file to start over",
+            path.display()
+        ));
+    }
+    if exists {
+        let (j, rows) = Journal::resume(path, key, header)?;
+        eprintln!(
+            "resuming: {} runs already done ({})",
+            rows.len(),
+            path.display()
+        );
+        return Ok((j, rows));
+    }
+    if resume {
+        eprintln!(
+            "note: no journal `{}`: nothing to resume, running the whole sweep",
+            path.display()
+        );
+    }
+    Journal::create(path, key, header)
+        .map(|j| (j, Vec::new()))
+        .map_err(|e| format!("cannot write `{}`: {e}", path.display()))
 }
 
 fn draw_map(
@@ -340,5 +466,6 @@ pub fn main(args: SweepArgs) -> i32 {
         map,
         title: None,
         formats: &[Format::Png, Format::Svg],
+        resume: args.resume,
     })
 }

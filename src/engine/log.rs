@@ -1,9 +1,75 @@
-//! [`SignalLog`]: the recorded signals of a run, one column per component,
-//! and their CSV form (SPEC §8), written atomically.
+//! Recording the signals of a run: the [`Recorder`] interface, the
+//! in-memory [`SignalLog`] (tests, examples, sweeps) and the CSV form of
+//! both (SPEC §8). [`StreamLog`](super::StreamLog) writes the same CSV to
+//! disk as the run goes.
 
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::Path;
+
+/// Where a [`Simulation`](super::Simulation) puts the recorded row of each
+/// cycle: in memory ([`SignalLog`], the default) or streamed to a CSV file
+/// ([`StreamLog`](super::StreamLog)).
+///
+/// `record` is called once per cycle in the cycle loop and must not
+/// allocate in steady state.
+pub trait Recorder: std::fmt::Debug + Send {
+    /// The column names, without `t`.
+    fn columns(&self) -> &[String];
+    /// Records one cycle: time `t` and the `ranges` of the signal buffer
+    /// `signals`, in order.
+    fn record(&mut self, t: f64, signals: &[f64], ranges: &[(usize, usize)]);
+    /// Forgets every row (a [`Simulation::reset`](super::Simulation::reset)).
+    fn clear(&mut self);
+    /// Number of rows recorded.
+    fn rows(&self) -> usize;
+    /// Completes the record (a file: writes what is buffered and moves it
+    /// to its final name). Nothing to do in memory.
+    fn finish(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+    /// The rows in memory, if this recorder keeps them.
+    fn memory(&self) -> Option<&SignalLog> {
+        None
+    }
+    /// A recorder for a copy of the simulation. A recorder that cannot be
+    /// copied (a file) gives an in-memory [`SignalLog`] with its columns.
+    fn clone_box(&self) -> Box<dyn Recorder>;
+}
+
+impl Clone for Box<dyn Recorder> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+impl Recorder for SignalLog {
+    fn columns(&self) -> &[String] {
+        &self.columns
+    }
+    #[inline]
+    fn record(&mut self, t: f64, signals: &[f64], ranges: &[(usize, usize)]) {
+        self.push_row(t, signals, ranges);
+    }
+    fn clear(&mut self) {
+        self.data.clear();
+    }
+    fn rows(&self) -> usize {
+        SignalLog::rows(self)
+    }
+    fn memory(&self) -> Option<&SignalLog> {
+        Some(self)
+    }
+    fn clone_box(&self) -> Box<dyn Recorder> {
+        Box::new(self.clone())
+    }
+}
+
+/// The empty log (no columns, no rows).
+pub(crate) static EMPTY_LOG: SignalLog = SignalLog {
+    columns: Vec::new(),
+    data: Vec::new(),
+};
 
 /// Recorded signals: a time column `t` and one column per component of
 /// each recorded output, named `block.port[i]`.
@@ -39,8 +105,9 @@ impl SignalLog {
         self.data.clear();
     }
 
+    /// Appends one row: `t`, then the `ranges` of `signals` in order.
     #[inline]
-    pub(crate) fn push_row(&mut self, t: f64, signals: &[f64], ranges: &[(usize, usize)]) {
+    pub fn push_row(&mut self, t: f64, signals: &[f64], ranges: &[(usize, usize)]) {
         self.data.push(t);
         for &(a, e) in ranges {
             self.data.extend_from_slice(&signals[a..e]);
@@ -75,20 +142,9 @@ impl SignalLog {
     /// The log as CSV text: header `t,block.port[i],...`, one row per cycle.
     pub fn to_csv(&self) -> String {
         let mut s = String::with_capacity(self.data.len() * 12 + 64);
-        s.push('t');
-        for c in &self.columns {
-            s.push(',');
-            s.push_str(c);
-        }
-        s.push('\n');
+        csv_header(&mut s, &self.columns);
         for r in 0..self.rows() {
-            for (i, v) in self.row(r).iter().enumerate() {
-                if i > 0 {
-                    s.push(',');
-                }
-                write_number(&mut s, *v);
-            }
-            s.push('\n');
+            csv_row(&mut s, self.row(r).iter().copied());
         }
         s
     }
@@ -99,6 +155,28 @@ impl SignalLog {
     pub fn write_csv(&self, path: &Path) -> std::io::Result<()> {
         write_atomically(path, self.to_csv().as_bytes())
     }
+}
+
+/// Appends the CSV header line `t,column,...` to `s`.
+pub(crate) fn csv_header(s: &mut String, columns: &[String]) {
+    s.push('t');
+    for c in columns {
+        s.push(',');
+        s.push_str(c);
+    }
+    s.push('\n');
+}
+
+/// Appends one CSV row of `values` to `s`.
+#[inline]
+pub(crate) fn csv_row(s: &mut String, values: impl Iterator<Item = f64>) {
+    for (i, v) in values.enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        write_number(s, v);
+    }
+    s.push('\n');
 }
 
 /// Shortest text that reads back to the same `f64`; plain notation for

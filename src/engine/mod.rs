@@ -53,18 +53,20 @@ mod schedule;
 mod signal;
 mod simulation;
 mod source;
+mod stream;
 
 pub use block::{
     Block, BlockClone, BlockInfo, Cycle, Fault, ParamProblem, PortProblem, Setup, registered_blocks,
 };
 pub use error::{LoadError, Problem, closest};
 pub use graph::{Graph, NamedBlock, Wire};
-pub use log::{SignalLog, write_atomically, write_number};
+pub use log::{Recorder, SignalLog, write_atomically, write_number};
 pub use port::{InputPort, Inputs, OutputPort, Outputs};
 pub use probe::Probe;
 pub use signal::{Kind, Signal};
 pub use simulation::{RunFault, Simulation, round_time};
 pub use source::Source;
+pub use stream::{StreamLog, partial_path};
 
 impl Graph {
     /// Checks the graph and compiles it into a runnable [`Simulation`].

@@ -2,7 +2,7 @@
 //! preallocated buffers. The cycle loop does not allocate.
 
 use super::block::{Block, Cycle};
-use super::log::SignalLog;
+use super::log::{EMPTY_LOG, Recorder, SignalLog};
 use super::port::{Inputs, Outputs};
 use std::fmt;
 
@@ -146,14 +146,14 @@ pub struct Simulation {
     stateful: Vec<usize>,
     signals: Vec<f64>,
     recorded: Vec<(usize, usize)>,
-    log: SignalLog,
+    log: Box<dyn Recorder>,
     recording: bool,
     limit: f64,
 }
 
 impl Simulation {
     pub(crate) fn new(parts: Parts) -> Self {
-        let log = SignalLog::with_capacity(parts.columns, parts.cycles);
+        let log = Box::new(SignalLog::with_capacity(parts.columns, parts.cycles));
         let stateful = (0..parts.blocks.len())
             .filter(|&b| parts.blocks[b].has_state())
             .collect();
@@ -223,9 +223,26 @@ impl Simulation {
         self.limit = bound.unwrap_or(f64::INFINITY);
     }
 
-    /// The recorded signals.
+    /// The recorded signals, when they are kept in memory (the default);
+    /// an empty log when another [`Recorder`] is installed.
     pub fn log(&self) -> &SignalLog {
-        &self.log
+        self.log.memory().unwrap_or(&EMPTY_LOG)
+    }
+
+    /// The recorder (an in-memory [`SignalLog`] unless replaced).
+    pub fn recorder(&self) -> &dyn Recorder {
+        self.log.as_ref()
+    }
+
+    /// The recorder, mutable (e.g. to [`Recorder::finish`] a stream).
+    pub fn recorder_mut(&mut self) -> &mut dyn Recorder {
+        self.log.as_mut()
+    }
+
+    /// Records through `recorder` from now on (e.g. a
+    /// [`StreamLog`](super::StreamLog)); returns the previous one.
+    pub fn set_recorder(&mut self, recorder: Box<dyn Recorder>) -> Box<dyn Recorder> {
+        std::mem::replace(&mut self.log, recorder)
     }
 
     /// The current value of output `port` of block `block`, as of the last
@@ -289,7 +306,7 @@ impl Simulation {
             return Err(f);
         }
         if self.recording {
-            self.log.push_row(cycle.t, &self.signals, &self.recorded);
+            self.log.record(cycle.t, &self.signals, &self.recorded);
         }
         for &b in &self.stateful {
             let u = Inputs::new(&self.signals, &self.io[b].in_ranges);

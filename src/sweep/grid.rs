@@ -13,6 +13,7 @@
 //! ```
 
 use crate::engine::{Graph, LoadError};
+use std::borrow::Cow;
 
 /// One axis: its name and its values, as RON text.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,7 +21,60 @@ pub struct Axis {
     /// A parameter path `block.param` or a variable name.
     pub name: String,
     /// The values, in RON syntax (`0.4`, `[8.0]`, `false`).
-    pub values: Vec<String>,
+    pub values: Values,
+}
+
+/// The values of an axis. A range is not enumerated: value `i` is computed
+/// when it is asked for, so an axis of 1e9 values takes no memory.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Values {
+    /// `COUNT` evenly spaced numbers from `start` to `stop`, both included.
+    Range {
+        /// First value.
+        start: f64,
+        /// Last value.
+        stop: f64,
+        /// Number of values (>= 1).
+        count: usize,
+    },
+    /// Explicit RON values.
+    List(Vec<String>),
+}
+
+impl Values {
+    /// Number of values.
+    pub fn len(&self) -> usize {
+        match self {
+            Values::Range { count, .. } => *count,
+            Values::List(v) => v.len(),
+        }
+    }
+
+    /// Whether there is no value.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Value `i` as RON text (`i < len`).
+    pub fn get(&self, i: usize) -> Cow<'_, str> {
+        match self {
+            Values::Range { start, stop, count } => {
+                let (a, b, n) = (*start, *stop, *count);
+                let v = if i + 1 >= n {
+                    b
+                } else {
+                    a + (b - a) * i as f64 / (n - 1) as f64
+                };
+                Cow::Owned(format_number(v))
+            }
+            Values::List(v) => Cow::Borrowed(&v[i]),
+        }
+    }
+
+    /// Every value (for small axes: a range is enumerated).
+    pub fn to_vec(&self) -> Vec<String> {
+        (0..self.len()).map(|i| self.get(i).into_owned()).collect()
+    }
 }
 
 fn syntax(spec: &str) -> String {
@@ -35,9 +89,9 @@ impl Axis {
     /// ```
     /// use fpiac::sweep::Axis;
     /// let a = Axis::parse("desired.a=1:2:3").unwrap();
-    /// assert_eq!(a.values, ["1.0", "1.5", "2.0"]);
+    /// assert_eq!(a.values.to_vec(), ["1.0", "1.5", "2.0"]);
     /// let b = Axis::parse("kinematic_q1.poles=[[4.0], [8.0]]").unwrap();
-    /// assert_eq!(b.values, ["[4.0]", "[8.0]"]);
+    /// assert_eq!(b.values.to_vec(), ["[4.0]", "[8.0]"]);
     /// ```
     pub fn parse(spec: &str) -> Result<Axis, String> {
         let Some((name, values)) = spec.split_once('=') else {
@@ -54,7 +108,7 @@ impl Axis {
             ));
         }
         let values = if values.starts_with('[') {
-            list(values).map_err(|m| format!("--grid {spec}: {m}"))?
+            Values::List(list(values).map_err(|m| format!("--grid {spec}: {m}"))?)
         } else {
             range(values).map_err(|m| format!("--grid {spec}: {m}"))?
         };
@@ -70,8 +124,8 @@ impl Axis {
     }
 }
 
-/// `START:STOP:COUNT` as RON numbers.
-fn range(text: &str) -> Result<Vec<String>, String> {
+/// `START:STOP:COUNT`.
+fn range(text: &str) -> Result<Values, String> {
     let parts: Vec<&str> = text.split(':').map(str::trim).collect();
     let [start, stop, count] = parts[..] else {
         return Err(format!(
@@ -100,16 +154,11 @@ fn range(text: &str) -> Result<Vec<String>, String> {
             "bad range `{text}`: COUNT = 1 needs START = STOP (or give a list [V])"
         ));
     }
-    Ok((0..n)
-        .map(|i| {
-            let v = if i + 1 == n {
-                b
-            } else {
-                a + (b - a) * i as f64 / (n - 1) as f64
-            };
-            format_number(v)
-        })
-        .collect())
+    Ok(Values::Range {
+        start: a,
+        stop: b,
+        count: n,
+    })
 }
 
 /// A number as RON text, rounded to 12 significant digits so that
@@ -231,9 +280,11 @@ impl Grid {
         Ok((Grid { axes, templates }, plain))
     }
 
-    /// Number of grid points.
+    /// Number of grid points (saturating at `usize::MAX`).
     pub fn len(&self) -> usize {
-        self.axes.iter().map(|a| a.values.len()).product()
+        self.axes
+            .iter()
+            .fold(1usize, |n, a| n.saturating_mul(a.values.len()))
     }
 
     /// Whether the grid has no point.
@@ -242,15 +293,42 @@ impl Grid {
     }
 
     /// The values of point `index` (one per axis; first axis slowest).
-    pub fn point(&self, index: usize) -> Vec<&str> {
+    pub fn point(&self, index: usize) -> Vec<Cow<'_, str>> {
         let mut rest = index;
-        let mut out = vec![""; self.axes.len()];
+        let mut out = vec![Cow::Borrowed(""); self.axes.len()];
         for (k, a) in self.axes.iter().enumerate().rev() {
             let n = a.values.len().max(1);
-            out[k] = a.values[rest % n].as_str();
+            out[k] = a.values.get(rest % n);
             rest /= n;
         }
         out
+    }
+
+    /// The grid index of the point whose axis `k` has value `v` and every
+    /// other axis its first value.
+    pub fn index_of_value(&self, k: usize, v: usize) -> usize {
+        let stride: usize = self.axes[k + 1..]
+            .iter()
+            .fold(1usize, |n, a| n.saturating_mul(a.values.len()));
+        v.saturating_mul(stride)
+    }
+
+    /// Applies the overrides of the points that can fail differently: the
+    /// first point, and every value of each list axis (a range's values
+    /// are all numbers). Returns the first error, before anything runs.
+    pub fn check(&self, graph: &Graph) -> Result<(), LoadError> {
+        if self.is_empty() {
+            return Ok(());
+        }
+        self.apply(graph, 0)?;
+        for (k, a) in self.axes.iter().enumerate() {
+            if let Values::List(v) = &a.values {
+                for j in 1..v.len() {
+                    self.apply(graph, self.index_of_value(k, j))?;
+                }
+            }
+        }
+        Ok(())
     }
 
     /// `graph` with the parameters of point `index` set (through
@@ -260,13 +338,13 @@ impl Grid {
         let point = self.point(index);
         for (a, v) in self.axes.iter().zip(&point) {
             if a.is_parameter() {
-                g.set(&a.name, v)?;
+                g.set(&a.name, v.as_ref())?;
             }
         }
         for (path, template) in &self.templates {
             let mut value = template.clone();
             for (a, v) in self.axes.iter().zip(&point) {
-                value = value.replace(&format!("{{{}}}", a.name), v);
+                value = value.replace(&format!("{{{}}}", a.name), v.as_ref());
             }
             g.set(path, &value)?;
         }

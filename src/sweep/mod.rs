@@ -4,13 +4,15 @@
 //! ([`Shard`], [`SweepTable::merge`]), and stability maps ([`render_map`]).
 
 mod grid;
+mod journal;
 mod map;
 mod metrics;
 mod run;
 mod table;
 
-pub use grid::{Axis, Grid, Shard, format_number};
+pub use grid::{Axis, Grid, Shard, Values, format_number};
+pub use journal::{Journal, fingerprint, journal_path};
 pub use map::{MapSpec, render_map};
 pub use metrics::{METRIC_NAMES, MetricSignals, Metrics, MetricsSpec};
-pub use run::{SweepOptions, header, metric_signals, run};
-pub use table::SweepTable;
+pub use run::{Ended, SweepOptions, header, metric_signals, run, run_points, shard_len};
+pub use table::{SweepTable, complete_prefix, push_record};

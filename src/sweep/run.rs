@@ -1,14 +1,15 @@
 //! Running a sweep: one [`Simulation`](crate::engine::Simulation) per grid
-//! point, in parallel with rayon, recording only the metric signals; one row
-//! per run, sorted by grid index, so that the table does not depend on the
-//! number of threads or the order in which runs finish.
+//! point, built when a thread takes the point, recording only the metric
+//! signals; one row per run, sorted by grid index, so that the table does
+//! not depend on the number of threads or the order in which runs finish.
 
 use super::grid::{Grid, Shard};
 use super::metrics::{METRIC_NAMES, MetricSignals, MetricsSpec};
 use super::table::SweepTable;
 use crate::engine::{Graph, LoadError, round_time, write_number};
-use indicatif::{ParallelProgressIterator, ProgressBar};
-use rayon::prelude::*;
+use indicatif::ProgressBar;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc;
 
 /// Sweep settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,8 +53,9 @@ pub fn metric_signals(graph: &Graph) -> Result<MetricSignals, LoadError> {
         .map_err(|m| LoadError::single(graph.source.at_line(graph.source.field_line("metrics"), m)))
 }
 
-/// Runs the grid points of `grid` (those of `opts.shard`) on `graph`, in
-/// the current rayon pool, ticking `progress` once per finished run.
+/// Runs the grid points of `grid` (those of `opts.shard`) on `graph`, on
+/// as many threads as the current rayon pool has, ticking `progress` once
+/// per finished run; all rows in memory, sorted by grid index.
 ///
 /// Invalid overrides (unknown parameter, value of the wrong type) are
 /// errors before anything runs; a point whose graph fails its checks gets
@@ -65,27 +67,108 @@ pub fn run(
     opts: &SweepOptions,
     progress: &ProgressBar,
 ) -> Result<SweepTable, LoadError> {
-    let signals = metric_signals(graph)?;
-    let indices: Vec<usize> = (0..grid.len())
-        .filter(|&i| opts.shard.is_none_or(|s| s.contains(i)))
-        .collect();
-    let mut graphs = Vec::with_capacity(indices.len());
-    for &i in &indices {
-        // the first point whose overrides fail stops the sweep before any run
-        let mut g = grid.apply(graph, i)?;
-        g.log = Some(signals.record.clone());
-        graphs.push((i, g));
-    }
-    progress.set_length(graphs.len() as u64);
-    let mut rows: Vec<(usize, Vec<String>)> = graphs
-        .into_par_iter()
-        .progress_with(progress.clone())
-        .map(|(i, g)| (i, row(grid, i, &g, &signals, opts.settle)))
-        .collect();
+    progress.set_length(shard_len(grid.len(), opts.shard) as u64);
+    let mut rows = Vec::new();
+    let threads = rayon::current_num_threads();
+    run_points(graph, grid, opts, threads, &|_| false, &|| false, |i, r| {
+        progress.inc(1);
+        rows.push((i, r));
+    })?;
     rows.sort_by_key(|r| r.0);
     Ok(SweepTable {
         header: header(grid),
         rows: rows.into_iter().map(|r| r.1).collect(),
+    })
+}
+
+/// Number of grid indices of a grid of `len` points in `shard`.
+pub fn shard_len(len: usize, shard: Option<Shard>) -> usize {
+    match shard {
+        None => len,
+        Some(s) if s.index < len => (len - s.index).div_ceil(s.count),
+        Some(_) => 0,
+    }
+}
+
+/// How [`run_points`] ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ended {
+    /// Every point of the shard was run (or skipped).
+    Complete,
+    /// `stop` returned true: the runs in progress were discarded.
+    Stopped,
+}
+
+/// Runs the points of `grid` (those of `opts.shard`, except those for
+/// which `skip(index)` holds) on `threads` threads, handing `on_row` each
+/// finished row (on the calling thread, in the order runs finish).
+///
+/// The grid is never enumerated: each thread takes the next grid index,
+/// builds that point's graph, runs it and sends its row, so memory depends
+/// on the number of threads, not on the grid. Indices are taken in
+/// increasing order. When `stop()` holds (checked between runs and every
+/// 1024 cycles within one) the threads end and the runs in progress are
+/// dropped. Overrides that fail are errors before anything runs
+/// ([`Grid::check`]).
+pub fn run_points(
+    graph: &Graph,
+    grid: &Grid,
+    opts: &SweepOptions,
+    threads: usize,
+    skip: &(dyn Fn(usize) -> bool + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+    mut on_row: impl FnMut(usize, Vec<String>),
+) -> Result<Ended, LoadError> {
+    let signals = metric_signals(graph)?;
+    grid.check(graph)?;
+    let mut base = graph.clone();
+    base.log = Some(signals.record.clone());
+    let positions = shard_len(grid.len(), opts.shard);
+    let next = AtomicUsize::new(0);
+    let stopped = AtomicBool::new(false);
+    let threads = threads.max(1);
+    let (tx, rx) = mpsc::sync_channel::<(usize, Vec<String>)>(threads * 2);
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            let tx = tx.clone();
+            let (base, signals, next, stopped) = (&base, &signals, &next, &stopped);
+            s.spawn(move || {
+                loop {
+                    if stop() {
+                        stopped.store(true, Ordering::Relaxed);
+                        break;
+                    }
+                    let j = next.fetch_add(1, Ordering::Relaxed);
+                    if j >= positions {
+                        break;
+                    }
+                    let i = opts.shard.map_or(j, |s| j * s.count + s.index);
+                    if skip(i) {
+                        continue;
+                    }
+                    match row(grid, i, base, signals, opts.settle, stop) {
+                        Some(r) => {
+                            if tx.send((i, r)).is_err() {
+                                break;
+                            }
+                        }
+                        None => {
+                            stopped.store(true, Ordering::Relaxed);
+                            break;
+                        }
+                    }
+                }
+            });
+        }
+        drop(tx);
+        for (i, r) in rx {
+            on_row(i, r);
+        }
+    });
+    Ok(if stopped.load(Ordering::Relaxed) {
+        Ended::Stopped
+    } else {
+        Ended::Complete
     })
 }
 
@@ -97,25 +180,49 @@ fn number(v: Option<f64>) -> String {
     s
 }
 
-/// The row of one run.
-fn row(grid: &Grid, i: usize, g: &Graph, signals: &MetricSignals, settle: f64) -> Vec<String> {
+/// The first `n` fields of an `invalid` row, with its reason.
+fn invalid(mut r: Vec<String>, e: &LoadError) -> Vec<String> {
+    let reason = e
+        .problems
+        .iter()
+        .map(|p| p.message.clone())
+        .collect::<Vec<_>>()
+        .join("; ");
+    r.extend(["invalid".into(), String::new(), String::new(), reason]);
+    r.extend(METRIC_NAMES.map(|_| String::new()));
+    r
+}
+
+/// The row of one run (None: stopped by `stop`).
+fn row(
+    grid: &Grid,
+    i: usize,
+    base: &Graph,
+    signals: &MetricSignals,
+    settle: f64,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Option<Vec<String>> {
     let mut r = vec![i.to_string()];
     r.extend(grid.point(i).into_iter().map(String::from));
+    let g = match grid.apply(base, i) {
+        Ok(g) => g,
+        Err(e) => return Some(invalid(r, &e)),
+    };
     let mut sim = match g.build() {
         Ok(s) => s,
-        Err(e) => {
-            let reason = e
-                .problems
-                .iter()
-                .map(|p| p.message.clone())
-                .collect::<Vec<_>>()
-                .join("; ");
-            r.extend(["invalid".into(), String::new(), String::new(), reason]);
-            r.extend(METRIC_NAMES.map(|_| String::new()));
-            return r;
-        }
+        Err(e) => return Some(invalid(r, &e)),
     };
-    match sim.run() {
+    let mut result = Ok(());
+    while sim.cycle() < sim.cycles() {
+        if sim.cycle() % 1024 == 0 && stop() {
+            return None;
+        }
+        if let Err(f) = sim.step() {
+            result = Err(f);
+            break;
+        }
+    }
+    match result {
         Ok(()) => r.extend(["ok", "", "", ""].map(String::from)),
         Err(f) => r.extend([
             "stopped".into(),
@@ -126,5 +233,5 @@ fn row(grid: &Grid, i: usize, g: &Graph, signals: &MetricSignals, settle: f64) -
     }
     let m = signals.compute(sim.log(), settle);
     r.extend(m.values().map(number));
-    r
+    Some(r)
 }

@@ -23,18 +23,39 @@ fn quote(field: &str, out: &mut String) {
     }
 }
 
+/// Appends one CSV record (fields quoted as needed, then a newline).
+pub fn push_record(row: &[String], out: &mut String) {
+    for (i, f) in row.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        quote(f, out);
+    }
+    out.push('\n');
+}
+
+/// The length of the longest prefix of `text` made of complete records
+/// (each ends with a newline outside quotes): a file cut in the middle of
+/// a record is read up to the record before.
+pub fn complete_prefix(text: &str) -> usize {
+    let mut quoted = false;
+    let mut end = 0;
+    for (i, b) in text.bytes().enumerate() {
+        match b {
+            b'"' => quoted = !quoted,
+            b'\n' if !quoted => end = i + 1,
+            _ => {}
+        }
+    }
+    end
+}
+
 impl SweepTable {
     /// The CSV text.
     pub fn to_csv(&self) -> String {
         let mut s = String::new();
         for row in std::iter::once(&self.header).chain(&self.rows) {
-            for (i, f) in row.iter().enumerate() {
-                if i > 0 {
-                    s.push(',');
-                }
-                quote(f, &mut s);
-            }
-            s.push('\n');
+            push_record(row, &mut s);
         }
         s
     }

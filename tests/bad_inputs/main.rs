@@ -150,7 +150,13 @@ fn ctrl_c_keeps_the_signals_and_leaves_no_partial_file() {
     let o = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{stderr}");
-    assert!(stderr.starts_with("interrupted at cycle "), "{stderr}");
+    // (after the warning that the log of this long run will be big)
+    assert!(
+        stderr
+            .lines()
+            .any(|l| l.starts_with("interrupted at cycle ")),
+        "{stderr}"
+    );
     assert!(
         stderr.contains("  note: the signals of cycles 0.."),
         "{stderr}"

@@ -1,0 +1,192 @@
+//! [`StreamLog`]: a [`Recorder`] that writes the CSV of a run to disk as
+//! the run goes, so that memory does not grow with the duration and a
+//! killed run leaves every row up to the last flush.
+//!
+//! Rows go into a text buffer that is written to `<final>.partial` whole
+//! (never a part of a row) when it exceeds [`FLUSH_BYTES`] or when a second
+//! has passed since the last write. [`Recorder::finish`] writes the rest,
+//! syncs the file and renames it to its final name.
+
+use super::log::{Recorder, SignalLog, csv_header, csv_row};
+use std::fs::File;
+use std::io::{Seek as _, Write as _};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// The buffer is written to the file when it holds this many bytes.
+pub const FLUSH_BYTES: usize = 1 << 20;
+/// ... or when this long has passed since the last write.
+pub const FLUSH_INTERVAL: Duration = Duration::from_secs(1);
+/// The clock is read once every this many cycles.
+const CLOCK_EVERY: usize = 64;
+
+/// A CSV log streamed to a file, keeping one cycle in `every`.
+#[derive(Debug)]
+pub struct StreamLog {
+    columns: Vec<String>,
+    file: Option<File>,
+    partial: PathBuf,
+    path: PathBuf,
+    buf: String,
+    every: usize,
+    /// Cycles seen since the start (or the last clear).
+    cycles: usize,
+    rows: usize,
+    flushed_rows: usize,
+    last_flush: Instant,
+    error: Option<std::io::Error>,
+}
+
+/// The name of the file a stream writes before it is finished:
+/// `signals.csv` -> `signals.csv.partial`.
+pub fn partial_path(path: &Path) -> PathBuf {
+    let mut name = path.as_os_str().to_owned();
+    name.push(".partial");
+    PathBuf::from(name)
+}
+
+impl StreamLog {
+    /// Starts a stream of `columns` that will end up at `path`; until
+    /// [`Recorder::finish`] the rows are in [`partial_path`]`(path)`, whose
+    /// header is written at once. Keeps the cycles `k` with `k % every == 0`.
+    pub fn create(path: &Path, columns: Vec<String>, every: usize) -> std::io::Result<StreamLog> {
+        let partial = partial_path(path);
+        let file = File::create(&partial)?;
+        let mut s = StreamLog {
+            columns,
+            file: Some(file),
+            partial,
+            path: path.to_path_buf(),
+            buf: String::with_capacity(FLUSH_BYTES + (1 << 16)),
+            every: every.max(1),
+            cycles: 0,
+            rows: 0,
+            flushed_rows: 0,
+            last_flush: Instant::now(),
+            error: None,
+        };
+        s.start()?;
+        Ok(s)
+    }
+
+    fn start(&mut self) -> std::io::Result<()> {
+        self.buf.clear();
+        csv_header(&mut self.buf, &self.columns);
+        self.write_buffer()
+    }
+
+    /// The final path of the file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The path of the file until it is finished.
+    pub fn partial(&self) -> &Path {
+        &self.partial
+    }
+
+    /// Rows already written to the file (the others are in the buffer).
+    pub fn flushed_rows(&self) -> usize {
+        self.flushed_rows
+    }
+
+    /// Writes the buffer (whole rows) to the file.
+    fn write_buffer(&mut self) -> std::io::Result<()> {
+        self.last_flush = Instant::now();
+        if self.buf.is_empty() {
+            return Ok(());
+        }
+        let file = self
+            .file
+            .as_mut()
+            .ok_or_else(|| std::io::Error::other("the log file is closed"))?;
+        file.write_all(self.buf.as_bytes())?;
+        self.buf.clear();
+        self.flushed_rows = self.rows;
+        Ok(())
+    }
+
+    fn flush_or_keep_error(&mut self) {
+        if self.error.is_none()
+            && let Err(e) = self.write_buffer()
+        {
+            self.error = Some(e);
+        }
+    }
+}
+
+impl Recorder for StreamLog {
+    fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    #[inline]
+    fn record(&mut self, t: f64, signals: &[f64], ranges: &[(usize, usize)]) {
+        let k = self.cycles;
+        self.cycles += 1;
+        if k % self.every == 0 {
+            let values = ranges
+                .iter()
+                .flat_map(|&(a, e)| signals[a..e].iter().copied());
+            csv_row(&mut self.buf, std::iter::once(t).chain(values));
+            self.rows += 1;
+        }
+        if self.buf.len() >= FLUSH_BYTES
+            || (k % CLOCK_EVERY == 0 && self.last_flush.elapsed() >= FLUSH_INTERVAL)
+        {
+            self.flush_or_keep_error();
+        }
+    }
+
+    fn clear(&mut self) {
+        self.cycles = 0;
+        self.rows = 0;
+        self.flushed_rows = 0;
+        self.buf.clear();
+        let restart = (|| {
+            let file = self
+                .file
+                .as_mut()
+                .ok_or_else(|| std::io::Error::other("the log file is closed"))?;
+            file.set_len(0)?;
+            file.rewind()?;
+            self.start()
+        })();
+        if let Err(e) = restart {
+            self.error.get_or_insert(e);
+        }
+    }
+
+    fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Writes the buffered rows, syncs the file and renames it to its final
+    /// name. The first write error of the run, if any, is returned instead.
+    fn finish(&mut self) -> std::io::Result<()> {
+        self.flush_or_keep_error();
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        if let Some(file) = self.file.take() {
+            file.sync_all()?;
+            drop(file);
+            std::fs::rename(&self.partial, &self.path)?;
+        }
+        Ok(())
+    }
+
+    fn clone_box(&self) -> Box<dyn Recorder> {
+        Box::new(SignalLog::with_capacity(self.columns.clone(), 0))
+    }
+}
+
+impl Drop for StreamLog {
+    /// An unfinished stream writes its buffer, so the partial file holds
+    /// every row recorded.
+    fn drop(&mut self) {
+        if self.file.is_some() {
+            self.flush_or_keep_error();
+        }
+    }
+}

@@ -1,0 +1,141 @@
+//! [`Journal`]: the rows of a sweep appended, one flushed write each, to a
+//! file next to the output (`sweep.csv.journal`), so that a sweep stopped
+//! by a signal, a time limit or a dead node can continue where it was
+//! (`--resume`).
+//!
+//! The first line is `# fpiac sweep journal <key>`, where the key is a hash
+//! of everything that decides the rows (graph, grid, overrides, shard,
+//! settings); then the header of `sweep.csv` and the rows, in the order
+//! they finished. A row cut by a kill is dropped when the journal is
+//! reopened.
+
+use super::table::{SweepTable, complete_prefix, push_record};
+use std::fs::{File, OpenOptions};
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+const MAGIC: &str = "# fpiac sweep journal ";
+
+/// The journal of the sweep whose output is `output`: `<output>.journal`.
+pub fn journal_path(output: &Path) -> PathBuf {
+    let mut name = output.as_os_str().to_owned();
+    name.push(".journal");
+    PathBuf::from(name)
+}
+
+/// A 64-bit FNV-1a hash of `parts` (each length-prefixed), as 16 hex
+/// digits: the same on every machine and every build.
+pub fn fingerprint<'a>(parts: impl IntoIterator<Item = &'a [u8]>) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |bytes: &[u8]| {
+        for &b in bytes {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    for p in parts {
+        eat(&(p.len() as u64).to_le_bytes());
+        eat(p);
+    }
+    format!("{h:016x}")
+}
+
+/// An open journal, appending.
+#[derive(Debug)]
+pub struct Journal {
+    file: File,
+    path: PathBuf,
+    buf: String,
+}
+
+impl Journal {
+    /// Starts a new journal at `path` (replacing any) for the sweep `key`
+    /// with the columns `header`.
+    pub fn create(path: &Path, key: &str, header: &[String]) -> std::io::Result<Journal> {
+        let mut file = File::create(path)?;
+        let mut text = format!("{MAGIC}{key}\n");
+        push_record(header, &mut text);
+        file.write_all(text.as_bytes())?;
+        file.sync_all()?;
+        Ok(Journal {
+            file,
+            path: path.to_path_buf(),
+            buf: String::new(),
+        })
+    }
+
+    /// Reopens the journal at `path` to continue the sweep `key`: checks
+    /// the key and the header, drops a row cut by a kill, and returns the
+    /// rows already done. Errors are whole sentences naming the file.
+    pub fn resume(
+        path: &Path,
+        key: &str,
+        header: &[String],
+    ) -> Result<(Journal, Vec<Vec<String>>), String> {
+        let name = path.display();
+        let text =
+            std::fs::read_to_string(path).map_err(|e| format!("{name}: cannot read: {e}"))?;
+        let Some(rest) = text.strip_prefix(MAGIC) else {
+            return Err(format!("{name}: not a sweep journal"));
+        };
+        let (found, body) = rest.split_once('\n').unwrap_or((rest, ""));
+        if found.trim() != key {
+            return Err(format!(
+                "{name}: this journal belongs to another sweep (its key is {}, this sweep's is {key}): the graph file, the --grid, --set, --duration, --dt, --settle or --shard options differ. Run the same command as the first time to resume it, or delete the journal to start over",
+                found.trim()
+            ));
+        }
+        let valid = complete_prefix(body);
+        let table = SweepTable::from_csv(&body[..valid], &name.to_string())?;
+        if table.header != header {
+            return Err(format!(
+                "{name}: its columns differ from this sweep's (a journal of another version?): delete it to start over"
+            ));
+        }
+        let keep = (text.len() - rest.len()) + (found.len() + 1) + valid;
+        let file = OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(|e| format!("{name}: cannot open: {e}"))?;
+        // drop a torn last row, then append after the complete ones
+        file.set_len(keep as u64)
+            .map_err(|e| format!("{name}: cannot truncate: {e}"))?;
+        drop(file);
+        let file = OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| format!("{name}: cannot open: {e}"))?;
+        Ok((
+            Journal {
+                file,
+                path: path.to_path_buf(),
+                buf: String::new(),
+            },
+            table.rows,
+        ))
+    }
+
+    /// Appends one finished row, in a single write.
+    pub fn append(&mut self, row: &[String]) -> std::io::Result<()> {
+        self.buf.clear();
+        push_record(row, &mut self.buf);
+        self.file.write_all(self.buf.as_bytes())
+    }
+
+    /// Where the journal is.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Every row of the journal (for the final, sorted file).
+    pub fn rows(&mut self) -> Result<Vec<Vec<String>>, String> {
+        let name = self.path.display().to_string();
+        let text =
+            std::fs::read_to_string(&self.path).map_err(|e| format!("{name}: cannot read: {e}"))?;
+        let body = text
+            .strip_prefix(MAGIC)
+            .and_then(|r| r.split_once('\n'))
+            .map_or("", |r| r.1);
+        Ok(SweepTable::from_csv(&body[..complete_prefix(body)], &name)?.rows)
+    }
+}
