@@ -3,7 +3,7 @@
 //! leaves every complete row up to the last flush, `--log-every` thins the
 //! rows, and the in-memory recorder and the stream write the same CSV.
 
-use fpiac::engine::{Graph, Recorder, StreamLog, partial_path};
+use fpiac::engine::{Graph, StreamLog, partial_path};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
