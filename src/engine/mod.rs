@@ -54,6 +54,7 @@ mod signal;
 mod simulation;
 mod source;
 mod stream;
+mod tree;
 
 pub use block::{
     Block, BlockClone, BlockInfo, Cycle, Fault, ParamProblem, PortProblem, Setup, registered_blocks,

@@ -1,13 +1,17 @@
 //! `--set BLOCK.PARAM=RON_VALUE`: changing any parameter of any block
-//! through serde, with no per-block code. The block is serialised to RON,
-//! the parameter's value replaced in that text, and the block deserialised
-//! again, so every check of a graph file applies to the new value as well.
-//! (The text is patched rather than a `ron::Value` tree because `Value`
-//! forgets the names of unit enum variants such as `kind: Position`.)
+//! through serde, with no per-block code. The block is serialised into a
+//! tree of serde values ([`Node`], which keeps field and variant names), the
+//! parameter's node replaced by the new value, and the block deserialised
+//! from the tree, so every check of a graph file applies to the new value
+//! as well, with no text round trip. A value the tree cannot take exactly
+//! (a map, a variant name inside a list) falls back to patching the block's
+//! RON text. (Not a `ron::Value` tree: `Value` forgets the names of unit
+//! enum variants such as `kind: Position`.)
 
 use super::block::Block;
 use super::error::{LoadError, Problem, closest};
 use super::graph::Graph;
+use super::tree::{Node, from_node, to_node};
 use serde::de::DeserializeSeed as _;
 
 impl Graph {
@@ -41,14 +45,12 @@ impl Graph {
             }
             return Err(e);
         };
-        let mut text = ron::to_string(&slot.block)
-            .map_err(|e| err(format!("cannot serialise the block: {e}")))?;
         let new_value = match ron::from_str::<ron::Value>(value) {
             Ok(v) => v,
             Err(e) => return Err(err(format!("the value is not valid RON: {}", e.code))),
         };
         let type_name = slot.block.typetag_name();
-        let (a, b) = value_span(&text, param).map_err(|(seg, keys)| {
+        let no_param = |(seg, keys): (String, Vec<String>)| {
             let mut e = err(format!(
                 "block `{name}` ({type_name}) has no parameter `{seg}`; its parameters are: {}",
                 keys.join(", ")
@@ -57,7 +59,39 @@ impl Graph {
                 e.problems[0].help = Some(format!("did you mean `{c}`?"));
             }
             e
-        })?;
+        };
+        let bad_value = |e: ron::Error| {
+            err(format!(
+                "bad value for `{param}` of block `{name}` ({type_name}): {e}"
+            ))
+        };
+        // the block as a tree of serde values: the parameter is replaced in
+        // it and the block deserialised from it, with no text in between
+        let mut tree =
+            to_node(&slot.block).map_err(|e| err(format!("cannot serialise the block: {e}")))?;
+        let target = find(&mut tree, param).map_err(no_param)?;
+        if let Some(was) = node_shape(target) {
+            let now = shape(&new_value);
+            if was != now && !(was == "a number" && now == "an integer") {
+                let old = ron::to_string(&*target).unwrap_or_default();
+                return Err(err(format!(
+                    "`{param}` of block `{name}` ({type_name}) takes {was} (it is `{old}`), got {now}"
+                )));
+            }
+            if let Some(node) = convert(&new_value, target, Some(value)) {
+                *target = node;
+                let block: Box<dyn Block> =
+                    from_node(std::marker::PhantomData::<Box<dyn Block>>, tree)
+                        .map_err(bad_value)?;
+                slot.block = block;
+                return Ok(());
+            }
+        }
+        // a value the tree cannot take exactly (a map, a name inside a
+        // list, ...): patch the block's RON text instead
+        let mut text = ron::to_string(&slot.block)
+            .map_err(|e| err(format!("cannot serialise the block: {e}")))?;
+        let (a, b) = value_span(&text, param).map_err(no_param)?;
         let old = text[a..b].to_string();
         if let Ok(old_value) = ron::from_str::<ron::Value>(&old) {
             let (was, now) = (shape(&old_value), shape(&new_value));
@@ -75,15 +109,103 @@ impl Graph {
             .and_then(|mut de| {
                 std::marker::PhantomData::<Box<dyn Block>>
                     .deserialize(&mut de)
-                    .map_err(|e| {
-                        err(format!(
-                            "bad value for `{param}` of block `{name}` ({type_name}): {e}"
-                        ))
-                    })
+                    .map_err(bad_value)
             })?;
         slot.block = block;
         Ok(())
     }
+}
+
+/// The node at dotted `path` in `tree`, stepping through one-entry maps
+/// (type tags such as `{"Gain": (...)}`) transparently. On failure: the
+/// path segment not found and the names available there.
+fn find<'a>(tree: &'a mut Node, path: &str) -> Result<&'a mut Node, (String, Vec<String>)> {
+    let mut node = tree;
+    for seg in path.split('.') {
+        loop {
+            let names: Vec<String> = node.entries_mut().into_iter().map(|e| e.0).collect();
+            if let Some(i) = names.iter().position(|n| n == seg) {
+                node = entry(node, i);
+                break;
+            }
+            if node.is_tag() {
+                node = entry(node, 0);
+                continue;
+            }
+            return Err((seg.to_string(), names));
+        }
+    }
+    Ok(node)
+}
+
+/// The value of entry `i` of a struct or a map.
+fn entry(node: &mut Node, i: usize) -> &mut Node {
+    node.entries_mut().swap_remove(i).1
+}
+
+/// [`shape`] of the RON text of `n`, for the nodes the tree path sets (None:
+/// use the text path).
+fn node_shape(n: &Node) -> Option<&'static str> {
+    Some(match n {
+        Node::Bool(_) => "a boolean",
+        Node::I64(_) | Node::U64(_) => "an integer",
+        Node::F64(_) => "a number",
+        Node::Char(_) => "a character",
+        Node::Str(_) => "a string",
+        Node::None | Node::Some(_) => "an option",
+        Node::Unit | Node::UnitVariant(..) => "a name",
+        Node::Seq(_) => "a list",
+        Node::Struct(..) | Node::Map(_) => "a map or struct",
+        _ => return None,
+    })
+}
+
+/// The RON value `v` as a node of the type of `template` (the parameter's
+/// current value); `raw` is its text at the top level (for a bare name).
+/// None when the tree cannot represent it exactly.
+fn convert(v: &ron::Value, template: &Node, raw: Option<&str>) -> Option<Node> {
+    use ron::{Number, Value};
+    Some(match (v, template) {
+        (Value::Bool(b), _) => Node::Bool(*b),
+        (Value::Char(c), _) => Node::Char(*c),
+        (Value::String(s), _) => Node::Str(s.clone()),
+        (Value::Number(n), Node::F64(_)) => Node::F64(n.into_f64()),
+        (Value::Number(n), Node::I64(_) | Node::U64(_)) => match *n {
+            Number::I8(i) => Node::I64(i.into()),
+            Number::I16(i) => Node::I64(i.into()),
+            Number::I32(i) => Node::I64(i.into()),
+            Number::I64(i) => Node::I64(i),
+            Number::U8(u) => Node::U64(u.into()),
+            Number::U16(u) => Node::U64(u.into()),
+            Number::U32(u) => Node::U64(u.into()),
+            Number::U64(u) => Node::U64(u),
+            _ => return None,
+        },
+        (Value::Option(None), _) => Node::None,
+        (Value::Option(Some(x)), Node::Some(t)) => Node::Some(Box::new(convert(x, t, None)?)),
+        (Value::Seq(items), Node::Seq(t)) => {
+            if items.is_empty() {
+                Node::Seq(Vec::new())
+            } else {
+                let t = t.first()?;
+                Node::Seq(
+                    items
+                        .iter()
+                        .map(|x| convert(x, t, None))
+                        .collect::<Option<_>>()?,
+                )
+            }
+        }
+        (Value::Unit, Node::UnitVariant(..)) => {
+            let name = raw?.trim();
+            if name.is_empty() || !name.chars().all(|c| c.is_alphanumeric() || c == '_') {
+                return None;
+            }
+            Node::Str(name.to_string())
+        }
+        (Value::Unit, Node::Unit) => Node::Unit,
+        _ => return None,
+    })
 }
 
 /// What kind of RON value `v` is, in words.

@@ -77,3 +77,54 @@ fn a_set_value_goes_through_the_same_checks() {
         "{e}"
     );
 }
+
+/// Setting every number, boolean and list of every block of every figure
+/// graph to its own value (through the tree of serde values, no text round
+/// trip) leaves the block as it was; a variant name and a number change
+/// what they name.
+#[test]
+fn set_through_the_tree_is_exact_for_every_block() {
+    let mut checked = 0;
+    for entry in std::fs::read_dir("graphs").unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "ron") {
+            continue;
+        }
+        let mut g = Graph::load(&path).unwrap();
+        for b in 0..g.blocks.len() {
+            let name = g.blocks[b].name.clone();
+            let before = ron::to_string(&g.blocks[b].block).unwrap();
+            let ron::Value::Map(tag) = ron::from_str::<ron::Value>(&before).unwrap() else {
+                panic!("{before}")
+            };
+            let Some((_, ron::Value::Map(fields))) = tag.into_iter().next() else {
+                continue;
+            };
+            for (k, v) in fields {
+                let ron::Value::String(k) = k else { continue };
+                let settable = match &v {
+                    ron::Value::Number(_) | ron::Value::Bool(_) => true,
+                    ron::Value::Seq(s) => s.iter().all(|x| matches!(x, ron::Value::Number(_))),
+                    _ => false,
+                };
+                if !settable {
+                    continue;
+                }
+                let text = ron::to_string(&v).unwrap();
+                g.set(&format!("{name}.{k}"), &text)
+                    .unwrap_or_else(|e| panic!("{}: {name}.{k}={text}: {e}", path.display()));
+                let after = ron::to_string(&g.blocks[b].block).unwrap();
+                assert_eq!(after, before, "{}: {name}.{k}", path.display());
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 50, "{checked} parameters");
+    let mut g = demo();
+    g.set("source.kind", "Velocity").unwrap();
+    g.set("gain.k", "3").unwrap();
+    let sine = ron::to_string(&g.block("source").unwrap()).unwrap();
+    assert!(sine.contains("kind:Velocity"), "{sine}");
+    let gain = ron::to_string(&g.block("gain").unwrap()).unwrap();
+    assert_eq!(gain, "{\"Gain\":(k:3.0)}");
+}
