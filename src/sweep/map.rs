@@ -31,6 +31,24 @@ enum Cell {
     Invalid,
 }
 
+/// An axis value as a tick label: a long number (`0.212121212121` of a
+/// range of 100 values) rounded to 3 significant digits, so labels do not
+/// overlap; anything else as it is.
+fn short(text: &str) -> String {
+    match text.parse::<f64>() {
+        Ok(v) if text.len() > 6 && v != 0.0 => {
+            let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+            let s = format!("{v:.digits$}");
+            if s.contains('.') {
+                s.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                s
+            }
+        }
+        _ => text.to_string(),
+    }
+}
+
 /// The map's data: axis labels and cells `[y][x]`.
 struct Data {
     xs: Vec<String>,
@@ -206,7 +224,7 @@ fn draw<DB: DrawingBackend>(
     let label = |vals: &[String], v: f64| -> String {
         let i = v.round();
         if (v - i).abs() < 1e-6 && i >= 0.0 {
-            vals.get(i as usize).cloned().unwrap_or_default()
+            vals.get(i as usize).map(|t| short(t)).unwrap_or_default()
         } else {
             String::new()
         }
