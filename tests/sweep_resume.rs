@@ -183,3 +183,30 @@ fn sigterm_stops_within_a_second_and_says_how_to_resume() {
     assert!(journal.exists());
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// The defect of issue 13: Ctrl-C on `--grid desired.a=1:7:2000` was ignored.
+#[test]
+fn ctrl_c_stops_a_sweep_within_a_second() {
+    let out = temp_dir("int");
+    let child = Command::new(env!("CARGO_BIN_EXE_fpiac"))
+        .args(["sweep", GRAPH, "--grid", "desired.a=1:7:2000", "--out"])
+        .arg(&out)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1000));
+    let sent = Instant::now();
+    let ok = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    let o = child.wait_with_output().unwrap();
+    let elapsed = sent.elapsed();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{stderr}");
+    assert!(elapsed < Duration::from_secs(1), "{elapsed:?}");
+    assert!(stderr.starts_with("interrupted by SIGINT after "), "{stderr}");
+    std::fs::remove_dir_all(&out).unwrap();
+}

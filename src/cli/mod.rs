@@ -5,6 +5,7 @@ mod figures;
 mod interrupt;
 mod plots;
 mod progress;
+mod resume;
 mod run;
 mod sweep;
 

@@ -4,12 +4,13 @@
 
 use super::interrupt;
 use super::progress::sweep_bar;
+use super::resume::{open_journal, resume_command, sweep_key};
 use super::{EXIT_INPUT, GraphArgs, load_with};
 use clap::Subcommand;
 use fpiac::plot::Format;
 use fpiac::sweep::{
-    Axis, Ended, Grid, Journal, MapSpec, Shard, SweepOptions, SweepTable, fingerprint, header,
-    journal_path, render_map, run_points, shard_len,
+    Axis, Ended, Grid, MapSpec, Shard, SweepOptions, SweepTable, header, journal_path, render_map,
+    run_points, shard_len,
 };
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -107,40 +108,6 @@ pub struct Job<'a> {
     pub formats: &'a [Format],
     /// Continue from the journal (`--resume`).
     pub resume: bool,
-}
-
-/// The key of a sweep in its journal: a hash of the graph file's bytes and
-/// of every option that changes the rows.
-fn sweep_key(job: &Job<'_>) -> Result<String, String> {
-    let g = &job.graph;
-    let bytes = std::fs::read(&g.graph)
-        .map_err(|e| format!("error: cannot read `{}`: {e}", g.graph.display()))?;
-    let mut parts: Vec<Vec<u8>> = vec![env!("CARGO_PKG_VERSION").into(), bytes];
-    parts.extend(job.grid.iter().map(|a| format!("grid {a}").into_bytes()));
-    parts.extend(g.set.iter().map(|a| format!("set {a}").into_bytes()));
-    parts.push(format!("duration {:?} dt {:?}", g.duration, g.dt).into_bytes());
-    parts.push(format!("settle {:?} shard {:?}", job.opts.settle, job.opts.shard).into_bytes());
-    Ok(fingerprint(parts.iter().map(Vec::as_slice)))
-}
-
-/// The command line to resume: this one with `--resume`.
-fn resume_command() -> String {
-    let mut args: Vec<String> = std::env::args().collect();
-    if !args.iter().any(|a| a == "--resume") {
-        args.push("--resume".into());
-    }
-    args.iter()
-        .map(|a| {
-            if a.chars()
-                .all(|c| c.is_alphanumeric() || "-_./=:,".contains(c))
-            {
-                a.clone()
-            } else {
-                format!("'{}'", a.replace('\'', "'\\''"))
-            }
-        })
-        .collect::<Vec<_>>()
-        .join(" ")
 }
 
 fn parse_map(text: &str, metric: &str) -> Result<(String, String, String), String> {
@@ -293,41 +260,6 @@ pub fn run_job(job: &Job<'_>) -> i32 {
         }
         None => 0,
     }
-}
-
-/// The journal to append to and the rows it already holds: a new one, or
-/// (`resume`) the one left by an interrupted run of the same sweep.
-fn open_journal(
-    path: &Path,
-    key: &str,
-    header: &[String],
-    resume: bool,
-) -> Result<(Journal, Vec<Vec<String>>), String> {
-    let exists = path.exists();
-    if exists && !resume {
-        return Err(format!(
-            "`{}` holds the finished runs of an interrupted sweep\n  help: add `--resume` to continue it, or delete the file to start over",
-            path.display()
-        ));
-    }
-    if exists {
-        let (j, rows) = Journal::resume(path, key, header)?;
-        eprintln!(
-            "resuming: {} runs already done ({})",
-            rows.len(),
-            path.display()
-        );
-        return Ok((j, rows));
-    }
-    if resume {
-        eprintln!(
-            "note: no journal `{}`: nothing to resume, running the whole sweep",
-            path.display()
-        );
-    }
-    Journal::create(path, key, header)
-        .map(|j| (j, Vec::new()))
-        .map_err(|e| format!("cannot write `{}`: {e}", path.display()))
 }
 
 fn draw_map(
