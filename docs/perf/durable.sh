@@ -3,7 +3,7 @@
 # `fpiac run` against the simulated duration, of `fpiac sweep` against the grid
 # size (first 10 s), the time from SIGTERM to exit, and the time to the first
 # finished sweep row. Release build; a few minutes; writes docs/perf/durable_*.csv.
-#   docs/perf/durable.sh [all|runs|sweeps] [BINARY]
+#   docs/perf/durable.sh [all|runs|sweeps|sigterm] [BINARY]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 WHAT=${1:-all}
@@ -65,6 +65,23 @@ sweep() {
     echo "$1,$(awk "BEGIN {print ${first:-0} / 1000}"),$secs,$rows,$kb,$to_exit" | tee -a docs/perf/durable_sweep.csv
 }
 for n in 1000 1000000 1000000000; do sweep $n; done
+fi
+if [ "$WHAT" = all ] || [ "$WHAT" = sigterm ]; then
+# `fpiac run` of Fig. 13 for 1e9 s, SIGTERM after 3 s and 10 s: time to exit
+# (the last flush, fsync and rename of the streamed log)
+echo "after_s,exit_code,sigterm_to_exit_ms,peak_rss_kb,file_bytes" >docs/perf/durable_sigterm.csv
+for wait in 3 10; do
+    "$B" run graphs/fig13_springs_affine.ron --duration 1e9 --out "$W/rt" >/dev/null 2>&1 &
+    pid=$!
+    sleep "$wait"
+    kb=$(awk '/VmHWM/ {print $2}' "/proc/$pid/status")
+    sent=$(date +%s%N)
+    kill -TERM "$pid"
+    code=0
+    wait "$pid" || code=$?
+    echo "$wait,$code,$(ms_since "$sent"),$kb,$(stat -c %s "$W/rt/signals.csv")" | tee -a docs/perf/durable_sigterm.csv
+    rm -rf "$W/rt"
+done
 fi
 rm -rf "$W"
 echo "load: $(uptime)"
