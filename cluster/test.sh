@@ -46,14 +46,14 @@ cmp "$W/local/sweep.csv" "$W/array/sweep.csv"
 echo "merged sweep.csv == local sweep.csv ($(($(wc -l <"$W/array/sweep.csv") - 1)) rows)"
 
 echo "== cancel one running task, resume it"
-# longer runs (40 s simulated) so that the task is caught while it runs
-"$FPIAC" sweep $GRAPH "${GRID[@]}" --duration 40 --threads 1 --out "$W/local40" >/dev/null
+# longer runs (100 s simulated) so that the task is caught while it runs
+"$FPIAC" sweep $GRAPH "${GRID[@]}" --duration 100 --threads 2 --out "$W/local100" >/dev/null
 mkdir -p "$W/cancel"
 B=$(sbatch --parsable --array=0-3 --output="$W/cancel/slurm-%A_%a.out" \
-    cluster/sweep-array.sh "$W/cancel" 4 $GRAPH "${GRID[@]}" --duration 40)
+    cluster/sweep-array.sh "$W/cancel" 4 $GRAPH "${GRID[@]}" --duration 100)
 J=$W/cancel/sweep-shard-1-of-4.csv.journal
 for _ in $(seq 1 600); do
-    [ -f "$J" ] && [ "$(wc -l <"$J")" -ge 5 ] && break
+    [ -f "$J" ] && [ "$(wc -l <"$J")" -ge 4 ] && break
     sleep 0.1
 done
 [ -f "$J" ] || { echo "error: task ${B}_1 wrote no journal" >&2; exit 1; }
@@ -69,14 +69,14 @@ if cluster/merge.sh "$W/cancel" 4 2>/dev/null; then
     exit 1
 fi
 R=$(sbatch --parsable --array=1 --export=ALL,RESUME=1 --output="$W/cancel/slurm-%A_%a.out" \
-    cluster/sweep-array.sh "$W/cancel" 4 $GRAPH "${GRID[@]}" --duration 40)
+    cluster/sweep-array.sh "$W/cancel" 4 $GRAPH "${GRID[@]}" --duration 100)
 M2=$(sbatch --parsable --dependency=afterok:"$R" --output="$W/cancel/merge-%j.out" \
     cluster/merge.sh "$W/cancel" 4)
 wait_job "$R"
 wait_job "$M2"
 grep -h "interrupted by" "$W"/cancel/slurm-"${B}"_1.out
 grep -h "resuming:" "$W"/cancel/slurm-"${R}"_1.out
-cmp "$W/local40/sweep.csv" "$W/cancel/sweep.csv"
+cmp "$W/local100/sweep.csv" "$W/cancel/sweep.csv"
 echo "resumed and merged sweep.csv == local sweep.csv ($(($(wc -l <"$W/cancel/sweep.csv") - 1)) rows)"
 rm -rf "$W"
 echo "slurm test: ok"
