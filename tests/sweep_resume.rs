@@ -207,6 +207,46 @@ fn ctrl_c_stops_a_sweep_within_a_second() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{stderr}");
     assert!(elapsed < Duration::from_secs(1), "{elapsed:?}");
-    assert!(stderr.starts_with("interrupted by SIGINT after "), "{stderr}");
+    assert!(
+        stderr.starts_with("interrupted by SIGINT after "),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&out).unwrap();
+}
+
+proptest::proptest! {
+    /// A journal cut at any byte (a kill in the middle of a write) reads
+    /// back as exactly the rows written whole before the cut, whatever the
+    /// fields hold (commas, quotes, newlines).
+    #[test]
+    fn a_cut_journal_reads_back_as_its_complete_rows(
+        rows in proptest::collection::vec(
+            proptest::collection::vec("[a-z0-9,\"\n ]{0,6}", 3),
+            0..6,
+        ),
+        cut in 0.0f64..1.0,
+    ) {
+        let header: Vec<String> = ["index", "x", "status"].map(String::from).to_vec();
+        let rows: Vec<Vec<String>> = rows
+            .into_iter()
+            .enumerate()
+            .map(|(i, mut r)| {
+                r[0] = i.to_string();
+                r
+            })
+            .collect();
+        let mut text = String::new();
+        fpiac::sweep::push_record(&header, &mut text);
+        let mut ends = vec![text.len()];
+        for r in &rows {
+            fpiac::sweep::push_record(r, &mut text);
+            ends.push(text.len());
+        }
+        let n = ((text.len() as f64) * cut) as usize;
+        let n = n.max(ends[0]);
+        let cut_text = &text[..n];
+        let t = SweepTable::from_csv(&cut_text[..complete_prefix(cut_text)], "j").unwrap();
+        let whole = ends.iter().skip(1).filter(|&&e| e <= n).count();
+        proptest::prop_assert_eq!(&t.rows[..], &rows[..whole]);
+    }
 }

@@ -67,7 +67,7 @@ pub use probe::Probe;
 pub use signal::{Kind, Signal};
 pub use simulation::{RunFault, Simulation, round_time};
 pub use source::Source;
-pub use stream::{StreamLog, partial_path};
+pub use stream::{FLUSH_BYTES, FLUSH_INTERVAL, StreamLog, partial_path};
 
 impl Graph {
     /// Checks the graph and compiles it into a runnable [`Simulation`].
