@@ -1,7 +1,7 @@
 //! Progress bars on stderr, only when stderr is a terminal (in a batch job
 //! or a pipe: nothing), and for a run only once it has lasted a second.
 
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
@@ -11,41 +11,51 @@ const DELAY: Duration = Duration::from_secs(1);
 /// The progress of `fpiac run`: cycles, simulated time, rate, ETA.
 pub struct RunProgress {
     start: Instant,
-    cycles: usize,
     dt: f64,
     terminal: bool,
+    shown: bool,
     bar: Option<ProgressBar>,
 }
 
 impl RunProgress {
-    /// For a run of `cycles` cycles of `dt` seconds.
+    /// For a run of `cycles` cycles of `dt` seconds. The bar counts from
+    /// now but draws nothing before a second has passed.
     pub fn new(cycles: usize, dt: f64) -> Self {
+        let terminal = std::io::stderr().is_terminal();
+        let bar = terminal.then(|| {
+            let pb =
+                ProgressBar::with_draw_target(Some(cycles as u64), ProgressDrawTarget::hidden());
+            if let Ok(style) = ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:30}] {human_pos}/{human_len} cycles, {msg}, ETA {eta}",
+            ) {
+                pb.set_style(style.progress_chars("=> "));
+            }
+            pb
+        });
         RunProgress {
             start: Instant::now(),
-            cycles,
             dt,
-            terminal: std::io::stderr().is_terminal(),
-            bar: None,
+            terminal,
+            shown: false,
+            bar,
         }
     }
 
     /// Cycle `k` is done.
     pub fn tick(&mut self, k: usize) {
-        if !self.terminal {
-            return;
+        let Some(pb) = &self.bar else { return };
+        let elapsed = self.start.elapsed();
+        if !self.shown && self.terminal && elapsed >= DELAY {
+            pb.set_draw_target(ProgressDrawTarget::stderr());
+            self.shown = true;
         }
-        if self.bar.is_none() && self.start.elapsed() >= DELAY {
-            let pb = ProgressBar::new(self.cycles as u64);
-            if let Ok(style) = ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:30}] {human_pos}/{human_len} cycles, t = {msg} s, {per_sec}, ETA {eta}",
-            ) {
-                pb.set_style(style.progress_chars("=> "));
-            }
-            self.bar = Some(pb);
-        }
-        if let Some(pb) = &self.bar {
-            pb.set_position(k as u64);
-            pb.set_message(format!("{:.3}", k as f64 * self.dt));
+        pb.set_position(k as u64);
+        if self.shown {
+            pb.set_message(format!(
+                "t = {:.1} s simulated, {:.0} cycles/s",
+                k as f64 * self.dt,
+                k as f64 / elapsed.as_secs_f64()
+            ));
         }
     }
 
@@ -64,7 +74,7 @@ pub fn sweep_bar(total: u64) -> ProgressBar {
     }
     let pb = ProgressBar::new(total);
     if let Ok(style) = ProgressStyle::with_template(
-        "{elapsed_precise} [{bar:30}] {human_pos}/{human_len} runs, {msg}, {per_sec}, ETA {eta}",
+        "{elapsed_precise} [{bar:30}] {human_pos}/{human_len} runs, {msg}, ETA {eta}",
     ) {
         pb.set_style(style.progress_chars("=> "));
     }

@@ -186,6 +186,7 @@ pub fn run_job(job: &Job<'_>) -> i32 {
     let start = Instant::now();
     let mut write_error = None;
     let mut stopped_runs = 0usize;
+    let mut finished = 0usize;
     let status = header.iter().position(|h| h == "status").unwrap_or(0);
     let ended = run_points(
         &graph,
@@ -202,8 +203,12 @@ pub fn run_job(job: &Job<'_>) -> i32 {
             }
             if row[status] != "ok" {
                 stopped_runs += 1;
-                pb.set_message(format!("{stopped_runs} stopped"));
             }
+            finished += 1;
+            pb.set_message(format!(
+                "{stopped_runs} stopped, {:.1} runs/s",
+                finished as f64 / start.elapsed().as_secs_f64()
+            ));
             pb.inc(1);
         },
     );
