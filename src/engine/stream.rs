@@ -17,8 +17,11 @@ use std::time::{Duration, Instant};
 pub const FLUSH_BYTES: usize = 1 << 20;
 /// ... or when this long has passed since the last write.
 pub const FLUSH_INTERVAL: Duration = Duration::from_secs(1);
-/// The clock is read once every this many cycles.
+/// The clock is read once every this many cycles, or every cycle when
+/// cycles are slow (more than [`SLOW_STRIDE`] between two readings).
 const CLOCK_EVERY: usize = 64;
+/// See [`CLOCK_EVERY`].
+const SLOW_STRIDE: Duration = Duration::from_millis(1);
 
 /// A CSV log streamed to a file, keeping one cycle in `every`.
 #[derive(Debug)]
@@ -34,6 +37,9 @@ pub struct StreamLog {
     rows: usize,
     flushed_rows: usize,
     last_flush: Instant,
+    /// Cycles until the next clock reading, and the last reading.
+    until_clock: usize,
+    last_clock: Instant,
     error: Option<std::io::Error>,
 }
 
@@ -63,6 +69,8 @@ impl StreamLog {
             rows: 0,
             flushed_rows: 0,
             last_flush: Instant::now(),
+            until_clock: CLOCK_EVERY,
+            last_clock: Instant::now(),
             error: None,
         };
         s.start()?;
@@ -131,9 +139,16 @@ impl Recorder for StreamLog {
             csv_row(&mut self.buf, std::iter::once(t).chain(values));
             self.rows += 1;
         }
-        if self.buf.len() >= FLUSH_BYTES
-            || (k % CLOCK_EVERY == 0 && self.last_flush.elapsed() >= FLUSH_INTERVAL)
-        {
+        self.until_clock -= 1;
+        let mut due = self.buf.len() >= FLUSH_BYTES;
+        if self.until_clock == 0 {
+            let now = Instant::now();
+            let slow = now - self.last_clock > SLOW_STRIDE;
+            self.until_clock = if slow { 1 } else { CLOCK_EVERY };
+            self.last_clock = now;
+            due |= now - self.last_flush >= FLUSH_INTERVAL;
+        }
+        if due {
             self.flush_or_keep_error();
         }
     }

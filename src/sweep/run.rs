@@ -107,7 +107,7 @@ pub enum Ended {
 /// builds that point's graph, runs it and sends its row, so memory depends
 /// on the number of threads, not on the grid. Indices are taken in
 /// increasing order. When `stop()` holds (checked between runs and every
-/// 1024 cycles within one) the threads end and the runs in progress are
+/// 64 cycles within one) the threads end and the runs in progress are
 /// dropped. Overrides that fail are errors before anything runs
 /// ([`Grid::check`]).
 pub fn run_points(
@@ -214,7 +214,7 @@ fn row(
     };
     let mut result = Ok(());
     while sim.cycle() < sim.cycles() {
-        if sim.cycle() % 1024 == 0 && stop() {
+        if sim.cycle() % 64 == 0 && stop() {
             return None;
         }
         if let Err(f) = sim.step() {
