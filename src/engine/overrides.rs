@@ -1,6 +1,6 @@
 //! `--set BLOCK.PARAM=RON_VALUE`: changing any parameter of any block
 //! through serde, with no per-block code. The block is serialised into a
-//! tree of serde values ([`Node`], which keeps field and variant names), the
+//! tree of serde values (a `tree::Node`, which keeps field and variant names), the
 //! parameter's node replaced by the new value, and the block deserialised
 //! from the tree, so every check of a graph file applies to the new value
 //! as well, with no text round trip. A value the tree cannot take exactly
@@ -10,8 +10,8 @@
 
 use super::block::Block;
 use super::error::{LoadError, Problem, closest};
-use super::graph::Graph;
-use super::tree::{Node, from_node, to_node};
+use super::graph::{Graph, Node};
+use super::tree::{self, from_node, to_node};
 use serde::de::DeserializeSeed as _;
 
 impl Graph {
@@ -26,30 +26,62 @@ impl Graph {
     /// g.set("gain.k", "2.5").unwrap();
     /// assert!(g.set("gain.kk", "2.5").unwrap_err().to_string().contains("did you mean `k`?"));
     /// ```
+    ///
+    /// A path into a subsystem is dotted (`controller.deformation.lambda_a`);
+    /// `rates.NAME` sets the rate of block or subsystem `NAME` (unless the
+    /// graph has a block named `rates`).
     pub fn set(&mut self, path: &str, value: &str) -> Result<(), LoadError> {
         let file = self.source.file.clone();
+        self.set_within(path, "", path, value, &file)
+    }
+
+    /// [`Graph::set`] of `path` (what is left of `full` below `prefix`).
+    fn set_within(
+        &mut self,
+        full: &str,
+        prefix: &str,
+        path: &str,
+        value: &str,
+        file: &str,
+    ) -> Result<(), LoadError> {
         let err = |msg: String| {
-            LoadError::single(Problem::new(&file, format!("--set {path}={value}: {msg}")))
+            LoadError::single(Problem::new(file, format!("--set {full}={value}: {msg}")))
         };
         let Some((name, param)) = path.split_once('.') else {
             return Err(err("the path must be `block.param`".into()));
         };
+        if name == "rates" && self.node("rates").is_none() {
+            return self.set_rate(param, value).map_err(err);
+        }
+        let names: Vec<String> = self.blocks.iter().map(|b| b.name.clone()).collect();
         let Some(slot) = self.blocks.iter_mut().find(|b| b.name == name) else {
-            let names: Vec<&str> = self.blocks.iter().map(|b| b.name.as_str()).collect();
             let mut e = err(format!(
-                "unknown block `{name}` (the blocks are: {})",
+                "unknown block `{prefix}{name}` (the blocks{} are: {})",
+                if prefix.is_empty() {
+                    String::new()
+                } else {
+                    format!(" of subsystem `{}`", prefix.trim_end_matches('.'))
+                },
                 names.join(", ")
             ));
-            if let Some(c) = closest(name, names.iter().copied()) {
-                e.problems[0].help = Some(format!("did you mean `{c}`?"));
+            if let Some(c) = closest(name, names.iter().map(String::as_str)) {
+                e.problems[0].help = Some(format!("did you mean `{prefix}{c}`?"));
             }
             return Err(e);
         };
+        let target: &mut Box<dyn Block> = match &mut slot.node {
+            Node::Subsystem(sub) => {
+                let prefix = format!("{prefix}{name}.");
+                return sub.graph.set_within(full, &prefix, param, value, file);
+            }
+            Node::Block(b) => b,
+        };
+        let name = format!("{prefix}{name}");
         let new_value = match ron::from_str::<ron::Value>(value) {
             Ok(v) => v,
             Err(e) => return Err(err(format!("the value is not valid RON: {}", e.code))),
         };
-        let type_name = slot.block.typetag_name();
+        let type_name = target.typetag_name();
         let no_param = |(seg, keys): (String, Vec<String>)| {
             let mut e = err(format!(
                 "block `{name}` ({type_name}) has no parameter `{seg}`; its parameters are: {}",
@@ -68,28 +100,28 @@ impl Graph {
         // the block as a tree of serde values: the parameter is replaced in
         // it and the block deserialised from it, with no text in between
         let mut tree =
-            to_node(&slot.block).map_err(|e| err(format!("cannot serialise the block: {e}")))?;
-        let target = find(&mut tree, param).map_err(no_param)?;
-        if let Some(was) = node_shape(target) {
+            to_node(&*target).map_err(|e| err(format!("cannot serialise the block: {e}")))?;
+        let at = find(&mut tree, param).map_err(no_param)?;
+        if let Some(was) = node_shape(at) {
             let now = shape(&new_value);
             if was != now && !(was == "a number" && now == "an integer") {
-                let old = ron::to_string(&*target).unwrap_or_default();
+                let old = ron::to_string(&*at).unwrap_or_default();
                 return Err(err(format!(
                     "`{param}` of block `{name}` ({type_name}) takes {was} (it is `{old}`), got {now}"
                 )));
             }
-            if let Some(node) = convert(&new_value, target, Some(value)) {
-                *target = node;
+            if let Some(node) = convert(&new_value, at, Some(value)) {
+                *at = node;
                 let block: Box<dyn Block> =
                     from_node(std::marker::PhantomData::<Box<dyn Block>>, tree)
                         .map_err(bad_value)?;
-                slot.block = block;
+                *target = block;
                 return Ok(());
             }
         }
         // a value the tree cannot take exactly (a map, a name inside a
         // list, ...): patch the block's RON text instead
-        let mut text = ron::to_string(&slot.block)
+        let mut text = ron::to_string(&*target)
             .map_err(|e| err(format!("cannot serialise the block: {e}")))?;
         let (a, b) = value_span(&text, param).map_err(no_param)?;
         let old = text[a..b].to_string();
@@ -111,7 +143,26 @@ impl Graph {
                     .deserialize(&mut de)
                     .map_err(bad_value)
             })?;
-        slot.block = block;
+        *target = block;
+        Ok(())
+    }
+
+    /// Sets the rate of block or subsystem `name` to the integer `value`.
+    fn set_rate(&mut self, name: &str, value: &str) -> Result<(), String> {
+        let every: i64 = value.trim().parse().map_err(|_| {
+            format!("a rate is an integer number of base cycles (>= 1), got `{value}`")
+        })?;
+        if self.node(name).is_none() {
+            let names: Vec<&str> = self.blocks.iter().map(|b| b.name.as_str()).collect();
+            return Err(format!(
+                "rates: unknown block `{name}` (the blocks are: {})",
+                names.join(", ")
+            ));
+        }
+        match self.rates.iter_mut().find(|(n, _)| n == name) {
+            Some(r) => r.1 = every,
+            None => self.rates.push((name.to_string(), every)),
+        }
         Ok(())
     }
 }
@@ -119,8 +170,11 @@ impl Graph {
 /// The node at dotted `path` in `tree`, stepping through one-entry maps
 /// (type tags such as `{"Gain": (...)}`) transparently. On failure: the
 /// path segment not found and the names available there.
-fn find<'a>(tree: &'a mut Node, path: &str) -> Result<&'a mut Node, (String, Vec<String>)> {
-    let mut node = tree;
+fn find<'a>(
+    root: &'a mut tree::Node,
+    path: &str,
+) -> Result<&'a mut tree::Node, (String, Vec<String>)> {
+    let mut node = root;
     for seg in path.split('.') {
         loop {
             let names: Vec<String> = node.entries_mut().into_iter().map(|e| e.0).collect();
@@ -139,23 +193,23 @@ fn find<'a>(tree: &'a mut Node, path: &str) -> Result<&'a mut Node, (String, Vec
 }
 
 /// The value of entry `i` of a struct or a map.
-fn entry(node: &mut Node, i: usize) -> &mut Node {
+fn entry(node: &mut tree::Node, i: usize) -> &mut tree::Node {
     node.entries_mut().swap_remove(i).1
 }
 
 /// [`shape`] of the RON text of `n`, for the nodes the tree path sets (None:
 /// use the text path).
-fn node_shape(n: &Node) -> Option<&'static str> {
+fn node_shape(n: &tree::Node) -> Option<&'static str> {
     Some(match n {
-        Node::Bool(_) => "a boolean",
-        Node::I64(_) | Node::U64(_) => "an integer",
-        Node::F64(_) => "a number",
-        Node::Char(_) => "a character",
-        Node::Str(_) => "a string",
-        Node::None | Node::Some(_) => "an option",
-        Node::Unit | Node::UnitVariant(..) => "a name",
-        Node::Seq(_) => "a list",
-        Node::Struct(..) | Node::Map(_) => "a map or struct",
+        tree::Node::Bool(_) => "a boolean",
+        tree::Node::I64(_) | tree::Node::U64(_) => "an integer",
+        tree::Node::F64(_) => "a number",
+        tree::Node::Char(_) => "a character",
+        tree::Node::Str(_) => "a string",
+        tree::Node::None | tree::Node::Some(_) => "an option",
+        tree::Node::Unit | tree::Node::UnitVariant(..) => "a name",
+        tree::Node::Seq(_) => "a list",
+        tree::Node::Struct(..) | tree::Node::Map(_) => "a map or struct",
         _ => return None,
     })
 }
@@ -163,32 +217,34 @@ fn node_shape(n: &Node) -> Option<&'static str> {
 /// The RON value `v` as a node of the type of `template` (the parameter's
 /// current value); `raw` is its text at the top level (for a bare name).
 /// None when the tree cannot represent it exactly.
-fn convert(v: &ron::Value, template: &Node, raw: Option<&str>) -> Option<Node> {
+fn convert(v: &ron::Value, template: &tree::Node, raw: Option<&str>) -> Option<tree::Node> {
     use ron::{Number, Value};
     Some(match (v, template) {
-        (Value::Bool(b), _) => Node::Bool(*b),
-        (Value::Char(c), _) => Node::Char(*c),
-        (Value::String(s), _) => Node::Str(s.clone()),
-        (Value::Number(n), Node::F64(_)) => Node::F64(n.into_f64()),
-        (Value::Number(n), Node::I64(_) | Node::U64(_)) => match *n {
-            Number::I8(i) => Node::I64(i.into()),
-            Number::I16(i) => Node::I64(i.into()),
-            Number::I32(i) => Node::I64(i.into()),
-            Number::I64(i) => Node::I64(i),
-            Number::U8(u) => Node::U64(u.into()),
-            Number::U16(u) => Node::U64(u.into()),
-            Number::U32(u) => Node::U64(u.into()),
-            Number::U64(u) => Node::U64(u),
+        (Value::Bool(b), _) => tree::Node::Bool(*b),
+        (Value::Char(c), _) => tree::Node::Char(*c),
+        (Value::String(s), _) => tree::Node::Str(s.clone()),
+        (Value::Number(n), tree::Node::F64(_)) => tree::Node::F64(n.into_f64()),
+        (Value::Number(n), tree::Node::I64(_) | tree::Node::U64(_)) => match *n {
+            Number::I8(i) => tree::Node::I64(i.into()),
+            Number::I16(i) => tree::Node::I64(i.into()),
+            Number::I32(i) => tree::Node::I64(i.into()),
+            Number::I64(i) => tree::Node::I64(i),
+            Number::U8(u) => tree::Node::U64(u.into()),
+            Number::U16(u) => tree::Node::U64(u.into()),
+            Number::U32(u) => tree::Node::U64(u.into()),
+            Number::U64(u) => tree::Node::U64(u),
             _ => return None,
         },
-        (Value::Option(None), _) => Node::None,
-        (Value::Option(Some(x)), Node::Some(t)) => Node::Some(Box::new(convert(x, t, None)?)),
-        (Value::Seq(items), Node::Seq(t)) => {
+        (Value::Option(None), _) => tree::Node::None,
+        (Value::Option(Some(x)), tree::Node::Some(t)) => {
+            tree::Node::Some(Box::new(convert(x, t, None)?))
+        }
+        (Value::Seq(items), tree::Node::Seq(t)) => {
             if items.is_empty() {
-                Node::Seq(Vec::new())
+                tree::Node::Seq(Vec::new())
             } else {
                 let t = t.first()?;
-                Node::Seq(
+                tree::Node::Seq(
                     items
                         .iter()
                         .map(|x| convert(x, t, None))
@@ -196,14 +252,14 @@ fn convert(v: &ron::Value, template: &Node, raw: Option<&str>) -> Option<Node> {
                 )
             }
         }
-        (Value::Unit, Node::UnitVariant(..)) => {
+        (Value::Unit, tree::Node::UnitVariant(..)) => {
             let name = raw?.trim();
             if name.is_empty() || !name.chars().all(|c| c.is_alphanumeric() || c == '_') {
                 return None;
             }
-            Node::Str(name.to_string())
+            tree::Node::Str(name.to_string())
         }
-        (Value::Unit, Node::Unit) => Node::Unit,
+        (Value::Unit, tree::Node::Unit) => tree::Node::Unit,
         _ => return None,
     })
 }

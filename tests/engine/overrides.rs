@@ -93,7 +93,10 @@ fn set_through_the_tree_is_exact_for_every_block() {
         let mut g = Graph::load(&path).unwrap();
         for b in 0..g.blocks.len() {
             let name = g.blocks[b].name.clone();
-            let before = ron::to_string(&g.blocks[b].block).unwrap();
+            let Some(block) = g.block(&name) else {
+                continue; // a subsystem
+            };
+            let before = ron::to_string(&block).unwrap();
             let ron::Value::Map(tag) = ron::from_str::<ron::Value>(&before).unwrap() else {
                 panic!("{before}")
             };
@@ -113,7 +116,7 @@ fn set_through_the_tree_is_exact_for_every_block() {
                 let text = ron::to_string(&v).unwrap();
                 g.set(&format!("{name}.{k}"), &text)
                     .unwrap_or_else(|e| panic!("{}: {name}.{k}={text}: {e}", path.display()));
-                let after = ron::to_string(&g.blocks[b].block).unwrap();
+                let after = ron::to_string(&g.block(&name).unwrap()).unwrap();
                 assert_eq!(after, before, "{}: {name}.{k}", path.display());
                 checked += 1;
             }
