@@ -272,7 +272,7 @@ pub fn main(args: FiguresArgs) -> i32 {
             map: Some((x.into(), y.into(), "rms_error".into())),
             title: Some(title.into()),
             formats: &[Format::Png],
-            resume: false,
+            resume: super::resume::Resume::Auto,
         });
         if code != 0 {
             return code;

@@ -20,6 +20,17 @@ pub fn sweep_key(job: &Job<'_>) -> Result<String, String> {
     Ok(fingerprint(parts.iter().map(Vec::as_slice)))
 }
 
+/// What to do with the journal of an interrupted run.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Resume {
+    /// Refuse to start while one exists (`fpiac sweep` without `--resume`).
+    Off,
+    /// Continue from it (`--resume`); note when there is none.
+    On,
+    /// Continue from it if there is one, silently (`fpiac figures`).
+    Auto,
+}
+
 /// The command line to resume: this one with `--resume`.
 pub fn resume_command() -> String {
     let mut args: Vec<String> = std::env::args().collect();
@@ -46,10 +57,10 @@ pub fn open_journal(
     path: &Path,
     key: &str,
     header: &[String],
-    resume: bool,
+    resume: Resume,
 ) -> Result<(Journal, Vec<Vec<String>>), String> {
     let exists = path.exists();
-    if exists && !resume {
+    if exists && resume == Resume::Off {
         return Err(format!(
             "`{}` holds the finished runs of an interrupted sweep\n  help: add `--resume` to continue it, or delete the file to start over",
             path.display()
@@ -64,7 +75,7 @@ pub fn open_journal(
         );
         return Ok((j, rows));
     }
-    if resume {
+    if resume == Resume::On {
         eprintln!(
             "note: no journal `{}`: nothing to resume, running the whole sweep",
             path.display()

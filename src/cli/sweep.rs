@@ -4,7 +4,7 @@
 
 use super::interrupt;
 use super::progress::sweep_bar;
-use super::resume::{open_journal, resume_command, sweep_key};
+use super::resume::{Resume, open_journal, resume_command, sweep_key};
 use super::{EXIT_INPUT, GraphArgs, load_with};
 use clap::Subcommand;
 use fpiac::plot::Format;
@@ -106,8 +106,8 @@ pub struct Job<'a> {
     pub title: Option<String>,
     /// Formats of the map.
     pub formats: &'a [Format],
-    /// Continue from the journal (`--resume`).
-    pub resume: bool,
+    /// Whether to continue from the journal (`--resume`).
+    pub resume: Resume,
 }
 
 fn parse_map(text: &str, metric: &str) -> Result<(String, String, String), String> {
@@ -403,6 +403,6 @@ pub fn main(args: SweepArgs) -> i32 {
         map,
         title: None,
         formats: &[Format::Png, Format::Svg],
-        resume: args.resume,
+        resume: if args.resume { Resume::On } else { Resume::Off },
     })
 }
