@@ -3,21 +3,44 @@
 //! line that resumes.
 
 use super::sweep::Job;
+use fpiac::engine::{Graph, Node};
 use fpiac::sweep::{Journal, fingerprint};
 use std::path::Path;
 
-/// The key of a sweep in its journal: a hash of the graph file's bytes and
-/// of every option that changes the rows.
-pub fn sweep_key(job: &Job<'_>) -> Result<String, String> {
+/// The key of a sweep in its journal: a hash of the graph file's bytes, of
+/// the loaded graph (every block's parameters, subsystems' included, the
+/// wires and settings) and of every option that changes the rows.
+pub fn sweep_key(job: &Job<'_>, graph: &Graph) -> Result<String, String> {
     let g = &job.graph;
     let bytes = std::fs::read(&g.graph)
         .map_err(|e| format!("error: cannot read `{}`: {e}", g.graph.display()))?;
-    let mut parts: Vec<Vec<u8>> = vec![env!("CARGO_PKG_VERSION").into(), bytes];
+    let mut loaded = String::new();
+    describe(graph, &mut loaded);
+    let mut parts: Vec<Vec<u8>> = vec![env!("CARGO_PKG_VERSION").into(), bytes, loaded.into()];
     parts.extend(job.grid.iter().map(|a| format!("grid {a}").into_bytes()));
     parts.extend(g.set.iter().map(|a| format!("set {a}").into_bytes()));
     parts.push(format!("duration {:?} dt {:?}", g.duration, g.dt).into_bytes());
     parts.push(format!("settle {:?} shard {:?}", job.opts.settle, job.opts.shard).into_bytes());
     Ok(fingerprint(parts.iter().map(Vec::as_slice)))
+}
+
+/// What decides the rows in a graph, as text: blocks (in RON), subsystems
+/// (recursively), wires, rates, log, times.
+fn describe(g: &Graph, out: &mut String) {
+    use std::fmt::Write as _;
+    let _ = write!(
+        out,
+        "graph {} dt {:?} duration {:?} log {:?} bound {:?} rates {:?} wires {:?};",
+        g.name, g.dt, g.duration, g.log, g.divergence_bound, g.rates, g.wires
+    );
+    for b in &g.blocks {
+        let _ = write!(out, "block {}:", b.name);
+        match &b.node {
+            Node::Block(block) => out.push_str(&ron::to_string(block).unwrap_or_default()),
+            Node::Subsystem(sub) => describe(&sub.graph, out),
+        }
+        out.push(';');
+    }
 }
 
 /// What to do with the journal of an interrupted run.

@@ -158,7 +158,7 @@ pub fn run_job(job: &Job<'_>) -> i32 {
         None => "sweep.csv".to_string(),
     };
     let path = dir.join(file);
-    let key = match sweep_key(job) {
+    let key = match sweep_key(job, &graph) {
         Ok(k) => k,
         Err(m) => {
             eprintln!("{m}");
