@@ -89,18 +89,40 @@ fn each_termination_signal_stops_flushes_and_renames() {
 #[test]
 fn sigkill_leaves_complete_rows_at_most_a_second_old() {
     let out = temp_dir("kill");
-    let child = spawn_long_run(&out, &[]);
+    let mut child = spawn_long_run(&out, &[]);
+    let partial = partial_path(&out.join("signals.csv"));
     std::thread::sleep(Duration::from_millis(2500));
-    let mut child = child;
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
     assert!(!out.join("signals.csv").exists());
-    let partial = partial_path(&out.join("signals.csv"));
     let csv = std::fs::read_to_string(&partial).unwrap();
     assert!(csv.ends_with('\n'), "no torn last row");
     let rows = assert_complete_rows(&csv, 1);
     // at least the first second and a half is there (flushes each second)
     assert!(rows > 1000, "{rows} rows");
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn rare_rows_are_flushed_once_a_second() {
+    // one row in 1000: far less than the 1 MB buffer in a second, so only
+    // the clock flushes
+    let out = temp_dir("clock");
+    let mut child = spawn_long_run(&out, &["--log-every", "1000"]);
+    let partial = partial_path(&out.join("signals.csv"));
+    std::thread::sleep(Duration::from_millis(1300));
+    let mut sizes = Vec::new();
+    for _ in 0..3 {
+        sizes.push(std::fs::metadata(&partial).unwrap().len());
+        std::thread::sleep(Duration::from_millis(1200));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(sizes.windows(2).all(|w| w[1] > w[0]), "{sizes:?}");
+    assert!(*sizes.last().unwrap() < fpiac::engine::FLUSH_BYTES as u64);
+    let csv = std::fs::read_to_string(&partial).unwrap();
+    assert!(csv.ends_with('\n'));
+    assert_complete_rows(&csv, 1000);
     std::fs::remove_dir_all(&out).unwrap();
 }
 
