@@ -108,6 +108,7 @@ fn sigkill_at_random_moments_then_resume_gives_the_same_file() {
         assert!(!out.join("sweep.csv").exists());
         let done = assert_journal_is_a_subset(&journal, &table);
         assert!(done >= done_before, "a resume lost rows");
+        eprintln!("kill {kills}: {done} of 900 rows journaled");
         done_before = done;
     }
     let o = run(&out, &["--resume"]);
