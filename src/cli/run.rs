@@ -57,6 +57,7 @@ pub fn run(args: &RunArgs) -> i32 {
     if matches!(log, Some(LogChoice::All)) {
         graph.log = None;
     }
+    let mut panels = Vec::new();
     if plots {
         if matches!(log, Some(LogChoice::None)) {
             eprintln!("error: `--plots` needs recorded signals: drop `--log none`");
@@ -66,9 +67,12 @@ pub fn run(args: &RunArgs) -> i32 {
             eprintln!("error: `--plots` draws every cycle: drop `--log-every`");
             return EXIT_INPUT;
         }
-        if let Err(e) = super::plots::prepare(&mut graph) {
-            eprintln!("{e}");
-            return EXIT_INPUT;
+        match super::plots::prepare(&mut graph) {
+            Ok(p) => panels = p,
+            Err(e) => {
+                eprintln!("{e}");
+                return EXIT_INPUT;
+            }
         }
     }
     let mut sim = match graph.build() {
@@ -126,8 +130,7 @@ pub fn run(args: &RunArgs) -> i32 {
         None
     };
     if plots {
-        match fpiac::plot::write_panels(&graph.plots, sim.log(), &dir, &super::plots::FORMATS, None)
-        {
+        match fpiac::plot::write_panels(&panels, sim.log(), &dir, &super::plots::FORMATS, None) {
             Ok(files) => println!("plots: {} files in {}", files.len(), dir.display()),
             Err(e) => {
                 eprintln!("error: {}: {e}", graph.source.file);

@@ -13,6 +13,6 @@ mod table;
 pub use grid::{Axis, Grid, Shard, Values, format_number};
 pub use journal::{Journal, fingerprint, journal_path};
 pub use map::{MapSpec, render_map};
-pub use metrics::{METRIC_NAMES, MetricSignals, Metrics, MetricsSpec};
+pub use metrics::{METRIC_NAMES, MetricSignals, Metrics, MetricsSpec, metrics_of};
 pub use run::{Ended, SweepOptions, header, metric_signals, run, run_points, shard_len};
 pub use table::{SweepTable, complete_prefix, push_record};
