@@ -2,12 +2,17 @@
 //! `sweep.csv`, optionally a stability map; `fpiac sweep merge` joins the
 //! outputs of shards.
 
+use super::interrupt;
+use super::progress::sweep_bar;
+use super::resume::{Resume, open_journal, resume_command, sweep_key};
 use super::{EXIT_INPUT, GraphArgs, load_with};
 use clap::Subcommand;
 use fpiac::plot::Format;
-use fpiac::sweep::{Axis, Grid, MapSpec, Shard, SweepOptions, SweepTable, render_map};
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
+use fpiac::sweep::{
+    Axis, Ended, Grid, MapSpec, Shard, SweepOptions, SweepTable, header, journal_path, render_map,
+    run_points, shard_len,
+};
+use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -48,6 +53,10 @@ pub struct SweepArgs {
     /// Number of threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
+    /// Continue an interrupted sweep from its journal
+    /// (`<output>.journal`), with the same graph, grid and options.
+    #[arg(long)]
+    resume: bool,
     #[command(flatten)]
     map: MapArgs,
 }
@@ -97,19 +106,8 @@ pub struct Job<'a> {
     pub title: Option<String>,
     /// Formats of the map.
     pub formats: &'a [Format],
-}
-
-fn progress_bar() -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let pb = ProgressBar::new(0);
-    if let Ok(style) = ProgressStyle::with_template(
-        "{elapsed_precise} [{bar:40}] {pos}/{len} runs, {per_sec}, ETA {eta}",
-    ) {
-        pb.set_style(style.progress_chars("=> "));
-    }
-    pb
+    /// Whether to continue from the journal (`--resume`).
+    pub resume: Resume,
 }
 
 fn parse_map(text: &str, metric: &str) -> Result<(String, String, String), String> {
@@ -155,39 +153,104 @@ pub fn run_job(job: &Job<'_>) -> i32 {
         );
         return EXIT_INPUT;
     }
-    let pb = progress_bar();
-    let start = Instant::now();
-    let result = match job.threads {
-        Some(n) => match rayon::ThreadPoolBuilder::new().num_threads(n).build() {
-            Ok(pool) => pool.install(|| fpiac::sweep::run(&graph, &grid, &job.opts, &pb)),
-            Err(e) => {
-                eprintln!("error: --threads {n}: {e}");
-                return EXIT_INPUT;
-            }
-        },
-        None => fpiac::sweep::run(&graph, &grid, &job.opts, &pb),
-    };
-    pb.finish_and_clear();
-    let table = match result {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!("{e}");
-            return EXIT_INPUT;
-        }
-    };
-    let wall = start.elapsed().as_secs_f64();
     let file = match job.opts.shard {
         Some(s) => format!("sweep-shard-{}-of-{}.csv", s.index, s.count),
         None => "sweep.csv".to_string(),
     };
     let path = dir.join(file);
+    let key = match sweep_key(job, &graph) {
+        Ok(k) => k,
+        Err(m) => {
+            eprintln!("{m}");
+            return EXIT_INPUT;
+        }
+    };
+    let header = header(&grid);
+    let jpath = journal_path(&path);
+    let (mut journal, done) = match open_journal(&jpath, &key, &header, job.resume) {
+        Ok(j) => j,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_INPUT;
+        }
+    };
+    let done: HashSet<usize> = done
+        .iter()
+        .filter_map(|r| r.first().and_then(|i| i.parse().ok()))
+        .collect();
+    interrupt::install();
+    let total = shard_len(grid.len(), job.opts.shard);
+    let pb = sweep_bar(total as u64);
+    pb.set_position(done.len() as u64);
+    let threads = job.threads.unwrap_or_else(rayon::current_num_threads);
+    let start = Instant::now();
+    let mut write_error = None;
+    let mut stopped_runs = 0usize;
+    let mut finished = 0usize;
+    let status = header.iter().position(|h| h == "status").unwrap_or(0);
+    let ended = run_points(
+        &graph,
+        &grid,
+        &job.opts,
+        threads,
+        &|i| done.contains(&i),
+        &|| interrupt::received().is_some(),
+        |_, row| {
+            if write_error.is_none()
+                && let Err(e) = journal.append(&row)
+            {
+                write_error = Some(e);
+            }
+            if row[status] != "ok" {
+                stopped_runs += 1;
+            }
+            finished += 1;
+            pb.set_message(format!(
+                "{stopped_runs} stopped, {:.1} runs/s",
+                finished as f64 / start.elapsed().as_secs_f64()
+            ));
+            pb.inc(1);
+        },
+    );
+    pb.finish_and_clear();
+    let ended = match ended {
+        Ok(e) => e,
+        Err(e) => {
+            eprintln!("{e}");
+            return EXIT_INPUT;
+        }
+    };
+    if let Some(e) = write_error {
+        eprintln!("error: cannot write `{}`: {e}", jpath.display());
+        return EXIT_INPUT;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    if ended == Ended::Stopped {
+        let sig = interrupt::received().unwrap_or(libc::SIGINT);
+        let rows = journal.rows().map_or(0, |r| r.len());
+        eprintln!(
+            "interrupted by {} after {wall:.2} s: {rows} of {total} runs are done, kept in `{}`\n  resume with: {}",
+            interrupt::name(sig),
+            jpath.display(),
+            resume_command()
+        );
+        return interrupt::exit_code(sig);
+    }
+    let mut rows = match journal.rows() {
+        Ok(r) => r,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return EXIT_INPUT;
+        }
+    };
+    rows.sort_by_key(|r| r[0].parse::<usize>().unwrap_or(usize::MAX));
+    let table = SweepTable { header, rows };
     if let Err(e) = fpiac::engine::write_atomically(&path, table.to_csv().as_bytes()) {
         eprintln!("error: cannot write `{}`: {e}", path.display());
         return EXIT_INPUT;
     }
-    let status = table.column("status").unwrap_or(0);
+    let _ = std::fs::remove_file(&jpath);
     let ok = table.rows.iter().filter(|r| r[status] == "ok").count();
-    let threads = job.threads.unwrap_or_else(rayon::current_num_threads);
     println!(
         "{}: {} runs ({ok} ok, {} stopped or invalid) in {wall:.2} s wall on {threads} threads",
         graph.name,
@@ -340,5 +403,6 @@ pub fn main(args: SweepArgs) -> i32 {
         map,
         title: None,
         formats: &[Format::Png, Format::Svg],
+        resume: if args.resume { Resume::On } else { Resume::Off },
     })
 }

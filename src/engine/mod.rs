@@ -96,20 +96,23 @@ mod section;
 mod signal;
 mod simulation;
 mod source;
+mod stream;
 mod subsystem;
+mod tree;
 
 pub use block::{
     Block, BlockClone, BlockInfo, Cycle, Fault, ParamProblem, PortProblem, Setup, registered_blocks,
 };
 pub use error::{LoadError, Problem, closest};
 pub use graph::{Graph, NamedBlock, Node, Wire};
-pub use log::{SignalLog, write_atomically, write_number};
+pub use log::{Recorder, SignalLog, write_atomically, write_number};
 pub use port::{InputPort, Inputs, OutputPort, Outputs};
 pub use probe::Probe;
 pub use section::{SectionInfo, parse_section, registered_sections};
 pub use signal::{Kind, Signal};
 pub use simulation::{RunFault, Simulation, round_time};
 pub use source::Source;
+pub use stream::{FLUSH_BYTES, FLUSH_INTERVAL, StreamLog, partial_path};
 pub use subsystem::Subsystem;
 
 impl Graph {
