@@ -1,6 +1,7 @@
 //! Command-line parsing and the subcommands.
 
 mod blocks;
+mod dynamics;
 mod figures;
 mod interrupt;
 mod plots;
@@ -84,6 +85,8 @@ enum Command {
     },
     /// List every registered block type with its parameters and ports.
     Blocks,
+    /// Print a model's M(q) and h(q, qd) at one state as JSON.
+    Dynamics(dynamics::DynamicsArgs),
 }
 
 /// Loads the graph and applies `--set`, `--duration` and `--dt`.
@@ -167,6 +170,7 @@ pub fn main() -> i32 {
                 EXIT_INPUT
             }
         },
+        Command::Dynamics(args) => dynamics::main(args),
         Command::Blocks => {
             blocks::list();
             0

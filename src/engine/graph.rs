@@ -154,7 +154,8 @@ impl Graph {
                 Problem::new(&file, format!("cannot read the graph file: {e}")).with_help(hint),
             )
         })?;
-        Graph::from_ron(&text, &file)
+        let dir = path.parent().unwrap_or(Path::new(""));
+        crate::models::with_base_dir(dir, || Graph::from_ron(&text, &file))
     }
 
     /// Parses a graph from RON text; `file` names it in error messages.

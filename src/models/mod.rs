@@ -18,14 +18,22 @@
 //! - [`Arm3`]: the 3-DOF arm of Eq. 8 (Table 1).
 //! - [`CoupledSprings`]: the coupled non-linear springs of Eqs. 11-14 (Table 3).
 //! - [`PlanarArm`]: a serial planar arm of `N` links (for cost measurements).
+//! - [`Urdf`]: a robot described in URDF (fixed base, kinematic tree),
+//!   `M` by the composite-rigid-body algorithm and `h` by recursive
+//!   Newton-Euler ([`rigid_body`]).
 
 mod arm3;
 mod coupled_springs;
 mod planar_arm;
+pub mod rigid_body;
+pub mod urdf;
+mod workspace;
 
 pub use arm3::Arm3;
 pub use coupled_springs::{CoupledSprings, spring_force, spring_stiffness};
 pub use planar_arm::{LinkMass, PlanarArm};
+pub use urdf::{LinkOverride, Urdf, with_base_dir};
+pub use workspace::{MassAndBias, Workspace, WorkspaceData};
 
 use crate::engine::ParamProblem;
 use nalgebra::DMatrix;
@@ -107,6 +115,74 @@ pub trait Model: ModelClone + fmt::Debug + Send + Sync {
     /// and actuated coordinates can be solved for). Default: `q = 0`.
     fn reference_state(&self) -> Vec<f64> {
         vec![0.0; self.dof()]
+    }
+
+    /// The names of the coordinates, in order (a URDF model's movable
+    /// joints). Default: `q1`, `q2`, ... as in the paper.
+    fn coordinates(&self) -> Vec<String> {
+        (1..=self.dof()).map(|i| format!("q{i}")).collect()
+    }
+
+    /// A workspace for the `_in` evaluations below, made once by the block
+    /// that holds the model (Pinocchio's `Data`). Default: buffers for `M`
+    /// and `h` ([`MassAndBias`]).
+    fn workspace(&self) -> Workspace {
+        Workspace::new(MassAndBias::new(self.dof()))
+    }
+
+    /// [`Model::mass_and_bias`] using `workspace` (made by
+    /// [`Model::workspace`]) for scratch space, so that a model that needs
+    /// some (a rigid-body tree) does not allocate. Default:
+    /// [`Model::mass_and_bias`], bit for bit.
+    fn mass_and_bias_in(
+        &self,
+        workspace: &mut Workspace,
+        q: &[f64],
+        qd: &[f64],
+        m: &mut DMatrix<f64>,
+        h: &mut [f64],
+    ) -> Result<(), DomainError> {
+        let _ = workspace;
+        self.mass_and_bias(q, qd, m, h)
+    }
+
+    /// Whether [`Model::inverse_dynamics`] is cheaper than building `M`
+    /// and `h` (a recursive algorithm, `O(n)`); `InverseDynamics` then
+    /// calls it when every coordinate is prescribed. Default `false`.
+    fn recursive_inverse_dynamics(&self) -> bool {
+        false
+    }
+
+    /// Inverse dynamics: writes `tau = M(q) qdd + h(q, qd)` into `tau`
+    /// (`n` components). Default: `M` and `h` from
+    /// [`Model::mass_and_bias`] into the workspace's [`MassAndBias`]
+    /// buffers (temporary ones if it has none), then the product, summed
+    /// as `h_r + M_r0 qdd_0 + M_r1 qdd_1 + ...`.
+    fn inverse_dynamics(
+        &self,
+        workspace: &mut Workspace,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<(), DomainError> {
+        let mut temporary;
+        let b = match workspace.get_mut::<MassAndBias>() {
+            Some(b) => b,
+            None => {
+                temporary = MassAndBias::new(self.dof());
+                &mut temporary
+            }
+        };
+        self.mass_and_bias(q, qd, &mut b.m, &mut b.h)?;
+        for (r, t) in tau.iter_mut().enumerate() {
+            let mut s = b.h[r];
+            for (c, a) in qdd.iter().enumerate() {
+                s += b.m[(r, c)] * a;
+            }
+            *t = s;
+        }
+        Ok(())
     }
 }
 

@@ -7,7 +7,7 @@ use crate::engine::{
     Setup, Signal,
 };
 use crate::linalg::{LinearSolver, PIVOT_TOLERANCE, Singular, solve_fixed, solve_in_place};
-use crate::models::{Model, check_indices, check_model};
+use crate::models::{Model, Workspace, check_indices, check_model};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
@@ -81,6 +81,13 @@ pub struct InverseDynamics {
     /// Diagonal mass matrix and `P = A` as sets: the rows decouple.
     #[serde(skip)]
     decoupled: bool,
+    /// The model's scratch space ([`Model::workspace`]).
+    #[serde(skip)]
+    workspace: Workspace,
+    /// Every coordinate prescribed and the model has a recursive inverse
+    /// dynamics: `u` by [`Model::inverse_dynamics`], without `M`.
+    #[serde(skip)]
+    recursive: bool,
 }
 
 impl InverseDynamics {
@@ -98,6 +105,8 @@ impl InverseDynamics {
             x: Vec::new(),
             solver: LinearSolver::default(),
             decoupled: false,
+            workspace: Workspace::default(),
+            recursive: false,
         }
     }
 
@@ -110,6 +119,29 @@ impl InverseDynamics {
 }
 
 impl InverseDynamics {
+    /// Every coordinate prescribed (`P` a permutation of the coordinates,
+    /// `|A| = n`), by the model's recursive inverse dynamics:
+    /// `tau = M qdd + h` with `qdd[P_j] = qdd_P[j]`, then `u_j = tau[A_j]`
+    /// (what solving `-B u = -tau` gives).
+    fn recursive_output(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        qdd_p: &[f64],
+        y: &mut Outputs<'_>,
+    ) -> Result<(), Fault> {
+        for (&c, &v) in self.prescribed.iter().zip(qdd_p) {
+            self.x[c] = v;
+        }
+        self.model
+            .inverse_dynamics(&mut self.workspace, q, qd, &self.x, &mut self.h)
+            .map_err(|e| Fault::new(e.message))?;
+        for (u, &a) in y.get_mut(0).iter_mut().zip(&self.actuated) {
+            *u = self.h[a];
+        }
+        Ok(())
+    }
+
     /// The decoupled rows (diagonal `M`, `P = A`): `u_j = -x[A_j]` and
     /// `qdd_f = x[f] / M[f, f]`, with the pivot test of the elimination
     /// (the system matrix's largest entry is `max(1, M[f, f])`).
@@ -321,6 +353,8 @@ impl Block for InverseDynamics {
         p.sort_unstable();
         a.sort_unstable();
         self.decoupled = self.model.diagonal_mass() && p == a;
+        self.workspace = self.model.workspace();
+        self.recursive = self.free.is_empty() && self.model.recursive_inverse_dynamics();
         Ok(())
     }
 
@@ -336,8 +370,11 @@ impl Block for InverseDynamics {
             check_inputs("qd", qd)?;
             check_inputs("qdd", qdd_p)?;
         }
+        if self.recursive {
+            return self.recursive_output(q, qd, qdd_p, y);
+        }
         self.model
-            .mass_and_bias(q, qd, &mut self.m, &mut self.h)
+            .mass_and_bias_in(&mut self.workspace, q, qd, &mut self.m, &mut self.h)
             .map_err(|e| Fault::new(e.message))?;
         let n = self.h.len();
         let nf = self.free.len();

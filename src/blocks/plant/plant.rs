@@ -6,7 +6,7 @@ use crate::engine::{
     Setup, Signal,
 };
 use crate::linalg::LinearSolver;
-use crate::models::{Model, check_indices, check_model};
+use crate::models::{Model, Workspace, check_indices, check_model};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
@@ -74,6 +74,8 @@ pub struct Plant {
     dt: f64,
     #[serde(skip)]
     solver: LinearSolver,
+    #[serde(skip)]
+    workspace: Workspace,
 }
 
 impl Plant {
@@ -94,6 +96,7 @@ impl Plant {
             next_qd: Vec::new(),
             dt: 0.0,
             solver: LinearSolver::default(),
+            workspace: Workspace::default(),
         }
     }
 }
@@ -176,6 +179,7 @@ impl Block for Plant {
         } else {
             LinearSolver::new(n)
         };
+        self.workspace = self.model.workspace();
         self.reset();
         Ok(())
     }
@@ -204,7 +208,13 @@ impl Block for Plant {
         }
         // acc = B u - h
         self.model
-            .mass_and_bias(&self.q, &self.qd, &mut self.m, &mut self.acc)
+            .mass_and_bias_in(
+                &mut self.workspace,
+                &self.q,
+                &self.qd,
+                &mut self.m,
+                &mut self.acc,
+            )
             .map_err(|e| Fault::new(e.message))?;
         for a in self.acc.iter_mut() {
             *a = -*a;

@@ -1,0 +1,312 @@
+//! `Urdf`: a robot described in URDF, as a model.
+
+mod lines;
+mod load;
+
+use super::rigid_body::spatial::Vec3;
+use super::rigid_body::{RigidBodyTree, TreeData, crba, rnea};
+use super::{DomainError, Model, Workspace, check_finite, check_positive};
+use crate::engine::ParamProblem;
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// A fixed-base robot from a URDF file (SPEC §4.4 extended): `M(q)` by
+/// the composite-rigid-body algorithm and `h(q, qd)` (Coriolis,
+/// centrifugal and gravity terms) by recursive Newton-Euler, in
+/// spatial-vector form (Featherstone; [`crate::models::rigid_body`]), with
+///
+/// ```text
+/// M(q) qdd + h(q, qd) = tau
+/// ```
+///
+/// - Joints: `revolute` and `continuous` (one coordinate, the angle, rad),
+///   `prismatic` (m) and `fixed` (the child is merged into its parent).
+///   The coordinates are the movable joints in the order of the file
+///   ([`Model::coordinates`]; `fpiac dynamics` prints them).
+/// - Joint origins and axes, inertial origins (`xyz`, `rpy`) and full
+///   inertia tensors are used; `<dynamics>` damping and friction, limits,
+///   visuals and collisions are ignored; so are `<transmission>`,
+///   `<gazebo>` and `<ros2_control>` elements.
+/// - Load-time errors, naming the file's line: `floating`, `planar` and
+///   `spherical` joints, `<mimic>` joints, closed chains (a link that is
+///   the child of two joints), several root links, undefined links.
+///
+/// Parameters (`{"Urdf": (file: "robots/ur5.urdf")}`): `file` (relative to
+/// the graph or model file that names it; see [`with_base_dir`]),
+/// `gravity` (m/s^2 in the base frame, default `[0.0, 0.0, -9.81]`), and
+/// for an approximate model `mass_scale` (every link's mass and inertia
+/// tensor times this factor, default 1) and `links` (per link,
+/// `{"wrist_1_link": (mass: 1.6)}`: that link's mass in kg, instead of the
+/// scaled one; its inertia tensor is scaled by the same ratio, its centre
+/// of mass stays). No domain restriction.
+///
+/// Serialised with `file` resolved (so a graph re-read from its
+/// serialisation, by `--set` for instance, finds the same file).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(try_from = "UrdfSpec", into = "UrdfSpec")]
+pub struct Urdf {
+    spec: UrdfSpec,
+    tree: RigidBodyTree,
+    joints: Vec<String>,
+    links: Vec<String>,
+}
+
+/// A per-link change of an approximate model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkOverride {
+    /// The link's mass (kg).
+    pub mass: f64,
+}
+
+/// The parameters of [`Urdf`] as written in a graph file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct UrdfSpec {
+    file: String,
+    #[serde(default = "default_gravity")]
+    gravity: [f64; 3],
+    #[serde(default = "one")]
+    mass_scale: f64,
+    #[serde(default)]
+    links: BTreeMap<String, LinkOverride>,
+}
+
+fn default_gravity() -> [f64; 3] {
+    [0.0, 0.0, -9.81]
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+thread_local! {
+    static BASE_DIR: RefCell<Option<PathBuf>> = const { RefCell::new(None) };
+}
+
+/// Runs `f` (which deserialises a graph or a model) with relative URDF
+/// paths resolved against `dir`, the folder of the file being read;
+/// outside it they are relative to the working directory.
+pub fn with_base_dir<R>(dir: &Path, f: impl FnOnce() -> R) -> R {
+    let old = BASE_DIR.with(|b| b.replace(Some(dir.to_path_buf())));
+    struct Restore(Option<PathBuf>);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            let old = self.0.take();
+            BASE_DIR.with(|b| *b.borrow_mut() = old);
+        }
+    }
+    let _restore = Restore(old);
+    f()
+}
+
+impl TryFrom<UrdfSpec> for Urdf {
+    type Error = String;
+
+    fn try_from(mut spec: UrdfSpec) -> Result<Self, String> {
+        let base = BASE_DIR.with(|b| b.borrow().clone());
+        let path = match base {
+            Some(dir) if Path::new(&spec.file).is_relative() => dir.join(&spec.file),
+            _ => PathBuf::from(&spec.file),
+        };
+        spec.file = path.display().to_string();
+        Urdf::load(spec)
+    }
+}
+
+impl From<Urdf> for UrdfSpec {
+    fn from(u: Urdf) -> Self {
+        u.spec
+    }
+}
+
+impl Urdf {
+    /// Loads `file` (relative to the working directory) with gravity
+    /// `[0, 0, -9.81]` and its own masses.
+    pub fn from_file(file: impl AsRef<Path>) -> Result<Self, String> {
+        Urdf::load(UrdfSpec {
+            file: file.as_ref().display().to_string(),
+            gravity: default_gravity(),
+            mass_scale: 1.0,
+            links: BTreeMap::new(),
+        })
+    }
+
+    /// This model with gravity `g` (m/s^2, base frame).
+    pub fn with_gravity(self, g: [f64; 3]) -> Result<Self, String> {
+        Urdf::load(UrdfSpec {
+            gravity: g,
+            ..self.spec
+        })
+    }
+
+    /// This model with every link's mass times `s` and the masses of
+    /// `links` replaced (an approximate model).
+    pub fn perturbed(self, s: f64, links: &[(&str, f64)]) -> Result<Self, String> {
+        let links = links
+            .iter()
+            .map(|&(l, mass)| (l.to_string(), LinkOverride { mass }))
+            .collect();
+        Urdf::load(UrdfSpec {
+            mass_scale: s,
+            links,
+            ..self.spec
+        })
+    }
+
+    fn load(spec: UrdfSpec) -> Result<Self, String> {
+        let file = &spec.file;
+        let text = std::fs::read_to_string(file)
+            .map_err(|e| format!("cannot read the URDF file `{file}`: {e}"))?;
+        let robot = urdf_rs::read_from_string(&text)
+            .map_err(|e| format!("cannot parse the URDF file `{file}`: {e}"))?;
+        let masses = spec
+            .links
+            .iter()
+            .map(|(l, o)| (l.clone(), o.mass))
+            .collect();
+        let perturbation = load::Perturbation {
+            mass_scale: spec.mass_scale,
+            masses: &masses,
+        };
+        let loaded = load::build(&robot, &text, file, Vec3::from(spec.gravity), &perturbation)?;
+        Ok(Urdf {
+            spec,
+            tree: loaded.tree,
+            joints: loaded.joints,
+            links: loaded.links,
+        })
+    }
+
+    /// The kinematic tree (bodies, joints, inertias, gravity).
+    pub fn tree(&self) -> &RigidBodyTree {
+        &self.tree
+    }
+
+    /// The links of the file, in file order.
+    pub fn links(&self) -> &[String] {
+        &self.links
+    }
+
+    /// The resolved path of the URDF file.
+    pub fn file(&self) -> &str {
+        &self.spec.file
+    }
+
+    fn with_data<R>(&self, workspace: &mut Workspace, f: impl FnOnce(&mut TreeData) -> R) -> R {
+        match workspace.get_mut::<TreeData>() {
+            Some(d) if d.up.len() == self.tree.len() => f(d),
+            _ => f(&mut self.tree.data()),
+        }
+    }
+}
+
+#[typetag::serde]
+impl Model for Urdf {
+    fn dof(&self) -> usize {
+        self.tree.len()
+    }
+
+    fn check_parameters(&self) -> Vec<ParamProblem> {
+        let mut p = Vec::new();
+        check_positive(
+            "mass_scale",
+            self.spec.mass_scale,
+            "a factor on the masses",
+            &mut p,
+        );
+        for (i, g) in self.spec.gravity.iter().enumerate() {
+            check_finite(&format!("gravity[{i}]"), *g, &mut p);
+        }
+        for (link, o) in &self.spec.links {
+            if !self.links.contains(link) {
+                p.push(ParamProblem::new(
+                    "links",
+                    format!(
+                        "`{link}` is not a link of `{}`; its links are: {}",
+                        self.spec.file,
+                        self.links.join(", ")
+                    ),
+                ));
+            }
+            check_positive(&format!("links.{link}.mass"), o.mass, "a mass", &mut p);
+        }
+        if self.tree.is_empty() {
+            p.push(ParamProblem::new(
+                "file",
+                format!("`{}` has no movable joint", self.spec.file),
+            ));
+        }
+        p
+    }
+
+    fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
+        let mut d = self.tree.data();
+        self.tree.joint_transforms(q, &mut d);
+        crba(&self.tree, &mut d, m);
+        Ok(())
+    }
+
+    fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
+        let mut d = self.tree.data();
+        self.tree.joint_transforms(q, &mut d);
+        rnea(&self.tree, &mut d, qd, None, h);
+        Ok(())
+    }
+
+    fn coordinates(&self) -> Vec<String> {
+        self.joints.clone()
+    }
+
+    fn workspace(&self) -> Workspace {
+        Workspace::new(self.tree.data())
+    }
+
+    fn mass_and_bias_in(
+        &self,
+        workspace: &mut Workspace,
+        q: &[f64],
+        qd: &[f64],
+        m: &mut DMatrix<f64>,
+        h: &mut [f64],
+    ) -> Result<(), DomainError> {
+        self.with_data(workspace, |d| {
+            self.tree.joint_transforms(q, d);
+            rnea(&self.tree, d, qd, None, h);
+            crba(&self.tree, d, m);
+        });
+        Ok(())
+    }
+
+    fn mass_and_bias(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        m: &mut DMatrix<f64>,
+        h: &mut [f64],
+    ) -> Result<(), DomainError> {
+        self.mass_and_bias_in(&mut Workspace::default(), q, qd, m, h)
+    }
+
+    fn recursive_inverse_dynamics(&self) -> bool {
+        true
+    }
+
+    fn inverse_dynamics(
+        &self,
+        workspace: &mut Workspace,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<(), DomainError> {
+        self.with_data(workspace, |d| {
+            self.tree.joint_transforms(q, d);
+            rnea(&self.tree, d, qd, Some(qdd), tau);
+        });
+        Ok(())
+    }
+}
