@@ -44,12 +44,9 @@ fn evaluate(args: &DynamicsArgs) -> Result<String, Box<Problem>> {
     if !problems.is_empty() {
         let all: Vec<String> = problems
             .iter()
-            .map(|p| format!("parameter `{}` {}", p.param, p.message))
+            .map(|p| format!("parameter `{}`: {}", p.param, p.message))
             .collect();
-        return fail(Problem::new(
-            &file,
-            format!("the model's {}", all.join("; ")),
-        ));
+        return fail(Problem::new(&file, format!("model {}", all.join("; "))));
     }
     let n = model.dof();
     let names = model.coordinates();

@@ -126,10 +126,11 @@ pub fn build(
             ));
         }
         [a, b, ..] => {
+            let (a, b) = (&robot.links[*a].name, &robot.links[*b].name);
+            let line = link_line(text, b).map_or(String::new(), |l| format!(":{l}"));
             return Err(format!(
-                "{file}: links `{}` and `{}` are both children of no joint: fpiac needs one \
-                 tree (one root link, the fixed base)",
-                robot.links[*a].name, robot.links[*b].name
+                "{file}{line}: link `{b}` is the child of no joint, and neither is link `{a}`: \
+                 fpiac needs one tree (one root link, the fixed base)"
             ));
         }
     };

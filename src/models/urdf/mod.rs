@@ -109,12 +109,31 @@ impl TryFrom<UrdfSpec> for Urdf {
     fn try_from(mut spec: UrdfSpec) -> Result<Self, String> {
         let base = BASE_DIR.with(|b| b.borrow().clone());
         let path = match base {
-            Some(dir) if Path::new(&spec.file).is_relative() => dir.join(&spec.file),
+            Some(dir) if Path::new(&spec.file).is_relative() => tidy(&dir.join(&spec.file)),
             _ => PathBuf::from(&spec.file),
         };
         spec.file = path.display().to_string();
         Urdf::load(spec)
     }
+}
+
+/// `path` with `.` and `dir/..` steps removed (lexically), for readable
+/// messages: `graphs/../robots/ur5.urdf` is `robots/ur5.urdf`.
+fn tidy(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out = PathBuf::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir
+                if matches!(out.components().next_back(), Some(Component::Normal(_))) =>
+            {
+                out.pop();
+            }
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 impl From<Urdf> for UrdfSpec {
