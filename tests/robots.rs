@@ -1,0 +1,288 @@
+//! FPIAC on a real arm (the UR5 of `robots/ur5.urdf`, `graphs/ur5_*.ron`):
+//! golden files, the claims of `docs/ROBOTS.md` and its table.
+//!
+//! Golden files: every configuration is run, downsampled to every 50th
+//! cycle, and compared with `tests/golden/<name>.csv` column by column:
+//! `|actual - golden| <= abs + 1e-9 |golden|` with `abs` 1e-9 for
+//! coordinates, velocities and the rotation angle and 1e-6 for
+//! accelerations and forces (the pattern and tolerances of
+//! `tests/paper/golden.rs`: room for another platform's `sin` and `cos`,
+//! not for a change of the equations). `UPDATE_GOLDEN=1 cargo test --test
+//! robots` rewrites the files and `tests/golden/robots_table.md` (paste it
+//! into `docs/ROBOTS.md`; inspect the diffs).
+
+use fpiac::engine::{Graph, SignalLog};
+
+struct Config {
+    name: &'static str,
+    graph: &'static str,
+    set: &'static [&'static str],
+    /// What the table calls it.
+    label: &'static str,
+}
+
+const OFF: &str = "deformation.adaptive=false";
+
+const CONFIGS: &[Config] = &[
+    Config {
+        name: "robots_ur5_fpiac",
+        graph: "ur5_fpiac",
+        set: &[],
+        label: "UR5, fully actuated, FPIAC (adaptive)",
+    },
+    Config {
+        name: "robots_ur5_fpiac_nonadaptive",
+        graph: "ur5_fpiac",
+        set: &[OFF],
+        label: "UR5, fully actuated, wrong model alone (adaptive=false)",
+    },
+    Config {
+        name: "robots_ur5_fpiac_exact_model",
+        graph: "ur5_fpiac",
+        set: &["model.model.mass_scale=1.0", "model.model.links={}", OFF],
+        label: "UR5, fully actuated, exact model (adaptive=false)",
+    },
+    Config {
+        name: "robots_ur5_passive_wrist",
+        graph: "ur5_passive_wrist",
+        set: &[],
+        label: "UR5, wrist_1 passive, FPI (adaptive)",
+    },
+    Config {
+        name: "robots_ur5_passive_wrist_nonadaptive",
+        graph: "ur5_passive_wrist",
+        set: &[OFF],
+        label: "UR5, wrist_1 passive, wrong model alone (adaptive=false)",
+    },
+];
+
+const SIGNALS: &[&str] = &[
+    "nominal.q",
+    "plant.q",
+    "plant.qd",
+    "plant.qdd",
+    "model.u",
+    "desired.u",
+    "response.u",
+    "deformation.deformed",
+    "deformation.angle",
+];
+
+const STRIDE: usize = 50;
+
+fn run(c: &Config) -> SignalLog {
+    let mut g = Graph::load(format!("graphs/{}.ron", c.graph)).unwrap();
+    for s in c.set {
+        let (path, value) = s.split_once('=').unwrap();
+        g.set(path, value).unwrap();
+    }
+    let mut sim = g.build().unwrap();
+    sim.run().unwrap();
+    sim.log().clone()
+}
+
+fn tolerance(column: &str) -> f64 {
+    if column.starts_with("plant.qdd") || column.contains(".u[") || column.contains("deformed") {
+        1e-6
+    } else {
+        1e-9
+    }
+}
+
+type Table = (Vec<String>, Vec<Vec<f64>>);
+
+fn table(log: &SignalLog) -> Table {
+    let keep: Vec<usize> = log
+        .columns()
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| SIGNALS.iter().any(|s| c.starts_with(&format!("{s}["))))
+        .map(|(i, _)| i + 1)
+        .collect();
+    let mut header = vec!["t".to_string()];
+    header.extend(keep.iter().map(|&i| log.columns()[i - 1].clone()));
+    let rows = (0..log.rows())
+        .step_by(STRIDE)
+        .map(|r| {
+            let row = log.row(r);
+            std::iter::once(row[0])
+                .chain(keep.iter().map(|&i| row[i]))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+fn to_csv(t: &Table) -> String {
+    let mut s = t.0.join(",");
+    s.push('\n');
+    for r in &t.1 {
+        for (i, v) in r.iter().enumerate() {
+            if i > 0 {
+                s.push(',');
+            }
+            fpiac::engine::write_number(&mut s, *v);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+fn from_csv(text: &str) -> Table {
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+fn compare(golden: &Table, actual: &Table) -> Result<(), String> {
+    if golden.0 != actual.0 {
+        return Err(format!(
+            "columns differ:\n golden {:?}\n actual {:?}",
+            golden.0, actual.0
+        ));
+    }
+    if golden.1.len() != actual.1.len() {
+        return Err(format!(
+            "{} rows, golden has {}",
+            actual.1.len(),
+            golden.1.len()
+        ));
+    }
+    for (r, (g, a)) in golden.1.iter().zip(&actual.1).enumerate() {
+        for (c, (gv, av)) in g.iter().zip(a).enumerate() {
+            let name = &golden.0[c];
+            let tol = tolerance(name) + 1e-9 * gv.abs();
+            let within = (gv - av).abs() <= tol; // false for NaN too
+            if !within {
+                return Err(format!(
+                    "column {name}, row {r} (t = {}): {av} differs from the golden {gv} by more than {tol:e}",
+                    g[0]
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The tracking error `nominal - realised` of the task's coordinates over
+/// `5 s <= t < 10 s`: RMS over all coordinates and samples, and the
+/// largest absolute value.
+fn errors(log: &SignalLog) -> (f64, f64) {
+    let t = log.time();
+    let cols: Vec<&String> = log
+        .columns()
+        .iter()
+        .filter(|c| c.starts_with("tracking_error.y["))
+        .collect();
+    let (mut sum, mut count, mut max) = (0.0, 0usize, 0.0_f64);
+    for c in cols {
+        let v = log.column(c).unwrap();
+        for (t, e) in t.iter().zip(v) {
+            if *t >= 5.0 {
+                sum += e * e;
+                count += 1;
+                max = max.max(e.abs());
+            }
+        }
+    }
+    ((sum / count as f64).sqrt(), max)
+}
+
+/// The largest applied force.
+fn max_force(log: &SignalLog) -> f64 {
+    let port = if log.columns().iter().any(|c| c.starts_with("model.u[")) {
+        "model.u["
+    } else {
+        "deformation.deformed["
+    };
+    log.columns()
+        .iter()
+        .filter(|c| c.starts_with(port))
+        .flat_map(|c| log.column(c).unwrap().to_vec())
+        .fold(0.0, |m: f64, x| m.max(x.abs()))
+}
+
+#[test]
+fn every_configuration_matches_its_golden_file_and_the_docs_table() {
+    let update = std::env::var("UPDATE_GOLDEN").is_ok_and(|v| v == "1");
+    let mut rows = vec![
+        "| configuration | RMS error, 5-10 s (rad) | max error, 5-10 s (rad) | max torque (N m) |"
+            .to_string(),
+        "|---|---|---|---|".to_string(),
+    ];
+    let mut rms = Vec::new();
+    for c in CONFIGS {
+        let log = run(c);
+        let actual = table(&log);
+        let path = format!("tests/golden/{}.csv", c.name);
+        if update {
+            std::fs::write(&path, to_csv(&actual)).unwrap();
+        } else {
+            let text = std::fs::read_to_string(&path)
+                .unwrap_or_else(|e| panic!("{path}: {e}; UPDATE_GOLDEN=1 creates it"));
+            if let Err(e) = compare(&from_csv(&text), &actual) {
+                panic!("{}: {e}", c.name);
+            }
+        }
+        let (r, m) = errors(&log);
+        rms.push(r);
+        rows.push(format!(
+            "| {} | {:.2e} | {:.2e} | {:.1} |",
+            c.label,
+            r,
+            m,
+            max_force(&log)
+        ));
+    }
+    let text = rows.join("\n") + "\n";
+    if update {
+        std::fs::write("tests/golden/robots_table.md", &text).unwrap();
+    }
+    let docs = std::fs::read_to_string("docs/ROBOTS.md").unwrap();
+    assert!(
+        docs.contains(&text),
+        "docs/ROBOTS.md must contain the table the runs give:\n{text}"
+    );
+    // the claims of docs/ROBOTS.md: with the 20-50% mass errors the
+    // adaptive loop tracks at least 3 times better than the wrong model
+    // alone, within 10% of the exact model's error (fully actuated)
+    assert!(
+        rms[0] * 3.0 < rms[1],
+        "fully actuated: {} vs {}",
+        rms[0],
+        rms[1]
+    );
+    assert!(
+        rms[0] < rms[2] * 1.1,
+        "adaptive {} vs exact model {}",
+        rms[0],
+        rms[2]
+    );
+    assert!(
+        rms[3] * 3.0 < rms[4],
+        "passive wrist: {} vs {}",
+        rms[3],
+        rms[4]
+    );
+}
+
+#[test]
+fn a_perturbed_signal_fails_the_comparison() {
+    let log = run(&CONFIGS[0]);
+    let golden = table(&log);
+    assert_eq!(compare(&golden, &golden), Ok(()));
+    let u = golden.0.iter().position(|c| c == "model.u[1]").unwrap();
+    let mut bad = golden.clone();
+    bad.1[100][u] += 1e-5;
+    let e = compare(&golden, &bad).unwrap_err();
+    assert!(e.starts_with("column model.u[1], row 100 (t = 5): "), "{e}");
+    assert_eq!(from_csv(&to_csv(&golden)), golden);
+}
