@@ -34,7 +34,10 @@ use serde::{Deserialize, Serialize};
 /// what elimination gives; when the model's mass matrix is diagonal
 /// ([`Model::diagonal_mass`]) and `P = A` as sets, the equations decouple:
 /// `u_j = -rhs[A_j]` and `qdd_f = rhs[f] / M[f, f]`, again what elimination
-/// gives, bit for bit). A singular system (the actuated
+/// gives, bit for bit; when every coordinate is prescribed and the model
+/// has a recursive inverse dynamics ([`Model::recursive_inverse_dynamics`]:
+/// a URDF model), `u_j = tau[A_j]` with `tau = M qdd + h` from one
+/// Newton-Euler pass, `O(n)`, without building `M`). A singular system (the actuated
 /// forces cannot produce the prescribed accelerations), a domain error of
 /// the model or a non-finite input is a [`Fault`], never a `NaN`.
 ///
