@@ -286,3 +286,80 @@ fn a_perturbed_signal_fails_the_comparison() {
     assert!(e.starts_with("column model.u[1], row 100 (t = 5): "), "{e}");
     assert_eq!(from_csv(&to_csv(&golden)), golden);
 }
+
+/// `InverseDynamics` on a URDF model: fully prescribed it takes the
+/// recursive path (one RNEA pass), which gives `u = M qdd + h` permuted by
+/// `P` and `A`; with a free coordinate it solves the mixed system, whose
+/// solution satisfies `M qdd + h = B u`.
+#[test]
+fn inverse_dynamics_block_on_a_urdf_model() {
+    use fpiac::blocks::InverseDynamics;
+    use fpiac::engine::{Kind, Probe, Signal};
+    use fpiac::models::{Model, Urdf};
+    use nalgebra::DMatrix;
+    let u = Urdf::from_file("robots/ur5.urdf").unwrap();
+    let (q, qd) = (
+        [0.1, -1.2, 1.4, -1.6, -1.5, 0.3],
+        [0.5, -0.2, 0.3, 0.1, -0.4, 0.9],
+    );
+    let (mut m, mut h) = (DMatrix::zeros(6, 6), vec![0.0; 6]);
+    u.mass_and_bias(&q, &qd, &mut m, &mut h).unwrap();
+    let sig = |n, k| Signal::new(n, k);
+    // fully prescribed, in a permuted order
+    let p = vec![5, 0, 1, 2, 3, 4];
+    let a = vec![1, 2, 3, 4, 5, 0];
+    let block = InverseDynamics::new(Box::new(u.clone()), p.clone(), a.clone());
+    let inputs = [
+        sig(6, Kind::Position),
+        sig(6, Kind::Velocity),
+        sig(6, Kind::Acceleration),
+    ];
+    let mut probe = Probe::new(block, &inputs, 1e-3).unwrap();
+    let qdd_p = [1.0, -2.0, 0.5, 0.25, -0.75, 3.0];
+    let out = probe.output(&[&q, &qd, &qdd_p]).unwrap();
+    let mut qdd = [0.0; 6];
+    for (j, &c) in p.iter().enumerate() {
+        qdd[c] = qdd_p[j];
+    }
+    let tau: Vec<f64> = (0..6)
+        .map(|r| h[r] + (0..6).map(|c| m[(r, c)] * qdd[c]).sum::<f64>())
+        .collect();
+    for (j, &c) in a.iter().enumerate() {
+        assert!(
+            (out[0][j] - tau[c]).abs() <= 1e-12 * 100.0,
+            "{} vs {}",
+            out[0][j],
+            tau[c]
+        );
+    }
+    // the passive wrist: P = [0, 1, 3, 4, 5], A = [0, 1, 2, 4, 5]
+    let p = vec![0, 1, 3, 4, 5];
+    let a = vec![0, 1, 2, 4, 5];
+    let block = InverseDynamics::new(Box::new(u.clone()), p.clone(), a.clone());
+    let inputs = [
+        sig(6, Kind::Position),
+        sig(6, Kind::Velocity),
+        sig(5, Kind::Acceleration),
+    ];
+    let mut probe = Probe::new(block, &inputs, 1e-3).unwrap();
+    let qdd_p = [1.0, -2.0, 0.5, 0.25, -0.75];
+    let out = probe.output(&[&q, &qd, &qdd_p]).unwrap();
+    let mut qdd = [0.0; 6];
+    for (j, &c) in p.iter().enumerate() {
+        qdd[c] = qdd_p[j];
+    }
+    qdd[2] = out[1][0];
+    let mut force = [0.0; 6];
+    for (j, &c) in a.iter().enumerate() {
+        force[c] = out[0][j];
+    }
+    for r in 0..6 {
+        let lhs = h[r] + (0..6).map(|c| m[(r, c)] * qdd[c]).sum::<f64>();
+        assert!(
+            (lhs - force[r]).abs() <= 1e-10,
+            "row {r}: {lhs} vs {}",
+            force[r]
+        );
+    }
+    assert_eq!(force[3], 0.0, "the passive wrist gets no torque");
+}
