@@ -142,7 +142,7 @@ fn marginal_costs(base: &Graph) -> Vec<(String, f64)> {
         let copy = format!("{}_copy", b.name);
         g.blocks.push(fpiac::engine::NamedBlock {
             name: copy.clone(),
-            block: b.block.clone(),
+            node: b.node.clone(),
         });
         let prefix = format!("{}.", b.name);
         let extra: Vec<_> = base
@@ -188,6 +188,25 @@ fn main() {
             verdict(r <= 1.2)
         );
         rows.push(t);
+    }
+    // subsystems are flattened at build: the figures with their controller
+    // as a subsystem file cost what the flat figures cost
+    for (flat, composed) in [
+        ("fig13_springs_affine", "fig13"),
+        ("fig05_corrupted_arm", "fig05"),
+    ] {
+        let mut nested = fpiac::engine::Graph::load(format!(
+            "tests/engine/graphs/subsystems/{composed}_composed.ron"
+        ))
+        .unwrap()
+        .build()
+        .unwrap();
+        nested.set_recording(false);
+        let t = against(&mut nested, &mut figure(flat));
+        println!(
+            "{composed}: controller as a subsystem {:7.1} ns/cycle, flat {:7.1} ns/cycle, ratio {:.3}",
+            t[0], t[1], t[2]
+        );
     }
     // where the ratio goes: the same blocks without the engine, alternated
     // with the graph itself
