@@ -55,7 +55,9 @@ fn load_file(path: &Path, chain: &[Including]) -> Result<Graph, LoadError> {
             Problem::new(&file, format!("cannot read the graph file: {e}")).with_help(hint),
         )
     })?;
-    from_text(&text, &file, chain)
+    // URDF paths in the file are relative to its folder
+    let dir = path.parent().unwrap_or(Path::new(""));
+    crate::models::with_base_dir(dir, || from_text(&text, &file, chain))
 }
 
 fn from_text(text: &str, file: &str, chain: &[Including]) -> Result<Graph, LoadError> {
