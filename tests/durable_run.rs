@@ -108,7 +108,8 @@ fn rare_rows_are_flushed_once_a_second() {
     // one row in 1000: far less than the 1 MB buffer in a second, so only
     // the clock flushes
     let out = temp_dir("clock");
-    let mut child = spawn_long_run(&out, &["--log-every", "1000"]);
+    // 1e10 cycles: this cheap graph must not finish within the test
+    let mut child = spawn_long_run(&out, &["--log-every", "1000", "--duration", "1e7"]);
     let partial = partial_path(&out.join("signals.csv"));
     std::thread::sleep(Duration::from_millis(1300));
     let mut sizes = Vec::new();
