@@ -54,12 +54,11 @@ impl BlockIo {
     }
 
     /// Whether the block runs in base cycle `k`, and the cycle it sees then:
-    /// its own index `k / rate`, the time of `k`, and its period. `MULTI`
-    /// is false when every block of the graph has rate 1: then every block
-    /// runs, with no test.
+    /// its own index `k / rate`, the time of `k`, and its period. (A graph
+    /// whose blocks all have rate 1 never asks: every block runs.)
     #[inline(always)]
-    fn runs<const MULTI: bool>(&self, base: &Cycle) -> Option<Cycle> {
-        if !MULTI || self.rate == 1 {
+    fn runs(&self, base: &Cycle) -> Option<Cycle> {
+        if self.rate == 1 {
             Some(*base)
         } else if base.k % self.rate == 0 {
             Some(Cycle {
@@ -316,8 +315,17 @@ impl Simulation {
             let io = &mut self.io[b];
             // a block of rate N runs in cycles k % N == 0 and holds its
             // outputs (they stay in the signal buffer) in between
-            let Some(cycle) = io.runs::<MULTI>(&base) else {
-                continue;
+            let own;
+            let cycle = if MULTI {
+                match io.runs(&base) {
+                    Some(c) => {
+                        own = c;
+                        &own
+                    }
+                    None => continue,
+                }
+            } else {
+                &base
             };
             let (o0, o1) = io.out;
             let result = if io.out_buf.is_empty() {
@@ -326,11 +334,11 @@ impl Simulation {
                 let (out, hi) = rest.split_at_mut(o1 - o0);
                 let u = Inputs::split(lo, hi, o1, &io.in_ranges);
                 let mut y = Outputs::new(out, &io.out_ranges);
-                self.blocks[b].output(&cycle, &u, &mut y)
+                self.blocks[b].output(cycle, &u, &mut y)
             } else {
                 let u = Inputs::new(&self.signals, &io.in_ranges);
                 let mut y = Outputs::new(&mut io.out_buf, &io.out_ranges);
-                let r = self.blocks[b].output(&cycle, &u, &mut y);
+                let r = self.blocks[b].output(cycle, &u, &mut y);
                 self.signals[o0..o1].copy_from_slice(&io.out_buf);
                 r
             };
@@ -353,11 +361,20 @@ impl Simulation {
         }
         for &b in &self.stateful {
             let io = &self.io[b];
-            let Some(cycle) = io.runs::<MULTI>(&base) else {
-                continue;
+            let own;
+            let cycle = if MULTI {
+                match io.runs(&base) {
+                    Some(c) => {
+                        own = c;
+                        &own
+                    }
+                    None => continue,
+                }
+            } else {
+                &base
             };
             let u = Inputs::new(&self.signals, &io.in_ranges);
-            if let Err(f) = self.blocks[b].update(&cycle, &u) {
+            if let Err(f) = self.blocks[b].update(cycle, &u) {
                 return Err(self.fault(b, &base, f.message));
             }
         }
