@@ -1,19 +1,54 @@
-//! `fpiac blocks`: every registered block type, its parameters and ports.
+//! `fpiac blocks`: every registered block type, its parameters (with units
+//! and valid ranges) and ports.
 
-use fpiac::engine::registered_blocks;
+use fpiac::engine::{ParamInfo, registered_blocks};
+
+/// A value in RON on one line, with a space after each `:` and `,`
+/// (`{"Gain": (k: 2.0)}`), as a graph file would write it.
+pub(super) fn one_line<T: serde::Serialize + ?Sized>(v: &T) -> String {
+    let config = ron::ser::PrettyConfig::new()
+        .new_line("")
+        .indentor("")
+        .separator(" ")
+        .compact_arrays(true)
+        .compact_structs(true)
+        .compact_maps(true);
+    // `Some(Force)` written `Force`, as graph files (which enable
+    // implicit_some) write it, without the `#![enable(..)]` attribute
+    ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .to_string_pretty(v, config)
+        .unwrap_or_default()
+}
+
+/// Prints the parameter lines of a listing (or `none`).
+pub(super) fn print_params(params: &[ParamInfo]) {
+    if params.is_empty() {
+        println!("  parameters: none");
+        return;
+    }
+    println!("  parameters:");
+    for p in params {
+        println!("    {}", p.line());
+    }
+}
 
 /// Prints every registered block type.
 pub fn list() {
+    println!(
+        "Every block type, with its parameters (valid range [unit] (default): meaning), an example \
+         and the example's ports. Models (the `model` parameter) are listed by `fpiac models`."
+    );
     for info in registered_blocks() {
         let b = (info.example)();
+        println!();
         println!("{}: {}", info.name, info.summary);
-        let params = ron::to_string(&b)
-            .ok()
-            .and_then(|s| {
-                // {"Type":(params)} -> (params)
-                let start = s.find(':')? + 1;
-                Some(s[start..s.len() - 1].to_string())
-            })
+        print_params(info.params);
+        let text = one_line(&b);
+        // {"Type": (params)} -> (params)
+        let params = text
+            .split_once(": ")
+            .map(|(_, rest)| rest.strip_suffix('}').unwrap_or(rest).to_string())
             .unwrap_or_default();
         println!("  example: {params}");
         let ins: Vec<String> = b
@@ -34,7 +69,7 @@ pub fn list() {
                 let ty = p
                     .signal
                     .map_or("(as inputs)".to_string(), |s| s.to_string());
-                let ft = if p.feedthrough { "" } else { ", state" };
+                let ft = if p.feedthrough { "" } else { " (state)" };
                 format!("{}: {ty}{ft}", p.name)
             })
             .collect();
@@ -47,5 +82,8 @@ pub fn list() {
             }
         );
         println!("  outputs: {}", outs.join(", "));
+        if !info.ports.is_empty() {
+            println!("  ports depend on the parameters: {}", info.ports);
+        }
     }
 }

@@ -3,6 +3,7 @@
 mod blocks;
 mod figures;
 mod interrupt;
+mod models;
 mod plots;
 mod run;
 mod sweep;
@@ -84,6 +85,8 @@ enum Command {
     },
     /// List every registered block type with its parameters and ports.
     Blocks,
+    /// List every model type (`model:` of Plant, InverseDynamics) with its parameters.
+    Models,
 }
 
 /// Loads the graph and applies `--set`, `--duration` and `--dt`.
@@ -169,6 +172,10 @@ pub fn main() -> i32 {
         },
         Command::Blocks => {
             blocks::list();
+            0
+        }
+        Command::Models => {
+            models::list();
             0
         }
     }

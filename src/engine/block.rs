@@ -177,6 +177,67 @@ impl Clone for Box<dyn Block> {
     }
 }
 
+/// One parameter of a block or model type, as `fpiac blocks` and `fpiac
+/// models` list it: the single source of the listings' parameter facts (a
+/// test checks that every listed name is a field of the type's serialized
+/// example and the other way round).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ParamInfo {
+    /// The parameter's name in graph files.
+    pub name: &'static str,
+    /// Its unit (`"m"`, `"1/s"`, `"units of the signal"`), or `""` for a
+    /// number without one, a flag, an index or a choice.
+    pub unit: &'static str,
+    /// The valid values as the type's `check_parameters` enforces them,
+    /// written to follow the name: `"in [0, 1]"`, `"> 0"`, `"in 1..=16"`.
+    pub range: &'static str,
+    /// The value taken when the parameter is omitted (`None`: required).
+    pub default: Option<&'static str>,
+    /// What it means, in the paper's vocabulary.
+    pub meaning: &'static str,
+}
+
+impl ParamInfo {
+    /// A required parameter.
+    pub const fn new(
+        name: &'static str,
+        unit: &'static str,
+        range: &'static str,
+        meaning: &'static str,
+    ) -> Self {
+        ParamInfo {
+            name,
+            unit,
+            range,
+            default: None,
+            meaning,
+        }
+    }
+
+    /// The same parameter, optional with the given default.
+    pub const fn or(self, default: &'static str) -> Self {
+        ParamInfo {
+            default: Some(default),
+            ..self
+        }
+    }
+
+    /// One line of a listing: `lambda_a in [0, 1] (default 1): meaning`,
+    /// with the unit in brackets after the range when there is one.
+    pub fn line(&self) -> String {
+        let mut s = format!("{} {}", self.name, self.range);
+        if !self.unit.is_empty() {
+            s.push_str(&format!(" [{}]", self.unit));
+        }
+        if let Some(d) = self.default {
+            s.push_str(&format!(" (default {d})"));
+        }
+        s.push_str(": ");
+        s.push_str(self.meaning);
+        s
+    }
+}
+
 /// The registration of a block type, listed by `fpiac blocks`.
 ///
 /// Submitted with [`crate::register_block!`].
@@ -187,6 +248,11 @@ pub struct BlockInfo {
     pub summary: &'static str,
     /// A typical instance, to show parameters and ports.
     pub example: fn() -> Box<dyn Block>,
+    /// Every parameter, with its unit, valid range and meaning.
+    pub params: &'static [ParamInfo],
+    /// How the ports depend on the parameters (`""` when they do not): the
+    /// listing shows the example's ports only.
+    pub ports: &'static str,
 }
 
 inventory::collect!(BlockInfo);
@@ -199,15 +265,26 @@ pub fn registered_blocks() -> Vec<&'static BlockInfo> {
 }
 
 /// Registers a block type for `fpiac blocks`:
-/// `register_block!(Gain, "y = k u", || Box::new(Gain { k: 2.0 }))`.
+/// `register_block!(Gain, "y = k u", || Box::new(Gain { k: 2.0 }), params: [ParamInfo::new("k", "", "finite", "the factor")])`,
+/// with an optional `ports: "..."` after the parameters when the ports
+/// depend on them. The three-argument form lists no parameters (a test of
+/// the crate then fails for a block that has some).
 #[macro_export]
 macro_rules! register_block {
-    ($ty:ident, $summary:expr, $example:expr) => {
+    ($ty:ident, $summary:expr, $example:expr $(,)?) => {
+        $crate::register_block!($ty, $summary, $example, params: [], ports: "");
+    };
+    ($ty:ident, $summary:expr, $example:expr, params: [$($p:expr),* $(,)?] $(,)?) => {
+        $crate::register_block!($ty, $summary, $example, params: [$($p),*], ports: "");
+    };
+    ($ty:ident, $summary:expr, $example:expr, params: [$($p:expr),* $(,)?], ports: $ports:expr $(,)?) => {
         $crate::inventory::submit! {
             $crate::engine::BlockInfo {
                 name: stringify!($ty),
                 summary: $summary,
                 example: $example,
+                params: &[$($p),*],
+                ports: $ports,
             }
         }
     };

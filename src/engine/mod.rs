@@ -98,7 +98,8 @@ mod source;
 mod subsystem;
 
 pub use block::{
-    Block, BlockClone, BlockInfo, Cycle, Fault, ParamProblem, PortProblem, Setup, registered_blocks,
+    Block, BlockClone, BlockInfo, Cycle, Fault, ParamInfo, ParamProblem, PortProblem, Setup,
+    registered_blocks,
 };
 pub use error::{LoadError, Problem, closest};
 pub use graph::{Graph, NamedBlock, Node, Wire};

@@ -28,8 +28,19 @@ use serde::{Deserialize, Serialize};
 /// ```
 ///
 /// These are the Euler-Lagrange equations of the kinetic energy
-/// `qd^T M qd / 2` and the potential `m2 g L2 s2/2 + m3 g (L2 s2 + L3 s23/2)`.
-/// Coordinates in rad, forces in N m. The model has no domain restriction.
+/// `qd^T M qd / 2` and the potential `m2 g L2 s2/2 + m3 g (L2 s2 + L3 s23/2)`
+/// (each link's mass at its middle).
+///
+/// - Coordinates (rad): `q1` the rotation of the base about the vertical
+///   axis; `q2` the elevation of link 2 above the horizontal plane (up is
+///   positive); `q3` the angle of link 3 relative to link 2, so link 3's
+///   elevation is `q2 + q3`. `q = 0` is the arm stretched horizontally.
+///   Forces `Q1`, `Q2`, `Q3` are the joint torques (N m).
+/// - Gravity: `g` acts vertically downwards, towards negative elevations
+///   (`h2`, `h3` hold its torques; none on `q1`).
+/// - Parameters: `l2`, `l3` (m, > 0), `m2`, `m3` (kg, > 0), `theta` (kg m^2,
+///   > 0), `g` (m/s^2, finite).
+/// - No domain restriction.
 ///
 /// Serialised as `Arm3(l2, l3, m2, m3, g, theta)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -75,6 +86,23 @@ impl Arm3 {
         }
     }
 }
+
+crate::register_model!(
+    Arm3,
+    summary: "the 3-DOF arm of Eq. 8 (Table 1): a rotating base carrying two links in a vertical plane; M(q) qdd + h(q, qd) = Q",
+    coordinates: "q1 rotation of the base about the vertical axis; q2 elevation of link 2 above the horizontal (up positive); q3 angle of link 3 relative to link 2 (its elevation is q2 + q3); all rad, q = 0 stretched horizontally; forces Q1..Q3 are joint torques (N m)",
+    gravity: "vertically down, towards negative elevations: it acts on q2 and q3, not on q1",
+    domain: "no restriction",
+    params: [
+        crate::engine::ParamInfo::new("l2", "m", "> 0 (finite)", "`L2`, length of link 2 (its mass at mid-length)"),
+        crate::engine::ParamInfo::new("l3", "m", "> 0 (finite)", "`L3`, length of link 3 (its mass at mid-length)"),
+        crate::engine::ParamInfo::new("m2", "kg", "> 0 (finite)", "`m2`, mass of link 2"),
+        crate::engine::ParamInfo::new("m3", "kg", "> 0 (finite)", "`m3`, mass of link 3"),
+        crate::engine::ParamInfo::new("g", "m/s^2", "finite", "gravitational acceleration"),
+        crate::engine::ParamInfo::new("theta", "kg m^2", "> 0 (finite)", "`Theta`, moment of inertia of the base about the vertical axis"),
+    ],
+    example: || Box::new(Arm3::exact()),
+);
 
 #[typetag::serde]
 impl Model for Arm3 {

@@ -54,9 +54,14 @@ pub fn spring_stiffness(k: f64, rest: f64, x: f64) -> f64 {
 /// Eq. 13, `m2 qddd2 = F2x (qd2 - qd1) + F2y (qdd2 - qdd1)` with
 /// `F2x` = [`CoupledSprings::f2x`] and `F2y` = [`CoupledSprings::f2y`].
 ///
-/// Domain: both spring lengths must be positive; `h` at a length `<= 0` is a
-/// [`DomainError`] naming the spring and its length. Coordinates in m,
-/// forces in N.
+/// - Coordinates (m): `q1`, `q2` the positions of mass 1 and mass 2 below the
+///   ceiling (down is positive); the spring lengths are `q1` and `q2 - q1`.
+///   Forces in N (`Q1` on mass 1).
+/// - Gravity: `+g` along `q`, downwards (towards larger `q`).
+/// - Parameters: `l1`, `l2` (rest lengths, m, > 0), `m1`, `m2` (kg, > 0),
+///   `k1`, `k2` (N/m, > 0), `b1`, `b2` (N s/m, >= 0), `g` (m/s^2, finite).
+/// - Domain: both spring lengths must be positive; `h` at a length `<= 0` is
+///   a [`DomainError`] naming the spring and its length.
 ///
 /// Serialised as `CoupledSprings(l1, l2, m1, m2, k1, k2, b1, b2, g)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -192,6 +197,26 @@ impl CoupledSprings {
         -self.b2
     }
 }
+
+crate::register_model!(
+    CoupledSprings,
+    summary: "two masses hanging on two non-linear springs, Eqs. 11-14 (Table 3): diag(m1, m2) qdd + h(q, qd) = [Q1, Q2]; the paper actuates q1 only",
+    coordinates: "q1, q2 positions of mass 1 and mass 2 below the ceiling (m, down positive); spring 1 has length q1, spring 2 length q2 - q1; forces in N",
+    gravity: "+g along q: downwards, towards larger q1 and q2",
+    domain: "both spring lengths positive: q1 > 0 and q2 - q1 > 0 (the logarithmic spring of Eq. 11 is undefined otherwise); q0 must be inside",
+    params: [
+        crate::engine::ParamInfo::new("l1", "m", "> 0 (finite)", "`L1`, rest length of spring 1"),
+        crate::engine::ParamInfo::new("l2", "m", "> 0 (finite)", "`L2`, rest length of spring 2"),
+        crate::engine::ParamInfo::new("m1", "kg", "> 0 (finite)", "`m1`, mass 1"),
+        crate::engine::ParamInfo::new("m2", "kg", "> 0 (finite)", "`m2`, mass 2"),
+        crate::engine::ParamInfo::new("k1", "N/m", "> 0 (finite)", "`k1`, stiffness of spring 1 (linear when stretched, logarithmic when compressed)"),
+        crate::engine::ParamInfo::new("k2", "N/m", "> 0 (finite)", "`k2`, stiffness of spring 2"),
+        crate::engine::ParamInfo::new("b1", "N s/m", ">= 0 (finite)", "`b1`, damping of spring 1"),
+        crate::engine::ParamInfo::new("b2", "N s/m", ">= 0 (finite)", "`b2`, damping of spring 2 (SpringsJerkInverse needs b2 != 0)"),
+        crate::engine::ParamInfo::new("g", "m/s^2", "finite", "gravitational acceleration"),
+    ],
+    example: || Box::new(CoupledSprings::exact()),
+);
 
 #[typetag::serde]
 impl Model for CoupledSprings {

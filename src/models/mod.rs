@@ -13,7 +13,9 @@
 //! `Box<dyn Model>` in graph files, externally tagged with `typetag`:
 //! `model: {"Arm3": (l2: 1.0, l3: 2.0, m2: 10.0, m3: 20.0, g: 9.81, theta: 50.0)}`.
 //! A crate outside fpiac adds a model by implementing [`Model`] with
-//! `#[typetag::serde]`.
+//! `#[typetag::serde]`, and lists it in `fpiac models` with
+//! [`crate::register_model!`] (parameters with units and valid ranges,
+//! coordinates, gravity, an example).
 //!
 //! - [`Arm3`]: the 3-DOF arm of Eq. 8 (Table 1).
 //! - [`CoupledSprings`]: the coupled non-linear springs of Eqs. 11-14 (Table 3).
@@ -22,10 +24,12 @@
 mod arm3;
 mod coupled_springs;
 mod planar_arm;
+mod registry;
 
 pub use arm3::Arm3;
 pub use coupled_springs::{CoupledSprings, spring_force, spring_stiffness};
 pub use planar_arm::{LinkMass, PlanarArm};
+pub use registry::{ModelInfo, registered_models};
 
 use crate::engine::ParamProblem;
 use nalgebra::DMatrix;

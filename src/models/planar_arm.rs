@@ -25,6 +25,19 @@ fn default_link_mass() -> LinkMass {
 /// 0 relative to the horizontal), so the absolute angle of link `i` is
 /// `phi_i = q_0 + ... + q_i`; gravity `g` points down.
 ///
+/// - Coordinates (rad, counter-clockwise positive; 0-based `q_0 .. q_{N-1}`
+///   in graph files): `q = 0` is the arm stretched horizontally, `q_0 = pi/2`
+///   points link 0 straight up. Forces are joint torques (N m), torque `i`
+///   acting between link `i - 1` (the base for `i = 0`) and link `i`.
+/// - Gravity: `g` acts downwards in the plane, towards `phi = -pi/2`
+///   (`V` grows with `sin phi_i`).
+/// - Parameters: `lengths` (m, each > 0, at least one: the number of links
+///   is `N`), `masses` (kg, each > 0, one per link), `g` (m/s^2, finite),
+///   `link_mass` (`Point`: the link's mass at its far end, no inertia about
+///   it; `Rod`: a uniform thin rod, mass at mid-length with inertia
+///   `m l^2/12`; default `Point`).
+/// - No domain restriction.
+///
 /// With `a_ki` the lever of link `i` for the mass of link `k`
 /// (`a_ki = l_i` for `i < k`; `a_kk = c l_k` with `c = 1` for point masses,
 /// `1/2` for rods; 0 for `i > k`), `C_ij = sum_k m_k a_ki a_kj`,
@@ -107,6 +120,21 @@ impl PlanarArm {
         v
     }
 }
+
+crate::register_model!(
+    PlanarArm,
+    summary: "a serial arm of N revolute joints in a vertical plane (SPEC 4.4 extended): M(q) qdd + h(q, qd) = tau, N = lengths.len()",
+    coordinates: "q_i (rad, i = 0..N-1) the angle of link i relative to link i-1, q_0 relative to the horizontal, counter-clockwise positive; the absolute angle of link i is phi_i = q_0 + ... + q_i; q = 0 is the arm stretched horizontally; forces are joint torques (N m)",
+    gravity: "downwards in the plane, towards phi = -pi/2 (q_0 = pi/2 with the other q_i = 0 is the arm pointing straight up)",
+    domain: "no restriction",
+    params: [
+        crate::engine::ParamInfo::new("lengths", "m", "at least one, each > 0 (finite)", "`l_i`, one per link: their number is the number of links N"),
+        crate::engine::ParamInfo::new("masses", "kg", "one per link, each > 0 (finite)", "`m_i`, the mass of each link"),
+        crate::engine::ParamInfo::new("g", "m/s^2", "finite", "gravitational acceleration"),
+        crate::engine::ParamInfo::new("link_mass", "", "Point or Rod", "where a link's mass is: Point = at the link's far end (the next joint), no inertia of its own; Rod = a uniform thin rod, centre of mass at mid-length, inertia m l^2/12 about it").or("Point"),
+    ],
+    example: || Box::new(PlanarArm::uniform(2, 0.5, 1.0, 9.81, LinkMass::Rod)),
+);
 
 #[typetag::serde]
 impl Model for PlanarArm {

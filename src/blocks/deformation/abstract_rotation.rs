@@ -330,5 +330,11 @@ impl Block for AbstractRotation {
 crate::register_block!(
     AbstractRotation,
     "Fig. 2: abstract rotation of aug(previous) by lambda_a times the angle from aug(response) to aug(desired) (SPEC 4.7)",
-    || Box::new(AbstractRotation::new(1e6, 0.9))
+    || Box::new(AbstractRotation::new(1e6, 0.9)),
+    params: [
+        crate::engine::ParamInfo::new("r_a", "units of the signal", "> 0 (finite), above the norms of `desired`, `previous` and `response` at run time", "`R_a`, the radius of the augmentation"),
+        crate::engine::ParamInfo::new("lambda_a", "", "in [0, 1]", "`lambda_a`, the fraction of the angle `phi` rotated per cycle"),
+        crate::engine::ParamInfo::new("adaptive", "", "true or false", "whether the law deforms (`false`: `deformed = desired`, `angle = 0`)").or("true"),
+        crate::engine::ParamInfo::new("warmup", "cycles", ">= 0 (an integer)", "cycles k < warmup pass `desired` through with `angle = 0`").or("1"),
+    ]
 );

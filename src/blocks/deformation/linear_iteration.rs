@@ -88,5 +88,10 @@ impl Block for LinearIteration {
 crate::register_block!(
     LinearIteration,
     "Eq. 5: deformed = previous + alpha (desired - response) (SPEC 4.7)",
-    || Box::new(LinearIteration::new(0.9))
+    || Box::new(LinearIteration::new(0.9)),
+    params: [
+        crate::engine::ParamInfo::new("alpha", "", "finite", "step `alpha` of `previous + alpha (desired - response)` (Eq. 5)"),
+        crate::engine::ParamInfo::new("adaptive", "", "true or false", "whether the law deforms (`false`: `deformed = desired`, `angle = 0`)").or("true"),
+        crate::engine::ParamInfo::new("warmup", "cycles", ">= 0 (an integer)", "cycles k < warmup pass `desired` through with `angle = 0`").or("1"),
+    ]
 );

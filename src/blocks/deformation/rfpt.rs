@@ -124,5 +124,12 @@ impl Block for Rfpt {
 crate::register_block!(
     Rfpt,
     "robust fixed point transformation of the 2009 FPIAC, ref. [16] (SPEC 4.7)",
-    || Box::new(Rfpt::new(-1e4, 1.0, 1e-4))
+    || Box::new(Rfpt::new(-1e4, 1.0, 1e-4)),
+    params: [
+        crate::engine::ParamInfo::new("k_c", "units of the signal", "finite", "`K_c`"),
+        crate::engine::ParamInfo::new("b_c", "", "finite", "`B_c`"),
+        crate::engine::ParamInfo::new("a_c", "1/units of the signal", "finite", "`A_c`"),
+        crate::engine::ParamInfo::new("adaptive", "", "true or false", "whether the law deforms (`false`: `deformed = desired`, `angle = 0`)").or("true"),
+        crate::engine::ParamInfo::new("warmup", "cycles", ">= 0 (an integer)", "cycles k < warmup pass `desired` through with `angle = 0`").or("1"),
+    ]
 );

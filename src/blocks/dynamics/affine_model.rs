@@ -65,5 +65,9 @@ impl Block for AffineModel {
 crate::register_block!(
     AffineModel,
     "Eq. 15: u = a * desired + b (SPEC 4.6; Fig. 13)",
-    || Box::new(AffineModel::new(7.0, -15.0))
+    || Box::new(AffineModel::new(7.0, -15.0)),
+    params: [
+        crate::engine::ParamInfo::new("a", "N per unit of `desired`", "finite", "slope `A` (Fig. 13: 7, 5 or 0.4)"),
+        crate::engine::ParamInfo::new("b", "N", "finite", "offset `B` (Fig. 13: -15 N)"),
+    ]
 );

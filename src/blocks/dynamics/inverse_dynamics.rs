@@ -385,5 +385,11 @@ crate::register_block!(
         Box::new(crate::models::Arm3::approximate()),
         vec![0, 2],
         vec![0, 1],
-    ))
+    )),
+    params: [
+        crate::engine::ParamInfo::new("model", "", "a valid model (see `fpiac models`)", "the model `M(q) qdd + h = B u`, tagged: `{\"Arm3\": (...)}`, usually with approximate parameters"),
+        crate::engine::ParamInfo::new("prescribed", "", "at least one, distinct, each below the model's dof (0-based)", "`P`, the coordinates whose accelerations are given"),
+        crate::engine::ParamInfo::new("actuated", "", "distinct, each below the model's dof (0-based), as many as `prescribed`, and able to produce the prescribed accelerations", "`A`, the coordinates the forces act on"),
+    ],
+    ports: "`q` and `qd` have the model's dof `n`; `qdd` has `prescribed.len()` components; `u` has `actuated.len()`; `qdd_free` (`n - prescribed.len()`) exists only when some coordinate is not prescribed"
 );

@@ -109,5 +109,8 @@ impl Block for SpringsJerkInverse {
 crate::register_block!(
     SpringsJerkInverse,
     "Eq. 19: Q1 from the jerk of q2 with the springs model (SPEC 4.6; Fig. 26)",
-    || Box::new(SpringsJerkInverse::new(CoupledSprings::approximate()))
+    || Box::new(SpringsJerkInverse::new(CoupledSprings::approximate())),
+    params: [
+        crate::engine::ParamInfo::new("model", "", "valid CoupledSprings parameters without a type tag (see `fpiac models`), with b2 != 0", "the springs' approximate parameters: `model: (l1: 0.8, l2: 1.3, ...)`"),
+    ]
 );

@@ -328,5 +328,10 @@ impl Block for Kinematic {
 crate::register_block!(
     Kinematic,
     "Eqs. 9a, 9b, 16: desired = q_N^(r) + sum_i c_i e^(b+i) from prod_i (s + lambda_i) (SPEC 4.3)",
-    || Box::new(Kinematic::eq9b(6.0))
+    || Box::new(Kinematic::eq9b(6.0)),
+    params: [
+        crate::engine::ParamInfo::new("poles", "1/s", "at least one, each > 0 (finite); 2 to 4 poles for base Integral, 1 to 3 for Error, 1 or 2 for Derivative (r = b + m in 1..=3)", "the poles `lambda_i` of `prod_i (lambda_i + d/dt) base = 0`"),
+        crate::engine::ParamInfo::new("base", "", "Integral, Error or Derivative", "the signal the error dynamics act on: `e_int` (b = -1), `e` (b = 0) or `e'` (b = 1)"),
+    ],
+    ports: "with `m` poles and base order `b` the output `desired` is derivative `r = b + m`; the inputs are `nominal_q` .. up to the nominal `r`-th derivative and the measured `q` .. up to derivative `r - 1`, starting at derivative `max(b, 0)` (base Integral or Error: from `q`; Derivative: from `qd`)"
 );

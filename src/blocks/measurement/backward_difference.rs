@@ -71,5 +71,7 @@ impl Block for BackwardDifference {
 crate::register_block!(
     BackwardDifference,
     "y(k) = (u(k) - u(k-1))/dt, y(0) = 0 (SPEC 4.2)",
-    || Box::new(BackwardDifference::default())
+    || Box::new(BackwardDifference::default()),
+    params: [
+    ]
 );

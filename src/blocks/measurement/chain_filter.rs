@@ -241,5 +241,11 @@ impl Block for ChainFilter {
 crate::register_block!(
     ChainFilter,
     "Eqs. 10, 17: (lambda + d/dt)^n q_s = lambda^n q_o, Euler-discretised (SPEC 4.2)",
-    || Box::new(ChainFilter::new(4, 1000.0, vec![1.0, 2.5]))
+    || Box::new(ChainFilter::new(4, 1000.0, vec![1.0, 2.5])),
+    params: [
+        crate::engine::ParamInfo::new("order", "", "in 1..=16", "order `n` of the chain (the paper: 3 for the arm, Eq. 10; 4 for the springs, Eq. 17)"),
+        crate::engine::ParamInfo::new("lambda", "1/s", "> 0 (finite)", "cut-off `lambda`; `lambda dt = 1` settles exactly in `n` cycles"),
+        crate::engine::ParamInfo::new("initial", "units of the signal", "at least one component, each finite", "`q(0)` per component (the derivatives start at 0); its length is the dimension of `u`"),
+    ],
+    ports: "the outputs are `q`, `qd`, `qdd`, `qddd`, then `q4` .. (`order` in all); `u` has the dimension of `initial`"
 );

@@ -111,5 +111,9 @@ impl Block for GaussianNoise {
 crate::register_block!(
     GaussianNoise,
     "measurement noise y = u + N(0, sigma^2), seeded and portable (SPEC 4.2)",
-    || Box::new(GaussianNoise::new(1e-5, 1))
+    || Box::new(GaussianNoise::new(1e-5, 1)),
+    params: [
+        crate::engine::ParamInfo::new("sigma", "units of the signal", ">= 0 (finite)", "standard deviation; 0 passes `u` through exactly"),
+        crate::engine::ParamInfo::new("seed", "", "any u64", "seed of the portable generator").or("1"),
+    ]
 );

@@ -283,5 +283,14 @@ crate::register_block!(
         vec![0],
         vec![1.0, 2.5],
         vec![0.0, 0.0],
-    ))
+    )),
+    params: [
+        crate::engine::ParamInfo::new("model", "", "a valid model (see `fpiac models`)", "the model with its exact parameters, tagged: `{\"CoupledSprings\": (...)}`"),
+        crate::engine::ParamInfo::new("actuated", "", "distinct, each below the model's dof (0-based); may be empty", "the coordinates the components of `u` act on, in order"),
+        crate::engine::ParamInfo::new("q0", "m or rad", "one finite value per coordinate, inside the model's domain", "initial coordinates `q(0)`"),
+        crate::engine::ParamInfo::new("qd0", "m/s or rad/s", "one finite value per coordinate", "initial velocities `qd(0)`"),
+        crate::engine::ParamInfo::new("integrator", "", "Euler, SemiImplicitEuler or Rk4", "the integration method over each period").or("Euler"),
+        crate::engine::ParamInfo::new("substeps", "", ">= 1", "steps of the integrator per period").or("1"),
+    ],
+    ports: "`u` has `actuated.len()` components (no input when `actuated` is empty); `q`, `qd`, `qdd` have the model's dof"
 );

@@ -80,5 +80,15 @@ impl Block for Delay {
 crate::register_block!(
     Delay,
     "unit delay y(k) = u(k-1), y(0) = initial (SPEC 4.8)",
-    || { Box::new(Delay::new(vec![0.0])) }
+    || {
+        Box::new(Delay {
+            kind: Some(Kind::Force),
+            ..Delay::new(vec![0.0])
+        })
+    },
+    params: [
+        crate::engine::ParamInfo::new("initial", "units of the signal", "at least one component, each finite", "output at cycle 0; its dimension is the input's and output's"),
+        crate::engine::ParamInfo::new("kind", "", "Position, Velocity, Acceleration, Jerk, Force, Angle or Scalar", "kind of `u` and `y`, needed only when no wire tells it (a loop of delays)").or("the kind of the input"),
+    ],
+    ports: "the dimension of `u` and `y` is the length of `initial`"
 );

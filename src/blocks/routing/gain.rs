@@ -54,4 +54,8 @@ impl Block for Gain {
     }
 }
 
-crate::register_block!(Gain, "y = k u (SPEC 4.8)", || Box::new(Gain::new(2.0)));
+crate::register_block!(Gain, "y = k u (SPEC 4.8)", || Box::new(Gain::new(2.0)),
+    params: [
+        crate::engine::ParamInfo::new("k", "", "finite", "the factor"),
+    ]
+);

@@ -86,4 +86,9 @@ impl Block for Mux {
 
 crate::register_block!(Mux, "y = [u0; u1; ...] (SPEC 4.8)", || Box::new(Mux::new(
     2
-)));
+)),
+    params: [
+        crate::engine::ParamInfo::new("inputs", "", "in 1..=1024", "number of inputs"),
+    ],
+    ports: "the inputs are `u0` .. `u{inputs-1}`; `y` has the sum of their dimensions"
+);

@@ -76,4 +76,9 @@ impl Block for Select {
 
 crate::register_block!(Select, "y_j = u[indices[j]] (SPEC 4.8)", || Box::new(
     Select::new(vec![0, 2])
-));
+),
+    params: [
+        crate::engine::ParamInfo::new("indices", "", "at least one, each below the input's dimension (0-based; repeats allowed)", "the components of `u` to pick, in order"),
+    ],
+    ports: "`y` has `indices.len()` components"
+);

@@ -93,4 +93,9 @@ impl Block for Sum {
 
 crate::register_block!(Sum, "y = sum_i signs[i] u_i (SPEC 4.8)", || Box::new(
     Sum::new(vec![1.0, -1.0])
-));
+),
+    params: [
+        crate::engine::ParamInfo::new("signs", "", "at least one, each finite", "the factor of each input (usually 1.0 or -1.0)"),
+    ],
+    ports: "one input `u0` .. `u{n-1}` per entry of `signs`"
+);

@@ -63,4 +63,9 @@ impl Block for Constant {
 
 crate::register_block!(Constant, "constant trajectory q = value (SPEC 4.1)", || {
     Box::new(Constant::new(vec![0.0, -0.3]))
-});
+},
+    params: [
+        crate::engine::ParamInfo::new("value", "units of the kind", "at least one component, each finite", "the constant `q`; its dimension is the outputs'"),
+        crate::engine::ParamInfo::new("kind", "", "Position, Velocity, Acceleration, Jerk, Force, Angle or Scalar", "kind of `q`; the other outputs are its derivatives").or("Position"),
+    ]
+);

@@ -86,5 +86,10 @@ impl Block for Ramp {
 crate::register_block!(
     Ramp,
     "ramp trajectory q = offset + rate t (SPEC 4.1)",
-    || Box::new(Ramp::new(vec![1.0, 0.0], vec![0.0, -0.3]))
+    || Box::new(Ramp::new(vec![1.0, 0.0], vec![0.0, -0.3])),
+    params: [
+        crate::engine::ParamInfo::new("rate", "units of the kind per s", "at least one component, each finite", "rate of change; its dimension is the outputs'"),
+        crate::engine::ParamInfo::new("offset", "units of the kind", "empty or as many components as `rate`, each finite", "value at t = 0").or("[] (zeros)"),
+        crate::engine::ParamInfo::new("kind", "", "Position, Velocity, Acceleration, Jerk, Force, Angle or Scalar", "kind of `q`; the other outputs are its derivatives").or("Position"),
+    ]
 );

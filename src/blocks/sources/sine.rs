@@ -105,5 +105,12 @@ impl Block for Sine {
 crate::register_block!(
     Sine,
     "sine trajectory q = offset + amplitude sin(omega t + phase) (SPEC 4.1)",
-    || Box::new(Sine::new(vec![0.5, 0.4, 0.6], vec![1.0, 1.3, 0.7]))
+    || Box::new(Sine::new(vec![0.5, 0.4, 0.6], vec![1.0, 1.3, 0.7])),
+    params: [
+        crate::engine::ParamInfo::new("amplitude", "units of the kind", "at least one component, each finite", "amplitudes; their number is the outputs' dimension"),
+        crate::engine::ParamInfo::new("omega", "rad/s", "as many components as `amplitude`, each finite", "angular frequencies"),
+        crate::engine::ParamInfo::new("phase", "rad", "empty or as many components as `amplitude`, each finite", "phases").or("[] (zeros)"),
+        crate::engine::ParamInfo::new("offset", "units of the kind", "empty or as many components as `amplitude`, each finite", "offsets").or("[] (zeros)"),
+        crate::engine::ParamInfo::new("kind", "", "Position, Velocity, Acceleration, Jerk, Force, Angle or Scalar", "kind of `q`; the other outputs are its derivatives").or("Position"),
+    ]
 );

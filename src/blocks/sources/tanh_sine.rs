@@ -171,5 +171,13 @@ impl Block for TanhSine {
 crate::register_block!(
     TanhSine,
     "Eq. 18: q = tanh(t/T) A_o tanh(A_i sin(Omega t)) + S",
-    || Box::new(TanhSine::new(3.0, 0.5, 2.0, 2.0, 2.5))
+    || Box::new(TanhSine::new(3.0, 0.5, 2.0, 2.0, 2.5)),
+    params: [
+        crate::engine::ParamInfo::new("t_rise", "s", "> 0 (finite)", "rise time `T` of the envelope tanh(t/T)"),
+        crate::engine::ParamInfo::new("a_o", "units of the kind", "finite", "outer amplitude `A_o`"),
+        crate::engine::ParamInfo::new("a_i", "", "finite", "inner deformation factor `A_i`"),
+        crate::engine::ParamInfo::new("omega", "1/s", "finite", "circular frequency `Omega`"),
+        crate::engine::ParamInfo::new("shift", "units of the kind", "finite", "shift `S`"),
+        crate::engine::ParamInfo::new("kind", "", "Position, Velocity, Acceleration, Jerk, Force, Angle or Scalar", "kind of `q`; the other outputs are its derivatives").or("Position"),
+    ]
 );

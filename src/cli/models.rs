@@ -1,0 +1,26 @@
+//! `fpiac models`: every registered model type (the `model` parameter of
+//! `Plant` and `InverseDynamics`), its parameters with units and valid
+//! ranges, coordinates, gravity, domain and an example that loads.
+
+use super::blocks::{one_line, print_params};
+use fpiac::models::registered_models;
+
+/// Prints every registered model type.
+pub fn list() {
+    println!(
+        "Every model type M(q) qdd + h(q, qd) = tau, for the `model` parameter of a Plant or an \
+         InverseDynamics (SpringsJerkInverse takes CoupledSprings' parameters without the tag). \
+         Parameters: valid range [unit] (default): meaning. Coordinates count from 0 in graph \
+         files (`actuated: [0]` is q1 of the paper)."
+    );
+    for info in registered_models() {
+        let m = (info.example)();
+        println!();
+        println!("{}: {}", info.name, info.summary);
+        println!("  coordinates: {}", info.coordinates);
+        println!("  gravity: {}", info.gravity);
+        println!("  domain: {}", info.domain);
+        print_params(info.params);
+        println!("  example: model: {}", one_line(&m));
+    }
+}

@@ -1,0 +1,62 @@
+//! The registry of model types, listed by `fpiac models`: each model file
+//! submits a [`ModelInfo`] with [`crate::register_model!`].
+
+use super::Model;
+use crate::engine::ParamInfo;
+
+/// The registration of a model type, listed by `fpiac models`.
+///
+/// Submitted with [`crate::register_model!`].
+pub struct ModelInfo {
+    /// The type name used in graph files (the typetag name).
+    pub name: &'static str,
+    /// One line: what the model is, with its paper equation numbers.
+    pub summary: &'static str,
+    /// The coordinates `q`: what each is, its unit, where it is zero and
+    /// which way it counts; and the unit of the forces.
+    pub coordinates: &'static str,
+    /// Which way gravity acts in those coordinates.
+    pub gravity: &'static str,
+    /// The domain of `(q, qd)`, or that there is no restriction.
+    pub domain: &'static str,
+    /// Every parameter, with its unit, valid range and meaning.
+    pub params: &'static [ParamInfo],
+    /// A typical instance, printed as the `model:` value of a `Plant` or an
+    /// `InverseDynamics`.
+    pub example: fn() -> Box<dyn Model>,
+}
+
+inventory::collect!(ModelInfo);
+
+/// Every registered model type, sorted by name.
+pub fn registered_models() -> Vec<&'static ModelInfo> {
+    let mut all: Vec<&'static ModelInfo> = inventory::iter::<ModelInfo>.into_iter().collect();
+    all.sort_by_key(|m| m.name);
+    all
+}
+
+/// Registers a model type for `fpiac models`:
+///
+/// ```text
+/// register_model!(Arm3,
+///     summary: "...", coordinates: "...", gravity: "...", domain: "...",
+///     params: [ParamInfo::new("l2", "m", "> 0 (finite)", "length of link 2")],
+///     example: || Box::new(Arm3::exact()));
+/// ```
+#[macro_export]
+macro_rules! register_model {
+    ($ty:ident, summary: $summary:expr, coordinates: $coordinates:expr, gravity: $gravity:expr,
+     domain: $domain:expr, params: [$($p:expr),* $(,)?], example: $example:expr $(,)?) => {
+        $crate::inventory::submit! {
+            $crate::models::ModelInfo {
+                name: stringify!($ty),
+                summary: $summary,
+                coordinates: $coordinates,
+                gravity: $gravity,
+                domain: $domain,
+                params: &[$($p),*],
+                example: $example,
+            }
+        }
+    };
+}
