@@ -119,11 +119,11 @@ fn check_prints_the_schedule_and_dot_the_ports() {
     assert_eq!(code, 0);
     assert!(dot.starts_with("digraph \"feedback_delay\" {"));
     assert!(
-        dot.contains("\"delay\":o_y:e -> \"half\":i_u:w [arrowhead=normal, style=dashed];"),
+        dot.contains("\"delay\":o_y:s -> \"half\":i_u:n [label=\"position[1]\", style=dashed, color=\"#3465a4\", fontcolor=\"#3465a4\"];"),
         "{dot}"
     );
     assert!(
-        dot.contains("\"half\":o_y:e -> \"sum\":i_u1:w [arrowhead=normal];"),
+        dot.contains("\"half\":o_y:s -> \"sum\":i_u1:n [label=\"position[1]\"];"),
         "{dot}"
     );
 }

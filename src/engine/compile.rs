@@ -92,6 +92,11 @@ pub(crate) fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadEr
         .iter()
         .map(|o| o.iter().map(|p| p.name.clone()).collect())
         .collect();
+    let output_types = c
+        .outs
+        .iter()
+        .map(|o| o.iter().map(|p| p.signal).collect())
+        .collect();
     Ok(Simulation::new(Parts {
         name: g.name.clone(),
         dt: g.dt,
@@ -100,6 +105,7 @@ pub(crate) fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadEr
         names,
         types: c.types,
         ports,
+        output_types,
         io,
         order,
         signal_len: offset,

@@ -4,6 +4,7 @@
 use super::block::{Block, Cycle};
 use super::log::SignalLog;
 use super::port::{Inputs, Outputs};
+use super::signal::Signal;
 use std::fmt;
 
 /// A block's buffers: where its inputs are read and its outputs written.
@@ -127,6 +128,8 @@ pub(crate) struct Parts {
     pub types: Vec<&'static str>,
     /// Output port names per block.
     pub ports: Vec<Vec<String>>,
+    /// Resolved output port types per block (for `fpiac dot`).
+    pub output_types: Vec<Vec<Option<Signal>>>,
     pub io: Vec<BlockIo>,
     /// The schedule: block indices in output order.
     pub order: Vec<usize>,
@@ -162,6 +165,7 @@ pub struct Simulation {
     names: Vec<String>,
     types: Vec<&'static str>,
     ports: Vec<Vec<String>>,
+    output_types: Vec<Vec<Option<Signal>>>,
     io: Vec<BlockIo>,
     order: Vec<usize>,
     /// The blocks with a state ([`Block::has_state`]), in graph order.
@@ -188,6 +192,7 @@ impl Simulation {
             names: parts.names,
             types: parts.types,
             ports: parts.ports,
+            output_types: parts.output_types,
             io: parts.io,
             order: parts.order,
             stateful,
@@ -248,6 +253,12 @@ impl Simulation {
     /// The recorded signals.
     pub fn log(&self) -> &SignalLog {
         &self.log
+    }
+
+    /// The resolved type of output `port` (by index) of block `b` (flat
+    /// graph order, as [`Simulation::blocks`]).
+    pub(crate) fn output_type(&self, b: usize, port: usize) -> Option<Signal> {
+        self.output_types.get(b)?.get(port).copied().flatten()
     }
 
     /// The current value of output `port` of block `block`, as of the last

@@ -1,6 +1,7 @@
 //! Tests of the engine, mirroring `src/engine`; each test is paired with a
 //! small graph file under `tests/engine/graphs/`.
 
+mod dot;
 mod errors;
 mod external_block;
 mod feedback;

@@ -259,7 +259,7 @@ fn dot_draws_subsystems_as_nested_clusters() {
     assert!(mid < leaf, "{dot}");
     assert!(dot.contains("\"mid.leaf.gain\" [label="), "{dot}");
     assert!(
-        dot.contains("\"source\":o_q:e -> \"mid.leaf.gain\":i_u:w"),
+        dot.contains("\"source\":o_q:s -> \"mid.leaf.gain\":i_u:n"),
         "{dot}"
     );
 }
