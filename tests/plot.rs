@@ -166,3 +166,54 @@ fn run_with_plots_writes_png_and_svg_next_to_the_csv() {
         assert!(dir.join(f).exists(), "{f}");
     }
 }
+
+/// The glyphs of `text` as drawn in PNG panels: for each run of columns
+/// with ink (coverage above one half), its first and last column and its
+/// top and bottom row.
+fn glyph_boxes(size: f32, text: &str) -> Vec<(i32, i32, i32, i32)> {
+    let mut ink = std::collections::BTreeMap::<i32, (i32, i32)>::new();
+    fpiac::plot::rasterise(size, text, |x, y, c| {
+        if c > 0.5 {
+            let e = ink.entry(x).or_insert((y, y));
+            e.0 = e.0.min(y);
+            e.1 = e.1.max(y);
+        }
+    });
+    let mut boxes: Vec<(i32, i32, i32, i32)> = Vec::new();
+    for (&x, &(top, bottom)) in &ink {
+        match boxes.last_mut() {
+            Some(b) if b.1 + 1 == x => {
+                b.1 = x;
+                b.2 = b.2.min(top);
+                b.3 = b.3.max(bottom);
+            }
+            _ => boxes.push((x, x, top, bottom)),
+        }
+    }
+    boxes
+}
+
+#[test]
+fn png_text_puts_the_decimal_point_on_the_baseline_between_the_digits() {
+    // plotters 0.3.7 drew the point against the digit before it and up to a
+    // pixel high (`0·1`); see src/plot/bitmap.rs
+    for size in [14.0, 16.0, 20.0] {
+        let boxes = glyph_boxes(size, "0.1");
+        assert_eq!(boxes.len(), 3, "size {size}: 0, point, 1 apart: {boxes:?}");
+        let (zero, point, one) = (boxes[0], boxes[1], boxes[2]);
+        assert_eq!(
+            point.3, zero.3,
+            "size {size}: the point's bottom on the baseline"
+        );
+        assert_eq!(one.3, zero.3, "size {size}");
+        assert!(
+            point.2 > zero.2 + (size as i32) / 3,
+            "size {size}: the point is low, not mid-height: {boxes:?}"
+        );
+        let (gap_before, gap_after) = (point.0 - zero.1, one.0 - point.1);
+        assert!(
+            gap_before >= 2 && gap_after >= 2 && (gap_before - gap_after).abs() <= 2,
+            "size {size}: the point sits between the digits: {boxes:?}"
+        );
+    }
+}

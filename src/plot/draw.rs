@@ -200,7 +200,7 @@ pub fn write_panel(
             Format::Png => {
                 let mut buf = vec![0u8; size.0 as usize * size.1 as usize * 3];
                 {
-                    let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+                    let root = super::Bitmap::with_buffer(&mut buf, size).into_drawing_area();
                     draw(&root, spec, log, subtitle)?;
                 }
                 let bytes = super::png::encode(&buf, size)?;
@@ -241,7 +241,7 @@ pub fn draw_rgb(spec: &PlotSpec, log: &SignalLog) -> Result<Vec<u8>, String> {
     let (w, h) = spec.size();
     let mut buf = vec![0u8; w as usize * h as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        let root = super::Bitmap::with_buffer(&mut buf, (w, h)).into_drawing_area();
         draw(&root, spec, log, None)?;
     }
     Ok(buf)

@@ -3,11 +3,13 @@
 //! files with plotters, using an embedded DejaVu Sans font (no system
 //! library is needed).
 
+mod bitmap;
 mod draw;
 mod font;
 mod png;
 mod spec;
 
+pub use bitmap::{Bitmap, rasterise};
 pub use draw::{Format, draw_rgb, write_panel, write_panels};
 pub use font::{FONT, ensure_font};
 pub use png::encode as encode_png;
