@@ -127,13 +127,39 @@ fn y_range(spec: &PlotSpec, series: &[Series]) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Draws the panel onto `root`; `subtitle` (if any) is appended to the title.
+/// Where [`draw`] put the plotting area and the legend entries, in pixels
+/// of the drawing area.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Layout {
+    /// The plotting area: `(x0, y0, x1, y1)`.
+    pub plot: super::legend::Rect,
+    /// Each legend entry's rectangle `(x0, y0, x1, y1)`.
+    pub legend: Vec<super::legend::Rect>,
+}
+
+/// Space around the chart (px).
+const MARGIN: u32 = 12;
+/// Width of the y tick labels and description (px).
+pub(crate) const Y_LABELS: u32 = 75;
+
+/// Draws the panel onto `root`; `subtitle` (if any) is appended to the
+/// title. The legend sits in a band between the title and the plot.
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     spec: &PlotSpec,
     log: &SignalLog,
     subtitle: Option<&str>,
 ) -> Result<(), String> {
+    draw_layout(root, spec, log, subtitle).map(|_| ())
+}
+
+/// [`draw`], returning where the plot and the legend went.
+pub(crate) fn draw_layout<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    spec: &PlotSpec,
+    log: &SignalLog,
+    subtitle: Option<&str>,
+) -> Result<Layout, String> {
     ensure_font()?;
     let (series, (t0, t1)) = series(spec, log)?;
     let (y0, y1) = y_range(spec, &series);
@@ -143,11 +169,30 @@ pub fn draw<DB: DrawingBackend>(
         Some(s) => format!("{} — {s}", spec.title),
         None => spec.title.clone(),
     };
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, (FONT, 20))
-        .margin(12)
+    let (w, _) = root.dim_in_pixel();
+    let below_title = root
+        .margin(MARGIN, 0, 0, 0)
+        .titled(&title, (FONT, 20))
+        .map_err(err)?;
+    let label_font = TextStyle::from((FONT, super::legend::SIZE).into_font());
+    let mut entries = Vec::new();
+    for (i, s) in series.iter().enumerate() {
+        let (lw, _) = root
+            .estimate_text_size(&s.label, &label_font)
+            .map_err(err)?;
+        entries.push((s.label.clone(), PALETTE[i % PALETTE.len()], lw as i32));
+    }
+    let right = w as i32 - MARGIN as i32;
+    let available = right - (MARGIN + Y_LABELS) as i32;
+    let widths: Vec<i32> = entries.iter().map(|e| e.2).collect();
+    let rows = super::legend::rows(&widths, available);
+    let (band, body) = below_title.split_vertically(super::legend::band_height(rows.len()));
+    let legend = super::legend::draw(&band, &entries, &rows, right).map_err(err)?;
+    let mut chart = ChartBuilder::on(&body)
+        .margin(MARGIN)
+        .margin_top(4)
         .x_label_area_size(45)
-        .y_label_area_size(75)
+        .y_label_area_size(Y_LABELS)
         .build_cartesian_2d(t0..t1, y0..y1)
         .map_err(err)?;
     chart
@@ -165,22 +210,20 @@ pub fn draw<DB: DrawingBackend>(
         let pts = s.points.into_iter().map(|(x, y)| (x, y.clamp(y0, y1)));
         chart
             .draw_series(LineSeries::new(pts, colour.stroke_width(1)))
-            .map_err(err)?
-            .label(s.label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(2))
-            });
+            .map_err(err)?;
     }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(err)?;
     root.present().map_err(err)?;
-    Ok(())
+    // the band's and the plot's pixels, in the root's coordinates
+    let (bx, by) = (band.get_base_pixel().0, band.get_base_pixel().1);
+    let (rx, ry) = root.get_base_pixel();
+    let (px, py) = chart.plotting_area().get_pixel_range();
+    Ok(Layout {
+        plot: (px.start - rx, py.start - ry, px.end - rx, py.end - ry),
+        legend: legend
+            .into_iter()
+            .map(|(x0, y0, x1, y1)| (x0 + bx - rx, y0 + by - ry, x1 + bx - rx, y1 + by - ry))
+            .collect(),
+    })
 }
 
 /// Writes panel `spec` as `dir/<file>.<ext>` for each format; returns the

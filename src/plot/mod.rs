@@ -6,6 +6,7 @@
 mod bitmap;
 mod draw;
 mod font;
+mod legend;
 mod png;
 mod spec;
 
