@@ -67,5 +67,6 @@ crate::register_block!(Constant, "constant trajectory q = value (SPEC 4.1)", || 
     params: [
         crate::engine::ParamInfo::new("value", "units of the kind", "at least one component, each finite", "the constant `q`; its dimension is the outputs'"),
         crate::engine::ParamInfo::new("kind", "", "Position, Velocity, Acceleration, Jerk, Force, Angle or Scalar", "kind of `q`; the other outputs are its derivatives").or("Position"),
-    ]
+    ],
+    ports: "the four outputs have the dimension of `value`"
 );

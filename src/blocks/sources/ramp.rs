@@ -91,5 +91,6 @@ crate::register_block!(
         crate::engine::ParamInfo::new("rate", "units of the kind per s", "at least one component, each finite", "rate of change; its dimension is the outputs'"),
         crate::engine::ParamInfo::new("offset", "units of the kind", "empty or as many components as `rate`, each finite", "value at t = 0").or("[] (zeros)"),
         crate::engine::ParamInfo::new("kind", "", "Position, Velocity, Acceleration, Jerk, Force, Angle or Scalar", "kind of `q`; the other outputs are its derivatives").or("Position"),
-    ]
+    ],
+    ports: "the four outputs have the dimension of `rate`"
 );

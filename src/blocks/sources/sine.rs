@@ -112,5 +112,6 @@ crate::register_block!(
         crate::engine::ParamInfo::new("phase", "rad", "empty or as many components as `amplitude`, each finite", "phases").or("[] (zeros)"),
         crate::engine::ParamInfo::new("offset", "units of the kind", "empty or as many components as `amplitude`, each finite", "offsets").or("[] (zeros)"),
         crate::engine::ParamInfo::new("kind", "", "Position, Velocity, Acceleration, Jerk, Force, Angle or Scalar", "kind of `q`; the other outputs are its derivatives").or("Position"),
-    ]
+    ],
+    ports: "the four outputs have the dimension of `amplitude`"
 );
