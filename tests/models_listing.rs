@@ -73,14 +73,15 @@ fn every_block_lists_exactly_the_parameters_of_its_example() {
 fn every_model_lists_exactly_the_parameters_of_its_example() {
     let models = registered_models();
     let listed: Vec<&str> = models.iter().map(|m| m.name).collect();
-    for expected in ["Arm3", "CoupledSprings", "PlanarArm"] {
+    for expected in ["Arm3", "CoupledSprings", "PlanarArm", "Urdf"] {
         assert!(
             listed.contains(&expected),
             "{expected} not registered: {listed:?}"
         );
     }
     for info in models {
-        let m = (info.example)();
+        let m: Box<dyn Model> = ron::from_str(info.example)
+            .unwrap_or_else(|e| panic!("{}: example {}: {e}", info.name, info.example));
         let text = ron::to_string(&m).unwrap();
         assert_eq!(names(info.params), fields(&text), "model {}", info.name);
         assert!(text.starts_with(&format!("{{\"{}\":", info.name)), "{text}");

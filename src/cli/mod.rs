@@ -1,10 +1,13 @@
 //! Command-line parsing and the subcommands.
 
 mod blocks;
+mod dynamics;
 mod figures;
 mod interrupt;
 mod models;
 mod plots;
+mod progress;
+mod resume;
 mod run;
 mod sweep;
 
@@ -56,19 +59,7 @@ enum LogChoice {
 #[derive(Subcommand)]
 enum Command {
     /// Run a graph and write its signals as CSV.
-    Run {
-        #[command(flatten)]
-        graph: GraphArgs,
-        /// Output folder (default `out/<graph name>`).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Which signals to record (default: the graph's `log`, or all).
-        #[arg(long, value_enum)]
-        log: Option<LogChoice>,
-        /// Also draw the graph's `plots` panels (PNG and SVG) in the output folder.
-        #[arg(long)]
-        plots: bool,
-    },
+    Run(run::RunArgs),
     /// Run a graph over a grid of parameters, in parallel; write sweep.csv.
     Sweep(Box<sweep::SweepArgs>),
     /// Regenerate every figure panel and both stability maps (docs/figures).
@@ -87,6 +78,8 @@ enum Command {
     Blocks,
     /// List every model type (`model:` of Plant, InverseDynamics) with its parameters.
     Models,
+    /// Print a model's M(q) and h(q, qd) at one state as JSON.
+    Dynamics(dynamics::DynamicsArgs),
 }
 
 /// Loads the graph and applies `--set`, `--duration` and `--dt`.
@@ -130,12 +123,7 @@ fn load_with(args: &GraphArgs, sets: &[String]) -> Result<Graph, LoadError> {
 pub fn main() -> i32 {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run {
-            graph,
-            out,
-            log,
-            plots,
-        } => run::run(&graph, out, log, plots),
+        Command::Run(args) => run::run(&args),
         Command::Sweep(args) => sweep::main(*args),
         Command::Figures(args) => figures::main(args),
 
@@ -170,6 +158,7 @@ pub fn main() -> i32 {
                 EXIT_INPUT
             }
         },
+        Command::Dynamics(args) => dynamics::main(args),
         Command::Blocks => {
             blocks::list();
             0

@@ -2,7 +2,7 @@
 //! `Plant` and `InverseDynamics`), its parameters with units and valid
 //! ranges, coordinates, gravity, domain and an example that loads.
 
-use super::blocks::{one_line, print_params};
+use super::blocks::print_params;
 use fpiac::models::registered_models;
 
 /// Prints every registered model type.
@@ -14,13 +14,12 @@ pub fn list() {
          files (`actuated: [0]` is q1 of the paper)."
     );
     for info in registered_models() {
-        let m = (info.example)();
         println!();
         println!("{}: {}", info.name, info.summary);
         println!("  coordinates: {}", info.coordinates);
         println!("  gravity: {}", info.gravity);
         println!("  domain: {}", info.domain);
         print_params(info.params);
-        println!("  example: model: {}", one_line(&m));
+        println!("  example: model: {}", info.example);
     }
 }

@@ -1,13 +1,17 @@
 //! `--set BLOCK.PARAM=RON_VALUE`: changing any parameter of any block
-//! through serde, with no per-block code. The block is serialised to RON,
-//! the parameter's value replaced in that text, and the block deserialised
-//! again, so every check of a graph file applies to the new value as well.
-//! (The text is patched rather than a `ron::Value` tree because `Value`
-//! forgets the names of unit enum variants such as `kind: Position`.)
+//! through serde, with no per-block code. The block is serialised into a
+//! tree of serde values (a `tree::Node`, which keeps field and variant names), the
+//! parameter's node replaced by the new value, and the block deserialised
+//! from the tree, so every check of a graph file applies to the new value
+//! as well, with no text round trip. A value the tree cannot take exactly
+//! (a map, a variant name inside a list) falls back to patching the block's
+//! RON text. (Not a `ron::Value` tree: `Value` forgets the names of unit
+//! enum variants such as `kind: Position`.)
 
 use super::block::Block;
 use super::error::{LoadError, Problem, closest};
 use super::graph::{Graph, Node};
+use super::tree::{self, from_node, to_node};
 use serde::de::DeserializeSeed as _;
 
 impl Graph {
@@ -73,14 +77,12 @@ impl Graph {
             Node::Block(b) => b,
         };
         let name = format!("{prefix}{name}");
-        let mut text = ron::to_string(&*target)
-            .map_err(|e| err(format!("cannot serialise the block: {e}")))?;
         let new_value = match ron::from_str::<ron::Value>(value) {
             Ok(v) => v,
             Err(e) => return Err(err(format!("the value is not valid RON: {}", e.code))),
         };
         let type_name = target.typetag_name();
-        let (a, b) = value_span(&text, param).map_err(|(seg, keys)| {
+        let no_param = |(seg, keys): (String, Vec<String>)| {
             let mut e = err(format!(
                 "block `{name}` ({type_name}) has no parameter `{seg}`; its parameters are: {}",
                 keys.join(", ")
@@ -89,7 +91,39 @@ impl Graph {
                 e.problems[0].help = Some(format!("did you mean `{c}`?"));
             }
             e
-        })?;
+        };
+        let bad_value = |e: ron::Error| {
+            err(format!(
+                "bad value for `{param}` of block `{name}` ({type_name}): {e}"
+            ))
+        };
+        // the block as a tree of serde values: the parameter is replaced in
+        // it and the block deserialised from it, with no text in between
+        let mut tree =
+            to_node(&*target).map_err(|e| err(format!("cannot serialise the block: {e}")))?;
+        let at = find(&mut tree, param).map_err(no_param)?;
+        if let Some(was) = node_shape(at) {
+            let now = shape(&new_value);
+            if was != now && !(was == "a number" && now == "an integer") {
+                let old = ron::to_string(&*at).unwrap_or_default();
+                return Err(err(format!(
+                    "`{param}` of block `{name}` ({type_name}) takes {was} (it is `{old}`), got {now}"
+                )));
+            }
+            if let Some(node) = convert(&new_value, at, Some(value)) {
+                *at = node;
+                let block: Box<dyn Block> =
+                    from_node(std::marker::PhantomData::<Box<dyn Block>>, tree)
+                        .map_err(bad_value)?;
+                *target = block;
+                return Ok(());
+            }
+        }
+        // a value the tree cannot take exactly (a map, a name inside a
+        // list, ...): patch the block's RON text instead
+        let mut text = ron::to_string(&*target)
+            .map_err(|e| err(format!("cannot serialise the block: {e}")))?;
+        let (a, b) = value_span(&text, param).map_err(no_param)?;
         let old = text[a..b].to_string();
         if let Ok(old_value) = ron::from_str::<ron::Value>(&old) {
             let (was, now) = (shape(&old_value), shape(&new_value));
@@ -107,11 +141,7 @@ impl Graph {
             .and_then(|mut de| {
                 std::marker::PhantomData::<Box<dyn Block>>
                     .deserialize(&mut de)
-                    .map_err(|e| {
-                        err(format!(
-                            "bad value for `{param}` of block `{name}` ({type_name}): {e}"
-                        ))
-                    })
+                    .map_err(bad_value)
             })?;
         *target = block;
         Ok(())
@@ -135,6 +165,103 @@ impl Graph {
         }
         Ok(())
     }
+}
+
+/// The node at dotted `path` in `tree`, stepping through one-entry maps
+/// (type tags such as `{"Gain": (...)}`) transparently. On failure: the
+/// path segment not found and the names available there.
+fn find<'a>(
+    root: &'a mut tree::Node,
+    path: &str,
+) -> Result<&'a mut tree::Node, (String, Vec<String>)> {
+    let mut node = root;
+    for seg in path.split('.') {
+        loop {
+            let names: Vec<String> = node.entries_mut().into_iter().map(|e| e.0).collect();
+            if let Some(i) = names.iter().position(|n| n == seg) {
+                node = entry(node, i);
+                break;
+            }
+            if node.is_tag() {
+                node = entry(node, 0);
+                continue;
+            }
+            return Err((seg.to_string(), names));
+        }
+    }
+    Ok(node)
+}
+
+/// The value of entry `i` of a struct or a map.
+fn entry(node: &mut tree::Node, i: usize) -> &mut tree::Node {
+    node.entries_mut().swap_remove(i).1
+}
+
+/// [`shape`] of the RON text of `n`, for the nodes the tree path sets (None:
+/// use the text path).
+fn node_shape(n: &tree::Node) -> Option<&'static str> {
+    Some(match n {
+        tree::Node::Bool(_) => "a boolean",
+        tree::Node::I64(_) | tree::Node::U64(_) => "an integer",
+        tree::Node::F64(_) => "a number",
+        tree::Node::Char(_) => "a character",
+        tree::Node::Str(_) => "a string",
+        tree::Node::None | tree::Node::Some(_) => "an option",
+        tree::Node::Unit | tree::Node::UnitVariant(..) => "a name",
+        tree::Node::Seq(_) => "a list",
+        tree::Node::Struct(..) | tree::Node::Map(_) => "a map or struct",
+        _ => return None,
+    })
+}
+
+/// The RON value `v` as a node of the type of `template` (the parameter's
+/// current value); `raw` is its text at the top level (for a bare name).
+/// None when the tree cannot represent it exactly.
+fn convert(v: &ron::Value, template: &tree::Node, raw: Option<&str>) -> Option<tree::Node> {
+    use ron::{Number, Value};
+    Some(match (v, template) {
+        (Value::Bool(b), _) => tree::Node::Bool(*b),
+        (Value::Char(c), _) => tree::Node::Char(*c),
+        (Value::String(s), _) => tree::Node::Str(s.clone()),
+        (Value::Number(n), tree::Node::F64(_)) => tree::Node::F64(n.into_f64()),
+        (Value::Number(n), tree::Node::I64(_) | tree::Node::U64(_)) => match *n {
+            Number::I8(i) => tree::Node::I64(i.into()),
+            Number::I16(i) => tree::Node::I64(i.into()),
+            Number::I32(i) => tree::Node::I64(i.into()),
+            Number::I64(i) => tree::Node::I64(i),
+            Number::U8(u) => tree::Node::U64(u.into()),
+            Number::U16(u) => tree::Node::U64(u.into()),
+            Number::U32(u) => tree::Node::U64(u.into()),
+            Number::U64(u) => tree::Node::U64(u),
+            _ => return None,
+        },
+        (Value::Option(None), _) => tree::Node::None,
+        (Value::Option(Some(x)), tree::Node::Some(t)) => {
+            tree::Node::Some(Box::new(convert(x, t, None)?))
+        }
+        (Value::Seq(items), tree::Node::Seq(t)) => {
+            if items.is_empty() {
+                tree::Node::Seq(Vec::new())
+            } else {
+                let t = t.first()?;
+                tree::Node::Seq(
+                    items
+                        .iter()
+                        .map(|x| convert(x, t, None))
+                        .collect::<Option<_>>()?,
+                )
+            }
+        }
+        (Value::Unit, tree::Node::UnitVariant(..)) => {
+            let name = raw?.trim();
+            if name.is_empty() || !name.chars().all(|c| c.is_alphanumeric() || c == '_') {
+                return None;
+            }
+            tree::Node::Str(name.to_string())
+        }
+        (Value::Unit, tree::Node::Unit) => tree::Node::Unit,
+        _ => return None,
+    })
 }
 
 /// What kind of RON value `v` is, in words.

@@ -2,7 +2,7 @@
 //! preallocated buffers. The cycle loop does not allocate.
 
 use super::block::{Block, Cycle};
-use super::log::SignalLog;
+use super::log::{EMPTY_LOG, Recorder, SignalLog};
 use super::port::{Inputs, Outputs};
 use super::signal::Signal;
 use std::fmt;
@@ -55,10 +55,12 @@ impl BlockIo {
     }
 
     /// Whether the block runs in base cycle `k`, and the cycle it sees then:
-    /// its own index `k / rate`, the time of `k`, and its period.
-    #[inline]
-    fn runs(&self, base: &Cycle) -> Option<Cycle> {
-        if self.rate == 1 {
+    /// its own index `k / rate`, the time of `k`, and its period. `MULTI`
+    /// is false when every block of the graph has rate 1: then every block
+    /// runs, with no test.
+    #[inline(always)]
+    fn runs<const MULTI: bool>(&self, base: &Cycle) -> Option<Cycle> {
+        if !MULTI || self.rate == 1 {
             Some(*base)
         } else if base.k % self.rate == 0 {
             Some(Cycle {
@@ -170,16 +172,19 @@ pub struct Simulation {
     order: Vec<usize>,
     /// The blocks with a state ([`Block::has_state`]), in graph order.
     stateful: Vec<usize>,
+    /// Whether some block has a rate other than 1.
+    multirate: bool,
     signals: Vec<f64>,
     recorded: Vec<(usize, usize)>,
-    log: SignalLog,
+    log: Box<dyn Recorder>,
     recording: bool,
     limit: f64,
 }
 
 impl Simulation {
     pub(crate) fn new(parts: Parts) -> Self {
-        let log = SignalLog::with_capacity(parts.columns, parts.cycles);
+        let log = Box::new(SignalLog::with_capacity(parts.columns, parts.cycles));
+        let multirate = parts.io.iter().any(|io| io.rate != 1);
         let stateful = (0..parts.blocks.len())
             .filter(|&b| parts.blocks[b].has_state())
             .collect();
@@ -196,6 +201,7 @@ impl Simulation {
             io: parts.io,
             order: parts.order,
             stateful,
+            multirate,
             signals: vec![0.0; parts.signal_len],
             recorded: parts.recorded,
             log,
@@ -250,9 +256,26 @@ impl Simulation {
         self.limit = bound.unwrap_or(f64::INFINITY);
     }
 
-    /// The recorded signals.
+    /// The recorded signals, when they are kept in memory (the default);
+    /// an empty log when another [`Recorder`] is installed.
     pub fn log(&self) -> &SignalLog {
-        &self.log
+        self.log.memory().unwrap_or(&EMPTY_LOG)
+    }
+
+    /// The recorder (an in-memory [`SignalLog`] unless replaced).
+    pub fn recorder(&self) -> &dyn Recorder {
+        self.log.as_ref()
+    }
+
+    /// The recorder, mutable (e.g. to [`Recorder::finish`] a stream).
+    pub fn recorder_mut(&mut self) -> &mut dyn Recorder {
+        self.log.as_mut()
+    }
+
+    /// Records through `recorder` from now on (e.g. a
+    /// [`StreamLog`](super::StreamLog)); returns the previous one.
+    pub fn set_recorder(&mut self, recorder: Box<dyn Recorder>) -> Box<dyn Recorder> {
+        std::mem::replace(&mut self.log, recorder)
     }
 
     /// The resolved type of output `port` (by index) of block `b` (flat
@@ -288,13 +311,23 @@ impl Simulation {
     /// all state updates. On a fault nothing of the faulty cycle is recorded.
     #[inline]
     pub fn step(&mut self) -> Result<(), RunFault> {
+        if self.multirate {
+            self.step_with::<true>()
+        } else {
+            self.step_with::<false>()
+        }
+    }
+
+    /// [`Simulation::step`], with the rate tests compiled in only if `MULTI`.
+    #[inline(always)]
+    fn step_with<const MULTI: bool>(&mut self) -> Result<(), RunFault> {
         let base = Cycle::new(self.k, self.dt);
         for i in 0..self.order.len() {
             let b = self.order[i];
             let io = &mut self.io[b];
             // a block of rate N runs in cycles k % N == 0 and holds its
             // outputs (they stay in the signal buffer) in between
-            let Some(cycle) = io.runs(&base) else {
+            let Some(cycle) = io.runs::<MULTI>(&base) else {
                 continue;
             };
             let (o0, o1) = io.out;
@@ -327,11 +360,11 @@ impl Simulation {
             return Err(f);
         }
         if self.recording {
-            self.log.push_row(base.t, &self.signals, &self.recorded);
+            self.log.record(base.t, &self.signals, &self.recorded);
         }
         for &b in &self.stateful {
             let io = &self.io[b];
-            let Some(cycle) = io.runs(&base) else {
+            let Some(cycle) = io.runs::<MULTI>(&base) else {
                 continue;
             };
             let u = Inputs::new(&self.signals, &io.in_ranges);

@@ -101,7 +101,7 @@ crate::register_model!(
         crate::engine::ParamInfo::new("g", "m/s^2", "finite", "gravitational acceleration"),
         crate::engine::ParamInfo::new("theta", "kg m^2", "> 0 (finite)", "`Theta`, moment of inertia of the base about the vertical axis"),
     ],
-    example: || Box::new(Arm3::exact()),
+    example: r#"{"Arm3": (l2: 1.0, l3: 2.0, m2: 10.0, m3: 20.0, g: 9.81, theta: 50.0)}"#,
 );
 
 #[typetag::serde]

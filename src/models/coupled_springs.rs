@@ -215,7 +215,7 @@ crate::register_model!(
         crate::engine::ParamInfo::new("b2", "N s/m", ">= 0 (finite)", "`b2`, damping of spring 2 (SpringsJerkInverse needs b2 != 0)"),
         crate::engine::ParamInfo::new("g", "m/s^2", "finite", "gravitational acceleration"),
     ],
-    example: || Box::new(CoupledSprings::exact()),
+    example: r#"{"CoupledSprings": (l1: 1.0, l2: 1.5, m1: 1.5, m2: 2.0, k1: 100.0, k2: 200.0, b1: 2.5, b2: 3.0, g: 9.81)}"#,
 );
 
 #[typetag::serde]

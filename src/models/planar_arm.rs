@@ -133,7 +133,7 @@ crate::register_model!(
         crate::engine::ParamInfo::new("g", "m/s^2", "finite", "gravitational acceleration"),
         crate::engine::ParamInfo::new("link_mass", "", "Point or Rod", "where a link's mass is: Point = at the link's far end (the next joint), no inertia of its own; Rod = a uniform thin rod, centre of mass at mid-length, inertia m l^2/12 about it").or("Point"),
     ],
-    example: || Box::new(PlanarArm::uniform(2, 0.5, 1.0, 9.81, LinkMass::Rod)),
+    example: r#"{"PlanarArm": (lengths: [0.5, 0.5], masses: [1.0, 1.0], g: 9.81, link_mass: Rod)}"#,
 );
 
 #[typetag::serde]

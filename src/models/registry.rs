@@ -1,7 +1,6 @@
 //! The registry of model types, listed by `fpiac models`: each model file
 //! submits a [`ModelInfo`] with [`crate::register_model!`].
 
-use super::Model;
 use crate::engine::ParamInfo;
 
 /// The registration of a model type, listed by `fpiac models`.
@@ -21,9 +20,12 @@ pub struct ModelInfo {
     pub domain: &'static str,
     /// Every parameter, with its unit, valid range and meaning.
     pub params: &'static [ParamInfo],
-    /// A typical instance, printed as the `model:` value of a `Plant` or an
-    /// `InverseDynamics`.
-    pub example: fn() -> Box<dyn Model>,
+    /// A typical instance in RON, as the `model:` value of a `Plant` or an
+    /// `InverseDynamics` is written (`{"Arm3": (l2: 1.0, ...)}`); a test
+    /// loads every one into a running `Plant`. Text rather than a value so
+    /// that a model read from a file (`Urdf`) can be listed wherever
+    /// `fpiac models` runs.
+    pub example: &'static str,
 }
 
 inventory::collect!(ModelInfo);
@@ -41,7 +43,7 @@ pub fn registered_models() -> Vec<&'static ModelInfo> {
 /// register_model!(Arm3,
 ///     summary: "...", coordinates: "...", gravity: "...", domain: "...",
 ///     params: [ParamInfo::new("l2", "m", "> 0 (finite)", "length of link 2")],
-///     example: || Box::new(Arm3::exact()));
+///     example: r#"{"Arm3": (l2: 1.0, ...)}"#);
 /// ```
 #[macro_export]
 macro_rules! register_model {

@@ -23,7 +23,7 @@
 use crate::blocks::all_finite;
 use crate::engine::Fault;
 use crate::linalg::LinearSolver;
-use crate::models::Model;
+use crate::models::{Model, Workspace};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
@@ -46,6 +46,8 @@ pub enum Integrator {
 pub(crate) struct Dynamics {
     m: DMatrix<f64>,
     solver: LinearSolver,
+    /// The model's scratch space ([`Model::workspace`]).
+    workspace: Workspace,
 }
 
 impl Dynamics {
@@ -59,6 +61,7 @@ impl Dynamics {
             } else {
                 LinearSolver::new(n)
             },
+            workspace: model.workspace(),
         }
     }
 
@@ -77,7 +80,7 @@ impl Dynamics {
     ) -> Result<(), Fault> {
         // acc = B u - h
         model
-            .mass_and_bias(q, qd, &mut self.m, acc)
+            .mass_and_bias_in(&mut self.workspace, q, qd, &mut self.m, acc)
             .map_err(|e| Fault::new(e.message))?;
         for a in acc.iter_mut() {
             *a = -*a;
