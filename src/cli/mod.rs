@@ -4,6 +4,7 @@ mod blocks;
 mod dynamics;
 mod figures;
 mod interrupt;
+mod models;
 mod plots;
 mod progress;
 mod resume;
@@ -75,6 +76,8 @@ enum Command {
     },
     /// List every registered block type with its parameters and ports.
     Blocks,
+    /// List every model type (`model:` of Plant, InverseDynamics) with its parameters.
+    Models,
     /// Print a model's M(q) and h(q, qd) at one state as JSON.
     Dynamics(dynamics::DynamicsArgs),
 }
@@ -158,6 +161,10 @@ pub fn main() -> i32 {
         Command::Dynamics(args) => dynamics::main(args),
         Command::Blocks => {
             blocks::list();
+            0
+        }
+        Command::Models => {
+            models::list();
             0
         }
     }

@@ -27,12 +27,24 @@ fn syntax_problem_of(source: &Source, err: &SpannedError, code: RonError) -> Pro
             format!("missing `{field}`"),
             Some(format!("add `{field}: ...` at the top level of the graph")),
         ),
-        RonError::MissingStructField { field, .. } => (
-            format!("{within}missing parameter `{field}`"),
-            Some(format!(
-                "add `{field}: ...` (see `fpiac blocks` for an example)"
-            )),
-        ),
+        RonError::MissingStructField { field, .. } => {
+            // a parameter of the block itself, or of a value inside it (a
+            // model: `fpiac models` lists those)
+            let of_block = block.as_ref().is_some_and(|(_, ty)| {
+                super::block::registered_blocks()
+                    .iter()
+                    .any(|b| b.name == ty.as_str() && b.params.iter().any(|p| p.name == *field))
+            });
+            let listing = if of_block {
+                "see `fpiac blocks` for the block's parameters and an example"
+            } else {
+                "see `fpiac blocks` for a block's parameters, `fpiac models` for a model's"
+            };
+            (
+                format!("{within}missing parameter `{field}`"),
+                Some(format!("add `{field}: ...` ({listing})")),
+            )
+        }
         RonError::NoSuchStructField {
             expected,
             found,
@@ -79,7 +91,11 @@ fn syntax_problem_of(source: &Source, err: &SpannedError, code: RonError) -> Pro
                     ", and Subsystem (a graph file used as a block)",
                 )
             } else if is_model {
-                ("model type", within.clone(), "")
+                (
+                    "model type",
+                    within.clone(),
+                    " (`fpiac models` describes each)",
+                )
             } else {
                 ("variant", within.clone(), "")
             };
