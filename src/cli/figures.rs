@@ -274,6 +274,7 @@ pub fn main(args: FiguresArgs) -> i32 {
             title: Some(title.into()),
             formats: &[Format::Png],
             resume: super::resume::Resume::Auto,
+            allow_invalid: true,
         });
         if code != 0 {
             return code;

@@ -7,10 +7,11 @@ use super::progress::sweep_bar;
 use super::resume::{Resume, open_journal, resume_command, sweep_key};
 use super::{EXIT_INPUT, GraphArgs, load_with};
 use clap::Subcommand;
+use clap::builder::PossibleValuesParser;
 use fpiac::plot::Format;
 use fpiac::sweep::{
-    Axis, Ended, Grid, MapSpec, Shard, SweepOptions, SweepTable, header, journal_path, render_map,
-    run_points, shard_len,
+    Axis, Checked, Ended, Grid, METRIC_NAMES, MapSpec, Shard, SweepOptions, SweepTable,
+    check_points, header, journal_path, render_map, run_points, shard_len,
 };
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -57,6 +58,13 @@ pub struct SweepArgs {
     /// (`<output>.journal`), with the same graph, grid and options.
     #[arg(long)]
     resume: bool,
+    /// Run the grid even if some of its points are invalid (they get the
+    /// status `invalid` in sweep.csv). Without it, the points are checked
+    /// before the first run (every point of a grid of up to 2048, a sample
+    /// of a larger one: see docs/SWEEPS.md) and an invalid one refuses the
+    /// sweep (exit 2), listing the invalid points.
+    #[arg(long)]
+    allow_invalid: bool,
     #[command(flatten)]
     map: MapArgs,
 }
@@ -64,18 +72,23 @@ pub struct SweepArgs {
 /// `--map` and `--metric`.
 #[derive(clap::Args)]
 struct MapArgs {
-    /// Draw a stability map (PNG, SVG) over two swept axes: `--map X,Y`.
+    /// Draw a stability map (PNG, SVG) over two swept axes: `--map X,Y`,
+    /// where X and Y are two names given to `--grid` (every other axis must
+    /// have one value); checked before the first run. `fpiac sweep merge
+    /// FILE... --out F --map X,Y` redraws a map from existing sweep.csv
+    /// files without running anything.
     #[arg(long, value_name = "X,Y")]
     map: Option<String>,
-    /// The metric of the map: rms_error, max_error, max_force,
-    /// max_force_settled or final_angle.
-    #[arg(long, default_value = "rms_error")]
+    /// The metric of the map.
+    #[arg(long, default_value = "rms_error", value_parser = PossibleValuesParser::new(METRIC_NAMES))]
     metric: String,
 }
 
 #[derive(Subcommand)]
 enum SweepCommand {
-    /// Join the sweep.csv files of shards into one (sorted by grid index).
+    /// Join the sweep.csv files of shards into one (sorted by grid index),
+    /// and with `--map X,Y` draw (or redraw) its map; one file is enough to
+    /// redraw the map of a finished sweep without running it again.
     Merge {
         /// The shard files.
         #[arg(required = true)]
@@ -108,6 +121,8 @@ pub struct Job<'a> {
     pub formats: &'a [Format],
     /// Whether to continue from the journal (`--resume`).
     pub resume: Resume,
+    /// Run invalid grid points instead of refusing the sweep.
+    pub allow_invalid: bool,
 }
 
 fn parse_map(text: &str, metric: &str) -> Result<(String, String, String), String> {
@@ -141,6 +156,23 @@ pub fn run_job(job: &Job<'_>) -> i32 {
             "error: --map needs the whole grid: draw it after `fpiac sweep merge ... --map X,Y`"
         );
         return EXIT_INPUT;
+    }
+    if let Some(m) = &job.map
+        && let Err(e) = check_map(&grid, m)
+    {
+        eprintln!("error: {e}");
+        return EXIT_INPUT;
+    }
+    if let Err(e) = grid.check(&graph) {
+        eprintln!("{e}");
+        return EXIT_INPUT;
+    }
+    if !job.allow_invalid {
+        let checked = check_points(&graph, &grid, job.opts.shard);
+        if !checked.invalid.is_empty() {
+            eprintln!("error: {}", refusal(&checked, grid.len()));
+            return EXIT_INPUT;
+        }
     }
     let dir = job
         .out
@@ -265,6 +297,71 @@ pub fn run_job(job: &Job<'_>) -> i32 {
         }
         None => 0,
     }
+}
+
+/// Checks `--map X,Y` against the grid before anything runs: two
+/// different axes, every other axis with one value.
+fn check_map(grid: &Grid, (x, y, _): &(String, String, String)) -> Result<(), String> {
+    let names: Vec<&str> = grid.axes.iter().map(|a| a.name.as_str()).collect();
+    for a in [x, y] {
+        if !names.contains(&a.as_str()) {
+            return Err(format!(
+                "--map {x},{y}: `{a}` is not a swept axis; the axes are: {}",
+                names.join(", ")
+            ));
+        }
+    }
+    if x == y {
+        return Err(format!("--map {x},{y}: give two different swept axes"));
+    }
+    if let Some(a) = grid
+        .axes
+        .iter()
+        .find(|a| a.name != *x && a.name != *y && a.values.len() > 1)
+    {
+        return Err(format!(
+            "--map {x},{y}: axis `{}` has several values; a map needs every other axis fixed (sweep it with one value)",
+            a.name
+        ));
+    }
+    Ok(())
+}
+
+/// Invalid points shown in the refusal.
+const SHOWN_INVALID: usize = 10;
+
+/// The error of a sweep refused for its invalid points.
+fn refusal(c: &Checked, total: usize) -> String {
+    let how = if c.exhaustive {
+        format!(
+            "{} of {} grid points are invalid",
+            c.invalid.len(),
+            c.checked
+        )
+    } else {
+        format!(
+            "{} of the {} grid points checked (a sample of {total}) are invalid",
+            c.invalid.len(),
+            c.checked
+        )
+    };
+    let mut s = format!("{how}; nothing was run");
+    for p in c.invalid.iter().take(SHOWN_INVALID) {
+        s.push_str(&format!(
+            "\n  point {} ({}): {}",
+            p.index,
+            p.values.join(", "),
+            p.reason
+        ));
+    }
+    if c.invalid.len() > SHOWN_INVALID {
+        s.push_str(&format!(
+            "\n  ... and {} more",
+            c.invalid.len() - SHOWN_INVALID
+        ));
+    }
+    s.push_str("\n  help: narrow the grid to valid values, or add `--allow-invalid` to run them anyway (status `invalid` in sweep.csv)");
+    s
 }
 
 fn draw_map(
@@ -404,5 +501,6 @@ pub fn main(args: SweepArgs) -> i32 {
         title: None,
         formats: &[Format::Png, Format::Svg],
         resume: if args.resume { Resume::On } else { Resume::Off },
+        allow_invalid: args.allow_invalid,
     })
 }

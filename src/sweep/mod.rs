@@ -1,12 +1,14 @@
 //! Parameter sweeps: a grid of overrides ([`Grid`], [`Axis`]) run in
 //! parallel ([`run`]), one row of metrics per run ([`MetricsSpec`],
 //! [`Metrics`]) in `sweep.csv` ([`SweepTable`]), shards and their merge
-//! ([`Shard`], [`SweepTable::merge`]), and stability maps ([`render_map`]).
+//! ([`Shard`], [`SweepTable::merge`]), stability maps ([`render_map`]), and
+//! the check of grid points before the first run ([`check_points`]).
 
 mod grid;
 mod journal;
 mod map;
 mod metrics;
+mod precheck;
 mod run;
 mod table;
 
@@ -14,5 +16,8 @@ pub use grid::{Axis, Grid, Shard, Values, format_number};
 pub use journal::{Journal, fingerprint, journal_path};
 pub use map::{MapSpec, render_map};
 pub use metrics::{METRIC_NAMES, MetricSignals, Metrics, MetricsSpec, metrics_of};
+pub use precheck::{
+    AXIS_SAMPLE, Checked, EXHAUSTIVE_POINTS, InvalidPoint, check_points, points_to_check,
+};
 pub use run::{Ended, SweepOptions, header, metric_signals, run, run_points, shard_len};
 pub use table::{SweepTable, complete_prefix, push_record};
