@@ -140,3 +140,118 @@ fn blocks_lists_every_type_with_ports() {
     }
     assert!(out.contains("  inputs:  u: any[2]\n  outputs: q: (as inputs), qd: (as inputs), qdd: (as inputs), qddd: (as inputs)\n"));
 }
+
+#[test]
+fn a_run_writes_its_manifest_and_echoes_its_overrides() {
+    let dir = temp_dir("manifest");
+    let d = dir.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["run", "graphs/demo_filtered_sine.ron", "--out", d];
+        args.extend(extra);
+        fpiac(&args)
+    };
+    let (code, out, err) = run(&["--set", "gain.k=0.5", "--duration", "0.071"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.lines()
+            .any(|l| l == "overrides: --set gain.k=0.5 --duration 0.071"),
+        "{out}"
+    );
+    let manifest_line = format!("manifest: {d}/signals.manifest.ron");
+    assert_eq!(out.lines().last(), Some(manifest_line.as_str()), "{out}");
+    let m = std::fs::read_to_string(dir.join("signals.manifest.ron")).unwrap();
+    for field in [
+        "fpiac: \"0.1.0\"",
+        "command: \"run\"",
+        "graph: \"graphs/demo_filtered_sine.ron\"",
+        "graph_hash: \"",
+        "\"--set gain.k=0.5\"",
+        "\"--duration 0.071\"",
+        "dt: 0.001",
+        "cycles: 71",
+        "done: 71",
+        "wall_s: ",
+        "status: \"ok\"",
+        "exit_code: Some(0)",
+    ] {
+        assert!(m.contains(field), "{field} not in\n{m}");
+    }
+    // the same run again replaces it (nothing is lost: runs are deterministic)
+    let before = std::fs::read_to_string(dir.join("signals.csv")).unwrap();
+    let (code, _, err) = run(&["--set", "gain.k=0.5", "--duration", "0.071"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("signals.csv")).unwrap(),
+        before
+    );
+    // another run is refused before it runs, the earlier one kept
+    let (code, out, err) = run(&["--duration", "0.071"]);
+    assert_eq!(code, 2);
+    assert_eq!(out, "");
+    assert_eq!(
+        err,
+        format!(
+            "error: `{d}/signals.csv` holds an earlier run with other settings (see `{d}/signals.manifest.ron`); nothing was run\n  help: add `--overwrite` to replace it, or choose another folder with `--out DIR`\n"
+        )
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("signals.csv")).unwrap(),
+        before
+    );
+    // a CSV with no manifest (an older fpiac) is kept as well
+    std::fs::remove_file(dir.join("signals.manifest.ron")).unwrap();
+    let (code, _, err) = run(&["--set", "gain.k=0.5", "--duration", "0.071"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("holds an earlier run with no manifest"),
+        "{err}"
+    );
+    // --overwrite replaces it
+    let (code, _, err) = run(&["--duration", "0.071", "--overwrite"]);
+    assert_eq!(code, 0, "{err}");
+    let m = std::fs::read_to_string(dir.join("signals.manifest.ron")).unwrap();
+    assert!(!m.contains("gain.k"), "{m}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_sweep_writes_its_manifest_and_refuses_to_replace_another_sweep() {
+    let dir = temp_dir("sweep-manifest");
+    let d = dir.to_str().unwrap();
+    let sweep = |extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "graphs/demo_filtered_sine.ron",
+            "--duration",
+            "0.1",
+            "--grid",
+            "gain.k=[0.5,1.0]",
+            "--out",
+            d,
+        ];
+        args.extend(extra);
+        fpiac(&args)
+    };
+    let (code, out, err) = sweep(&[]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("overrides (every run): --duration 0.1"),
+        "{out}"
+    );
+    let m = std::fs::read_to_string(dir.join("sweep.manifest.ron")).unwrap();
+    for field in [
+        "command: \"sweep\"",
+        "\"--grid gain.k=[0.5,1.0]\"",
+        "cycles: 2",
+        "done: 2",
+        "status: \"ok\"",
+    ] {
+        assert!(m.contains(field), "{field} not in\n{m}");
+    }
+    assert_eq!(sweep(&[]).0, 0, "the same sweep again");
+    let (code, _, err) = sweep(&["--settle", "0.05"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("sweep.csv` holds an earlier run"), "{err}");
+    assert_eq!(sweep(&["--settle", "0.05", "--overwrite"]).0, 0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -77,11 +77,16 @@ fn each_termination_signal_stops_flushes_and_renames() {
             .and_then(|s| s.parse().ok())
             .unwrap_or_else(|| panic!("{stderr}"));
         assert_eq!(rows, k + 1);
-        let names: Vec<_> = std::fs::read_dir(&out)
+        let mut names: Vec<_> = std::fs::read_dir(&out)
             .unwrap()
             .map(|e| e.unwrap().file_name())
             .collect();
-        assert_eq!(names, ["signals.csv"], "no partial file left");
+        names.sort();
+        assert_eq!(
+            names,
+            ["signals.csv", "signals.manifest.ron"],
+            "no partial file left"
+        );
         std::fs::remove_dir_all(&out).unwrap();
     }
 }

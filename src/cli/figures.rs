@@ -275,6 +275,7 @@ pub fn main(args: FiguresArgs) -> i32 {
             formats: &[Format::Png],
             resume: super::resume::Resume::Auto,
             allow_invalid: true,
+            overwrite: true,
         });
         if code != 0 {
             return code;

@@ -4,6 +4,7 @@ mod blocks;
 mod dynamics;
 mod figures;
 mod interrupt;
+mod manifest;
 mod plots;
 mod progress;
 mod resume;

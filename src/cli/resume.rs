@@ -26,7 +26,7 @@ pub fn sweep_key(job: &Job<'_>, graph: &Graph) -> Result<String, String> {
 
 /// What decides the rows in a graph, as text: blocks (in RON), subsystems
 /// (recursively), wires, rates, log, times.
-fn describe(g: &Graph, out: &mut String) {
+pub fn describe(g: &Graph, out: &mut String) {
     use std::fmt::Write as _;
     let _ = write!(
         out,

@@ -9,9 +9,11 @@
 //! panels need them), and written at the end.
 
 use super::interrupt::{self, Stop};
+use super::manifest::{Manifest, guard, manifest_path, overrides};
 use super::progress::RunProgress;
 use super::{EXIT_FAULT, EXIT_INPUT, GraphArgs, LogChoice, load};
 use fpiac::engine::{Simulation, StreamLog, round_time};
+use fpiac::sweep::fingerprint;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -37,6 +39,12 @@ pub struct RunArgs {
     /// Also draw the graph's `plots` panels (PNG and SVG) in the output folder.
     #[arg(long)]
     plots: bool,
+    /// Replace an earlier run in the output folder. Without it, a folder
+    /// whose `signals.csv` came from another run (other graph, overrides or
+    /// fpiac version, per its `signals.manifest.ron`) is refused (exit 2);
+    /// the same run again replaces it (runs are deterministic).
+    #[arg(long)]
+    overwrite: bool,
 }
 
 /// Runs the graph; returns the exit code.
@@ -96,6 +104,25 @@ pub fn run(args: &RunArgs) -> i32 {
         return EXIT_INPUT;
     }
     let csv = dir.join("signals.csv");
+    let mpath = manifest_path(&csv);
+    let mut manifest = Manifest::start(
+        "run",
+        &args.graph.graph,
+        run_key(args, &graph),
+        overrides(&args.graph.set, args.graph.duration, args.graph.dt),
+    );
+    manifest.dt = sim.dt();
+    manifest.cycles = sim.cycles();
+    if recording {
+        if let Err(m) = guard(&csv, &manifest.key, args.overwrite) {
+            eprintln!("error: {m}");
+            return EXIT_INPUT;
+        }
+        if let Err(e) = manifest.write(&mpath) {
+            eprintln!("error: cannot write `{}`: {e}", mpath.display());
+            return EXIT_INPUT;
+        }
+    }
     if recording && !plots {
         warn_if_big(&sim, args.log_every);
         let columns = sim.recorder().columns().to_vec();
@@ -129,9 +156,10 @@ pub fn run(args: &RunArgs) -> i32 {
     } else {
         None
     };
+    let mut drawn = None;
     if plots {
         match fpiac::plot::write_panels(&panels, sim.log(), &dir, &super::plots::FORMATS, None) {
-            Ok(files) => println!("plots: {} files in {}", files.len(), dir.display()),
+            Ok(files) => drawn = Some(format!("plots: {} files in {}", files.len(), dir.display())),
             Err(e) => {
                 eprintln!("error: {}: {e}", graph.source.file);
                 return EXIT_INPUT;
@@ -146,23 +174,23 @@ pub fn run(args: &RunArgs) -> i32 {
     let summary = format!(
         "{}: {cycles} cycles, {} s simulated, {wall:.3} s wall, {rate:.0} cycles/s",
         sim.name(),
-        cycles as f64 * sim.dt(),
+        round_time(cycles as f64 * sim.dt()),
     );
     let rows = sim.recorder().rows();
     let width = sim.recorder().columns().len() + 1;
-    match result {
+    let (code, status) = match result {
         Ok(()) => {
             println!("{summary}");
-            if let Some(p) = written {
+            if let Some(p) = &written {
                 println!("signals: {p} ({width} columns, {rows} rows)");
             }
-            0
+            (0, "ok".to_string())
         }
         Err(stop) => {
-            let code = match stop {
+            let (code, status) = match stop {
                 Stop::Fault(fault) => {
                     eprintln!("error: {fault}");
-                    EXIT_FAULT
+                    (EXIT_FAULT, format!("fault: {fault}"))
                 }
                 Stop::Interrupted(sig) => {
                     eprintln!(
@@ -170,14 +198,53 @@ pub fn run(args: &RunArgs) -> i32 {
                         round_time(cycles as f64 * sim.dt()),
                         interrupt::name(sig)
                     );
-                    interrupt::exit_code(sig)
+                    let status = format!("interrupted by {}", interrupt::name(sig));
+                    (interrupt::exit_code(sig), status)
                 }
             };
             println!("{summary} (stopped)");
             note_written(written.as_deref(), rows, args.log_every, sim.dt());
-            code
+            (code, status)
         }
+    };
+    if !manifest.overrides.is_empty() {
+        println!("overrides: {}", manifest.overrides.join(" "));
     }
+    if let Some(d) = drawn {
+        println!("{d}");
+    }
+    if recording {
+        manifest.done = cycles;
+        manifest.wall_s = wall;
+        manifest.status = status;
+        manifest.exit_code = Some(code);
+        if let Err(e) = manifest.write(&mpath) {
+            eprintln!("error: cannot write `{}`: {e}", mpath.display());
+            return EXIT_INPUT;
+        }
+        println!("manifest: {}", mpath.display());
+    }
+    code
+}
+
+/// The key of a run: what decides its rows (fpiac's version, the graph
+/// file's bytes, the loaded graph with its overrides, the log options).
+fn run_key(args: &RunArgs, graph: &fpiac::engine::Graph) -> String {
+    let bytes = std::fs::read(&args.graph.graph).unwrap_or_default();
+    let mut loaded = String::new();
+    super::resume::describe(graph, &mut loaded);
+    let options = format!(
+        "log {:?} every {} plots {}",
+        args.log.map(|l| l as u8),
+        args.log_every,
+        args.plots
+    );
+    fingerprint([
+        env!("CARGO_PKG_VERSION").as_bytes(),
+        &bytes,
+        loaded.as_bytes(),
+        options.as_bytes(),
+    ])
 }
 
 /// The note after a stop: which cycles the file holds.

@@ -3,6 +3,7 @@
 //! outputs of shards.
 
 use super::interrupt;
+use super::manifest::{Manifest, guard, manifest_path, overrides};
 use super::progress::sweep_bar;
 use super::resume::{Resume, open_journal, resume_command, sweep_key};
 use super::{EXIT_INPUT, GraphArgs, load_with};
@@ -65,6 +66,11 @@ pub struct SweepArgs {
     /// sweep (exit 2), listing the invalid points.
     #[arg(long)]
     allow_invalid: bool,
+    /// Replace an earlier sweep's CSV in the output folder. Without it, a
+    /// `sweep.csv` from another sweep (per its `sweep.manifest.ron`) is
+    /// refused (exit 2); the same sweep again replaces it.
+    #[arg(long)]
+    overwrite: bool,
     #[command(flatten)]
     map: MapArgs,
 }
@@ -123,6 +129,8 @@ pub struct Job<'a> {
     pub resume: Resume,
     /// Run invalid grid points instead of refusing the sweep.
     pub allow_invalid: bool,
+    /// Replace an earlier sweep's CSV even if it came from another sweep.
+    pub overwrite: bool,
 }
 
 fn parse_map(text: &str, metric: &str) -> Result<(String, String, String), String> {
@@ -197,6 +205,24 @@ pub fn run_job(job: &Job<'_>) -> i32 {
             return EXIT_INPUT;
         }
     };
+    if let Err(m) = guard(&path, &key, job.overwrite) {
+        eprintln!("error: {m}");
+        return EXIT_INPUT;
+    }
+    let mpath = manifest_path(&path);
+    let mut fixed = overrides(&job.graph.set, job.graph.duration, job.graph.dt);
+    fixed.extend(job.grid.iter().map(|g| format!("--grid {g}")));
+    fixed.push(format!("--settle {}", job.opts.settle));
+    if let Some(s) = job.opts.shard {
+        fixed.push(format!("--shard {}/{}", s.index, s.count));
+    }
+    let mut manifest = Manifest::start("sweep", &job.graph.graph, key.clone(), fixed);
+    manifest.dt = graph.dt;
+    manifest.cycles = shard_len(grid.len(), job.opts.shard);
+    if let Err(e) = manifest.write(&mpath) {
+        eprintln!("error: cannot write `{}`: {e}", mpath.display());
+        return EXIT_INPUT;
+    }
     let header = header(&grid);
     let jpath = journal_path(&path);
     let (mut journal, done) = match open_journal(&jpath, &key, &header, job.resume) {
@@ -260,6 +286,13 @@ pub fn run_job(job: &Job<'_>) -> i32 {
     if ended == Ended::Stopped {
         let sig = interrupt::received().unwrap_or(libc::SIGINT);
         let rows = journal.rows().map_or(0, |r| r.len());
+        manifest.done = rows;
+        manifest.wall_s = wall;
+        manifest.status = format!("interrupted by {}", interrupt::name(sig));
+        manifest.exit_code = Some(interrupt::exit_code(sig));
+        if let Err(e) = manifest.write(&mpath) {
+            eprintln!("error: cannot write `{}`: {e}", mpath.display());
+        }
         eprintln!(
             "interrupted by {} after {wall:.2} s: {rows} of {total} runs are done, kept in `{}`\n  resume with: {}",
             interrupt::name(sig),
@@ -290,13 +323,27 @@ pub fn run_job(job: &Job<'_>) -> i32 {
         table.rows.len() - ok
     );
     println!("sweep: {}", path.display());
-    match &job.map {
+    if !job.graph.set.is_empty() || job.graph.duration.is_some() || job.graph.dt.is_some() {
+        let fixed = overrides(&job.graph.set, job.graph.duration, job.graph.dt);
+        println!("overrides (every run): {}", fixed.join(" "));
+    }
+    let code = match &job.map {
         Some(m) => {
             let title = job.title.clone().unwrap_or_else(|| graph.name.clone());
             draw_map(&table, m, &title, &dir, job.formats)
         }
         None => 0,
+    };
+    manifest.done = table.rows.len();
+    manifest.wall_s = wall;
+    manifest.status = if code == 0 { "ok" } else { "map failed" }.into();
+    manifest.exit_code = Some(code);
+    if let Err(e) = manifest.write(&mpath) {
+        eprintln!("error: cannot write `{}`: {e}", mpath.display());
+        return EXIT_INPUT;
     }
+    println!("manifest: {}", mpath.display());
+    code
 }
 
 /// Checks `--map X,Y` against the grid before anything runs: two
@@ -502,5 +549,6 @@ pub fn main(args: SweepArgs) -> i32 {
         formats: &[Format::Png, Format::Svg],
         resume: if args.resume { Resume::On } else { Resume::Off },
         allow_invalid: args.allow_invalid,
+        overwrite: args.overwrite,
     })
 }

@@ -121,11 +121,19 @@ fn every_fault_exits_3_and_keeps_the_signals() {
             l.split(',')
                 .all(|v| v.parse::<f64>().is_ok_and(f64::is_finite))
         }));
-        let names: Vec<_> = std::fs::read_dir(&out)
+        let mut names: Vec<_> = std::fs::read_dir(&out)
             .unwrap()
             .map(|e| e.unwrap().file_name())
             .collect();
-        assert_eq!(names, ["signals.csv"], "no temporary file left");
+        names.sort();
+        assert_eq!(
+            names,
+            ["signals.csv", "signals.manifest.ron"],
+            "no temporary file left"
+        );
+        let manifest = std::fs::read_to_string(out.join("signals.manifest.ron")).unwrap();
+        assert!(manifest.contains("exit_code: Some(3)"), "{manifest}");
+        assert!(manifest.contains("status: \"fault: "), "{manifest}");
         std::fs::remove_dir_all(&out).unwrap();
     }
 }
@@ -164,10 +172,16 @@ fn ctrl_c_keeps_the_signals_and_leaves_no_partial_file() {
     let csv = std::fs::read_to_string(out.join("signals.csv")).unwrap();
     assert!(csv.lines().count() > 2);
     assert!(csv.ends_with('\n'));
-    let names: Vec<_> = std::fs::read_dir(&out)
+    let mut names: Vec<_> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name())
         .collect();
-    assert_eq!(names, ["signals.csv"]);
+    names.sort();
+    assert_eq!(names, ["signals.csv", "signals.manifest.ron"]);
+    let manifest = std::fs::read_to_string(out.join("signals.manifest.ron")).unwrap();
+    assert!(
+        manifest.contains("status: \"interrupted by SIGINT\"") && manifest.contains("Some(130)"),
+        "{manifest}"
+    );
     std::fs::remove_dir_all(&out).unwrap();
 }
