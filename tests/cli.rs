@@ -255,3 +255,52 @@ fn a_sweep_writes_its_manifest_and_refuses_to_replace_another_sweep() {
     assert_eq!(sweep(&["--settle", "0.05", "--overwrite"]).0, 0);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn summaries_read_well() {
+    // one run on one thread, in the singular
+    let dir = temp_dir("singular");
+    let (code, out, err) = fpiac(&[
+        "sweep",
+        "graphs/demo_filtered_sine.ron",
+        "--duration",
+        "0.1",
+        "--grid",
+        "gain.k=[0.5]",
+        "--threads",
+        "1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let first = out.lines().next().unwrap();
+    assert!(
+        first.starts_with("demo_filtered_sine: 1 run (1 ok, 0 stopped or invalid) in "),
+        "{first}"
+    );
+    assert!(first.ends_with(" s wall on 1 thread"), "{first}");
+    std::fs::remove_dir_all(&dir).unwrap();
+    // 71 cycles of 1 ms: 0.071 s, not 0.07100000000000001 s; the plots
+    // line after the summary and the signals line
+    let dir = temp_dir("plots-order");
+    let (code, out, err) = fpiac(&[
+        "run",
+        "graphs/fig13_springs_affine.ron",
+        "--duration",
+        "0.071",
+        "--plots",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(
+        lines[0].starts_with("fig13_springs_affine: 71 cycles, 0.071 s simulated, "),
+        "{out}"
+    );
+    assert!(lines[1].starts_with("signals: "), "{out}");
+    assert_eq!(lines[2], "overrides: --duration 0.071", "{out}");
+    assert!(lines[3].starts_with("plots: "), "{out}");
+    assert!(lines[4].starts_with("manifest: "), "{out}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

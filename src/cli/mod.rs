@@ -80,6 +80,15 @@ enum Command {
     Dynamics(dynamics::DynamicsArgs),
 }
 
+/// `n` and the noun, in the plural unless `n` is 1: `1 run`, `2 runs`.
+pub(crate) fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 /// Loads the graph and applies `--set`, `--duration` and `--dt`.
 fn load(args: &GraphArgs) -> Result<Graph, LoadError> {
     load_with(args, &args.set)

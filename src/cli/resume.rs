@@ -92,8 +92,8 @@ pub fn open_journal(
     if exists {
         let (j, rows) = Journal::resume(path, key, header)?;
         eprintln!(
-            "resuming: {} runs already done ({})",
-            rows.len(),
+            "resuming: {} already done ({})",
+            super::count(rows.len(), "run"),
             path.display()
         );
         return Ok((j, rows));

@@ -6,7 +6,7 @@ use super::interrupt;
 use super::manifest::{Manifest, guard, manifest_path, overrides};
 use super::progress::sweep_bar;
 use super::resume::{Resume, open_journal, resume_command, sweep_key};
-use super::{EXIT_INPUT, GraphArgs, load_with};
+use super::{EXIT_INPUT, GraphArgs, count, load_with};
 use clap::Subcommand;
 use clap::builder::PossibleValuesParser;
 use fpiac::plot::Format;
@@ -294,8 +294,9 @@ pub fn run_job(job: &Job<'_>) -> i32 {
             eprintln!("error: cannot write `{}`: {e}", mpath.display());
         }
         eprintln!(
-            "interrupted by {} after {wall:.2} s: {rows} of {total} runs are done, kept in `{}`\n  resume with: {}",
+            "interrupted by {} after {wall:.2} s: {rows} of {} are done, kept in `{}`\n  resume with: {}",
             interrupt::name(sig),
+            count(total, "run"),
             jpath.display(),
             resume_command()
         );
@@ -317,10 +318,11 @@ pub fn run_job(job: &Job<'_>) -> i32 {
     let _ = std::fs::remove_file(&jpath);
     let ok = table.rows.iter().filter(|r| r[status] == "ok").count();
     println!(
-        "{}: {} runs ({ok} ok, {} stopped or invalid) in {wall:.2} s wall on {threads} threads",
+        "{}: {} ({ok} ok, {} stopped or invalid) in {wall:.2} s wall on {}",
         graph.name,
-        table.rows.len(),
-        table.rows.len() - ok
+        count(table.rows.len(), "run"),
+        table.rows.len() - ok,
+        count(threads, "thread")
     );
     println!("sweep: {}", path.display());
     if !job.graph.set.is_empty() || job.graph.duration.is_some() || job.graph.dt.is_some() {
