@@ -93,7 +93,7 @@ fn bad_input_exits_2_without_panic() {
 }
 
 #[test]
-fn unwritable_output_folder_exits_2() {
+fn unwritable_output_folder_exits_4() {
     let dir = temp_dir("blocked");
     std::fs::write(&dir, "a file, not a folder").unwrap();
     let (code, _, err) = fpiac(&[
@@ -102,7 +102,7 @@ fn unwritable_output_folder_exits_2() {
         "--out",
         dir.join("sub").to_str().unwrap(),
     ]);
-    assert_eq!(code, 2, "{err}");
+    assert_eq!(code, 4, "{err}");
     assert!(err.contains("cannot create the output folder"), "{err}");
     std::fs::remove_file(&dir).unwrap();
 }
@@ -303,4 +303,50 @@ fn summaries_read_well() {
     assert!(lines[3].starts_with("plots: "), "{out}");
     assert!(lines[4].starts_with("manifest: "), "{out}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn each_layer_has_its_exit_code() {
+    let blocked = temp_dir("io-layer");
+    std::fs::write(&blocked, "a file, not a folder").unwrap();
+    let out = blocked.join("sub");
+    let out = out.to_str().unwrap();
+    // I/O: the output folder cannot be created (run and sweep alike)
+    let (code, _, err) = fpiac(&["run", "graphs/demo_filtered_sine.ron", "--out", out]);
+    assert_eq!(code, 4, "{err}");
+    let (code, _, err) = fpiac(&[
+        "sweep",
+        "graphs/demo_filtered_sine.ron",
+        "--grid",
+        "gain.k=[1.0]",
+        "--out",
+        out,
+    ]);
+    assert_eq!(code, 4, "{err}");
+    assert_eq!(
+        err,
+        format!("error: cannot create the output folder `{out}`: Not a directory (os error 20)\n")
+    );
+    std::fs::remove_file(&blocked).unwrap();
+    // input: a graph that does not load, a flag that cannot work, a
+    // shard file that does not exist
+    let (code, _, err) = fpiac(&["check", "no/such.ron"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = fpiac(&[
+        "sweep",
+        "graphs/demo_filtered_sine.ron",
+        "--grid",
+        "gain.k=[1.0]",
+        "--settle=-1",
+    ]);
+    assert_eq!(
+        (code, err.as_str()),
+        (2, "error: --settle -1: must be a time >= 0 (s)\n")
+    );
+    let (code, _, err) = fpiac(&["sweep", "merge", "no/such.csv", "--out", "/tmp/x.csv"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.starts_with("error: no/such.csv: cannot read: "),
+        "{err}"
+    );
 }

@@ -3,8 +3,9 @@
 //! panels are the `plots` of the figure graphs; each configuration below
 //! is a graph plus `--set` overrides, as in `tests/paper`.
 
+use super::error::{CliError, finish};
 use super::sweep::{Job, run_job};
-use super::{EXIT_FAULT, EXIT_INPUT, GraphArgs, load};
+use super::{GraphArgs, load};
 use fpiac::plot::{Format, write_panel};
 use fpiac::sweep::SweepOptions;
 use std::path::PathBuf;
@@ -188,20 +189,28 @@ fn graph_args(graph: &str, set: &[&str]) -> GraphArgs {
     }
 }
 
-fn panels(out: &std::path::Path, v: &Variant) -> Result<usize, (i32, String)> {
-    let input = |m: String| (EXIT_INPUT, m);
-    let graph = load(&graph_args(v.graph, v.set)).map_err(|e| input(e.to_string()))?;
-    let mut sim = graph.build().map_err(|e| input(e.to_string()))?;
+fn panels(out: &std::path::Path, v: &Variant) -> Result<usize, CliError> {
+    let graph = load(&graph_args(v.graph, v.set))?;
+    let mut sim = graph.build()?;
     if let Err(f) = sim.run() {
-        return Err((EXIT_FAULT, format!("{}: {f}", v.dir)));
+        return Err(CliError::Fault {
+            message: format!("{}: {f}", v.dir),
+            note: String::new(),
+        });
     }
     let dir = out.join(v.dir);
-    std::fs::create_dir_all(&dir).map_err(|e| input(format!("{}: {e}", dir.display())))?;
-    let plots = fpiac::plot::plots_of(&graph).map_err(|e| input(e.to_string()))?;
+    std::fs::create_dir_all(&dir).map_err(|source| CliError::Io {
+        action: "create the output folder",
+        path: dir.clone(),
+        source,
+        help: String::new(),
+    })?;
+    let plots = fpiac::plot::plots_of(&graph)?;
     let mut n = 0;
     for p in &plots {
         if v.plots.is_empty() || v.plots.contains(&p.file.as_str()) {
-            write_panel(p, sim.log(), &dir, &[Format::Png], Some(v.label)).map_err(input)?;
+            write_panel(p, sim.log(), &dir, &[Format::Png], Some(v.label))
+                .map_err(CliError::Output)?;
             n += 1;
         }
     }
@@ -210,7 +219,7 @@ fn panels(out: &std::path::Path, v: &Variant) -> Result<usize, (i32, String)> {
         .iter()
         .find(|f| !plots.iter().any(|p| p.file == **f))
     {
-        return Err(input(format!(
+        return Err(CliError::Input(format!(
             "{}: the graph has no plot `{missing}`",
             v.graph
         )));
@@ -224,10 +233,7 @@ pub fn main(args: FiguresArgs) -> i32 {
     for v in VARIANTS {
         match panels(&args.out, v) {
             Ok(n) => total += n,
-            Err((code, m)) => {
-                eprintln!("error: {m}");
-                return code;
-            }
+            Err(e) => return finish(Err(e)),
         }
     }
     println!("{total} panels in {}", args.out.display());

@@ -2,6 +2,7 @@
 
 mod blocks;
 mod dynamics;
+mod error;
 mod figures;
 mod interrupt;
 mod manifest;
@@ -15,10 +16,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use fpiac::engine::{Graph, LoadError};
 use std::path::PathBuf;
 
-/// Exit code of invalid input (graph file, parameters, paths).
-pub const EXIT_INPUT: i32 = 2;
-/// Exit code of a run-time fault (the signals so far are written).
-pub const EXIT_FAULT: i32 = 3;
+pub use error::EXIT_INPUT;
 
 #[derive(Parser)]
 #[command(
@@ -126,6 +124,24 @@ fn load_with(args: &GraphArgs, sets: &[String]) -> Result<Graph, LoadError> {
     }
 }
 
+/// `fpiac check`: the graph's schedule.
+fn check(graph: &GraphArgs) -> Result<(), error::CliError> {
+    let sim = load(graph)?.build()?;
+    println!(
+        "{}: ok ({} blocks, {} cycles of {} s)",
+        sim.name(),
+        sim.schedule().len(),
+        sim.cycles(),
+        sim.dt()
+    );
+    let types: std::collections::HashMap<&str, &str> = sim.blocks().collect();
+    println!("schedule (outputs computed in this order each cycle):");
+    for (i, b) in sim.schedule().iter().enumerate() {
+        println!("  {:>3}. {b} ({})", i + 1, types[b]);
+    }
+    Ok(())
+}
+
 /// Runs the command line; returns the exit code.
 pub fn main() -> i32 {
     let cli = Cli::parse();
@@ -134,37 +150,12 @@ pub fn main() -> i32 {
         Command::Sweep(args) => sweep::main(*args),
         Command::Figures(args) => figures::main(args),
 
-        Command::Check { graph } => match load(&graph).and_then(|g| g.build()) {
-            Ok(sim) => {
-                println!(
-                    "{}: ok ({} blocks, {} cycles of {} s)",
-                    sim.name(),
-                    sim.schedule().len(),
-                    sim.cycles(),
-                    sim.dt()
-                );
-                let types: std::collections::HashMap<&str, &str> = sim.blocks().collect();
-                println!("schedule (outputs computed in this order each cycle):");
-                for (i, b) in sim.schedule().iter().enumerate() {
-                    println!("  {:>3}. {b} ({})", i + 1, types[b]);
-                }
-                0
-            }
-            Err(e) => {
-                eprintln!("{e}");
-                EXIT_INPUT
-            }
-        },
-        Command::Dot { graph } => match load(&graph) {
-            Ok(g) => {
-                print!("{}", g.to_dot());
-                0
-            }
-            Err(e) => {
-                eprintln!("{e}");
-                EXIT_INPUT
-            }
-        },
+        Command::Check { graph } => error::finish(check(&graph)),
+        Command::Dot { graph } => error::finish(
+            load(&graph)
+                .map(|g| print!("{}", g.to_dot()))
+                .map_err(Into::into),
+        ),
         Command::Dynamics(args) => dynamics::main(args),
         Command::Blocks => {
             blocks::list();

@@ -2,6 +2,7 @@
 //! to append to (new, or the one an interrupted run left), and the command
 //! line that resumes.
 
+use super::error::CliError;
 use super::sweep::Job;
 use fpiac::engine::{Graph, Node};
 use fpiac::sweep::{Journal, fingerprint};
@@ -10,10 +11,14 @@ use std::path::Path;
 /// The key of a sweep in its journal: a hash of the graph file's bytes, of
 /// the loaded graph (every block's parameters, subsystems' included, the
 /// wires and settings) and of every option that changes the rows.
-pub fn sweep_key(job: &Job<'_>, graph: &Graph) -> Result<String, String> {
+pub fn sweep_key(job: &Job<'_>, graph: &Graph) -> Result<String, CliError> {
     let g = &job.graph;
-    let bytes = std::fs::read(&g.graph)
-        .map_err(|e| format!("error: cannot read `{}`: {e}", g.graph.display()))?;
+    let bytes = std::fs::read(&g.graph).map_err(|source| CliError::Io {
+        action: "read",
+        path: g.graph.clone(),
+        source,
+        help: String::new(),
+    })?;
     let mut loaded = String::new();
     describe(graph, &mut loaded);
     let mut parts: Vec<Vec<u8>> = vec![env!("CARGO_PKG_VERSION").into(), bytes, loaded.into()];
@@ -81,13 +86,13 @@ pub fn open_journal(
     key: &str,
     header: &[String],
     resume: Resume,
-) -> Result<(Journal, Vec<Vec<String>>), String> {
+) -> Result<(Journal, Vec<Vec<String>>), CliError> {
     let exists = path.exists();
     if exists && resume == Resume::Off {
-        return Err(format!(
+        return Err(CliError::Input(format!(
             "`{}` holds the finished runs of an interrupted sweep\n  help: add `--resume` to continue it, or delete the file to start over",
             path.display()
-        ));
+        )));
     }
     if exists {
         let (j, rows) = Journal::resume(path, key, header)?;
@@ -106,5 +111,5 @@ pub fn open_journal(
     }
     Journal::create(path, key, header)
         .map(|j| (j, Vec::new()))
-        .map_err(|e| format!("cannot write `{}`: {e}", path.display()))
+        .map_err(|e| CliError::write(path, e))
 }

@@ -8,10 +8,11 @@
 //! second old). With `--plots` the signals are kept in memory instead (the
 //! panels need them), and written at the end.
 
+use super::error::{CliError, finish};
 use super::interrupt::{self, Stop};
 use super::manifest::{Manifest, guard, manifest_path, overrides};
 use super::progress::RunProgress;
-use super::{EXIT_FAULT, EXIT_INPUT, GraphArgs, LogChoice, load};
+use super::{GraphArgs, LogChoice, load};
 use fpiac::engine::{Simulation, StreamLog, round_time};
 use fpiac::sweep::fingerprint;
 use std::path::PathBuf;
@@ -49,59 +50,44 @@ pub struct RunArgs {
 
 /// Runs the graph; returns the exit code.
 pub fn run(args: &RunArgs) -> i32 {
+    finish(run_graph(args))
+}
+
+/// Runs the graph: Ok when every cycle ran.
+fn run_graph(args: &RunArgs) -> Result<(), CliError> {
     let log = args.log;
     let plots = args.plots;
     if args.log_every == 0 {
-        eprintln!("error: --log-every 0: keep one row in N needs N >= 1");
-        return EXIT_INPUT;
+        return Err(input("--log-every 0: keep one row in N needs N >= 1"));
     }
-    let mut graph = match load(&args.graph) {
-        Ok(g) => g,
-        Err(e) => {
-            eprintln!("{e}");
-            return EXIT_INPUT;
-        }
-    };
+    let mut graph = load(&args.graph)?;
     if matches!(log, Some(LogChoice::All)) {
         graph.log = None;
     }
     let mut panels = Vec::new();
     if plots {
         if matches!(log, Some(LogChoice::None)) {
-            eprintln!("error: `--plots` needs recorded signals: drop `--log none`");
-            return EXIT_INPUT;
+            return Err(input("`--plots` needs recorded signals: drop `--log none`"));
         }
         if args.log_every != 1 {
-            eprintln!("error: `--plots` draws every cycle: drop `--log-every`");
-            return EXIT_INPUT;
+            return Err(input("`--plots` draws every cycle: drop `--log-every`"));
         }
-        match super::plots::prepare(&mut graph) {
-            Ok(p) => panels = p,
-            Err(e) => {
-                eprintln!("{e}");
-                return EXIT_INPUT;
-            }
-        }
+        panels = super::plots::prepare(&mut graph)?;
     }
-    let mut sim = match graph.build() {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("{e}");
-            return EXIT_INPUT;
-        }
-    };
+    let mut sim = graph.build()?;
     let recording = !matches!(log, Some(LogChoice::None));
     sim.set_recording(recording);
     let dir = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&graph.name));
-    if recording && let Err(e) = std::fs::create_dir_all(&dir) {
-        eprintln!(
-            "error: cannot create the output folder `{}`: {e}\n  help: choose another with `--out DIR`",
-            dir.display()
-        );
-        return EXIT_INPUT;
+    if recording && let Err(source) = std::fs::create_dir_all(&dir) {
+        return Err(CliError::Io {
+            action: "create the output folder",
+            path: dir,
+            source,
+            help: "\n  help: choose another with `--out DIR`".into(),
+        });
     }
     let csv = dir.join("signals.csv");
     let mpath = manifest_path(&csv);
@@ -114,25 +100,17 @@ pub fn run(args: &RunArgs) -> i32 {
     manifest.dt = sim.dt();
     manifest.cycles = sim.cycles();
     if recording {
-        if let Err(m) = guard(&csv, &manifest.key, args.overwrite) {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-        if let Err(e) = manifest.write(&mpath) {
-            eprintln!("error: cannot write `{}`: {e}", mpath.display());
-            return EXIT_INPUT;
-        }
+        guard(&csv, &manifest.key, args.overwrite)?;
+        manifest
+            .write(&mpath)
+            .map_err(|e| CliError::write(&mpath, e))?;
     }
     if recording && !plots {
         warn_if_big(&sim, args.log_every);
         let columns = sim.recorder().columns().to_vec();
-        match StreamLog::create(&csv, columns, args.log_every) {
-            Ok(s) => drop(sim.set_recorder(Box::new(s))),
-            Err(e) => {
-                eprintln!("error: cannot write `{}`: {e}", csv.display());
-                return EXIT_INPUT;
-            }
-        }
+        let stream = StreamLog::create(&csv, columns, args.log_every)
+            .map_err(|e| CliError::write(&csv, e))?;
+        drop(sim.set_recorder(Box::new(stream)));
     }
     let start = Instant::now();
     let mut progress = RunProgress::new(sim.cycles(), sim.dt());
@@ -141,30 +119,22 @@ pub fn run(args: &RunArgs) -> i32 {
     let wall = start.elapsed().as_secs_f64();
     let cycles = sim.cycle();
     let written = if recording {
-        let done = if plots {
+        if plots {
             sim.log().write_csv(&csv)
         } else {
             sim.recorder_mut().finish()
-        };
-        match done {
-            Ok(()) => Some(csv.display().to_string()),
-            Err(e) => {
-                eprintln!("error: cannot write `{}`: {e}", csv.display());
-                return EXIT_INPUT;
-            }
         }
+        .map_err(|e| CliError::write(&csv, e))?;
+        Some(csv.display().to_string())
     } else {
         None
     };
     let mut drawn = None;
     if plots {
-        match fpiac::plot::write_panels(&panels, sim.log(), &dir, &super::plots::FORMATS, None) {
-            Ok(files) => drawn = Some(format!("plots: {} files in {}", files.len(), dir.display())),
-            Err(e) => {
-                eprintln!("error: {}: {e}", graph.source.file);
-                return EXIT_INPUT;
-            }
-        }
+        let files =
+            fpiac::plot::write_panels(&panels, sim.log(), &dir, &super::plots::FORMATS, None)
+                .map_err(|e| CliError::Output(format!("{}: {e}", graph.source.file)))?;
+        drawn = Some(format!("plots: {} files in {}", files.len(), dir.display()));
     }
     let rate = if wall > 0.0 {
         cycles as f64 / wall
@@ -178,33 +148,38 @@ pub fn run(args: &RunArgs) -> i32 {
     );
     let rows = sim.recorder().rows();
     let width = sim.recorder().columns().len() + 1;
-    let (code, status) = match result {
+    let (outcome, status) = match result {
         Ok(()) => {
             println!("{summary}");
             if let Some(p) = &written {
                 println!("signals: {p} ({width} columns, {rows} rows)");
             }
-            (0, "ok".to_string())
+            (Ok(()), "ok".to_string())
         }
         Err(stop) => {
-            let (code, status) = match stop {
+            println!("{summary} (stopped)");
+            let note = note_written(written.as_deref(), rows, args.log_every, sim.dt());
+            match stop {
                 Stop::Fault(fault) => {
-                    eprintln!("error: {fault}");
-                    (EXIT_FAULT, format!("fault: {fault}"))
+                    let status = format!("fault: {fault}");
+                    let e = CliError::Fault {
+                        message: fault.to_string(),
+                        note,
+                    };
+                    (Err(e), status)
                 }
                 Stop::Interrupted(sig) => {
-                    eprintln!(
-                        "interrupted at cycle {cycles} (t = {} s) by {}",
-                        round_time(cycles as f64 * sim.dt()),
-                        interrupt::name(sig)
-                    );
-                    let status = format!("interrupted by {}", interrupt::name(sig));
-                    (interrupt::exit_code(sig), status)
+                    let e = CliError::Interrupted {
+                        message: format!(
+                            "interrupted at cycle {cycles} (t = {} s) by {}{note}",
+                            round_time(cycles as f64 * sim.dt()),
+                            interrupt::name(sig)
+                        ),
+                        code: interrupt::exit_code(sig),
+                    };
+                    (Err(e), format!("interrupted by {}", interrupt::name(sig)))
                 }
-            };
-            println!("{summary} (stopped)");
-            note_written(written.as_deref(), rows, args.log_every, sim.dt());
-            (code, status)
+            }
         }
     };
     if !manifest.overrides.is_empty() {
@@ -217,14 +192,41 @@ pub fn run(args: &RunArgs) -> i32 {
         manifest.done = cycles;
         manifest.wall_s = wall;
         manifest.status = status;
-        manifest.exit_code = Some(code);
+        manifest.exit_code = Some(outcome.as_ref().map_or_else(CliError::exit_code, |_| 0));
         if let Err(e) = manifest.write(&mpath) {
-            eprintln!("error: cannot write `{}`: {e}", mpath.display());
-            return EXIT_INPUT;
+            // the run's own error first; then this one
+            if let Err(first) = outcome {
+                eprintln!("{first}");
+            }
+            return Err(CliError::write(&mpath, e));
         }
         println!("manifest: {}", mpath.display());
     }
-    code
+    outcome
+}
+
+fn input(m: &str) -> CliError {
+    CliError::Input(m.to_string())
+}
+
+/// The note after a stop: which cycles the file holds (`\n  note: ...`).
+fn note_written(written: Option<&str>, rows: usize, every: usize, dt: f64) -> String {
+    match (written, rows) {
+        (Some(p), 0) => format!("\n  note: no cycle was recorded; `{p}` holds the header only"),
+        (Some(p), k) => {
+            let last = (k - 1) * every;
+            let step = if every > 1 {
+                format!(", one in {every}")
+            } else {
+                String::new()
+            };
+            format!(
+                "\n  note: the signals of cycles 0..{last}{step} (t <= {} s) were written to `{p}`",
+                round_time(last as f64 * dt)
+            )
+        }
+        (None, _) => "\n  note: recording was off (`--log none`): no signals written".to_string(),
+    }
 }
 
 /// The key of a run: what decides its rows (fpiac's version, the graph
@@ -245,26 +247,6 @@ fn run_key(args: &RunArgs, graph: &fpiac::engine::Graph) -> String {
         loaded.as_bytes(),
         options.as_bytes(),
     ])
-}
-
-/// The note after a stop: which cycles the file holds.
-fn note_written(written: Option<&str>, rows: usize, every: usize, dt: f64) {
-    match (written, rows) {
-        (Some(p), 0) => eprintln!("  note: no cycle was recorded; `{p}` holds the header only"),
-        (Some(p), k) => {
-            let last = (k - 1) * every;
-            let step = if every > 1 {
-                format!(", one in {every}")
-            } else {
-                String::new()
-            };
-            eprintln!(
-                "  note: the signals of cycles 0..{last}{step} (t <= {} s) were written to `{p}`",
-                round_time(last as f64 * dt)
-            )
-        }
-        (None, _) => eprintln!("  note: recording was off (`--log none`): no signals written"),
-    }
 }
 
 /// Warns before a run whose log would exceed [`BIG_LOG_BYTES`].

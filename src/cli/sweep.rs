@@ -2,11 +2,12 @@
 //! `sweep.csv`, optionally a stability map; `fpiac sweep merge` joins the
 //! outputs of shards.
 
+use super::error::{CliError, finish};
 use super::interrupt;
 use super::manifest::{Manifest, guard, manifest_path, overrides};
 use super::progress::sweep_bar;
 use super::resume::{Resume, open_journal, resume_command, sweep_key};
-use super::{EXIT_INPUT, GraphArgs, count, load_with};
+use super::{GraphArgs, count, load_with};
 use clap::Subcommand;
 use clap::builder::PossibleValuesParser;
 use fpiac::plot::Format;
@@ -144,71 +145,50 @@ fn parse_map(text: &str, metric: &str) -> Result<(String, String, String), Strin
 
 /// Runs a sweep job; returns the exit code.
 pub fn run_job(job: &Job<'_>) -> i32 {
-    let axes: Result<Vec<Axis>, String> = job.grid.iter().map(|g| Axis::parse(g)).collect();
-    let (grid, plain) = match axes.and_then(|a| Grid::new(a, &job.graph.set)) {
-        Ok(g) => g,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-    };
-    let graph = match load_with(&job.graph, &plain) {
-        Ok(g) => g,
-        Err(e) => {
-            eprintln!("{e}");
-            return EXIT_INPUT;
-        }
-    };
+    finish(sweep(job))
+}
+
+/// Runs a sweep job: Ok when every point ran (and the map was drawn).
+fn sweep(job: &Job<'_>) -> Result<(), CliError> {
+    let axes: Vec<Axis> = job
+        .grid
+        .iter()
+        .map(|g| Axis::parse(g))
+        .collect::<Result<_, _>>()?;
+    let (grid, plain) = Grid::new(axes, &job.graph.set)?;
+    let graph = load_with(&job.graph, &plain)?;
     if job.map.is_some() && job.opts.shard.is_some() {
-        eprintln!(
-            "error: --map needs the whole grid: draw it after `fpiac sweep merge ... --map X,Y`"
-        );
-        return EXIT_INPUT;
+        return Err(CliError::Input(
+            "--map needs the whole grid: draw it after `fpiac sweep merge ... --map X,Y`".into(),
+        ));
     }
-    if let Some(m) = &job.map
-        && let Err(e) = check_map(&grid, m)
-    {
-        eprintln!("error: {e}");
-        return EXIT_INPUT;
+    if let Some(m) = &job.map {
+        check_map(&grid, m)?;
     }
-    if let Err(e) = grid.check(&graph) {
-        eprintln!("{e}");
-        return EXIT_INPUT;
-    }
+    grid.check(&graph)?;
     if !job.allow_invalid {
         let checked = check_points(&graph, &grid, job.opts.shard);
         if !checked.invalid.is_empty() {
-            eprintln!("error: {}", refusal(&checked, grid.len()));
-            return EXIT_INPUT;
+            return Err(CliError::Input(refusal(&checked, grid.len())));
         }
     }
     let dir = job
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&graph.name).join("sweep"));
-    if let Err(e) = std::fs::create_dir_all(&dir) {
-        eprintln!(
-            "error: cannot create the output folder `{}`: {e}",
-            dir.display()
-        );
-        return EXIT_INPUT;
-    }
+    std::fs::create_dir_all(&dir).map_err(|source| CliError::Io {
+        action: "create the output folder",
+        path: dir.clone(),
+        source,
+        help: String::new(),
+    })?;
     let file = match job.opts.shard {
         Some(s) => format!("sweep-shard-{}-of-{}.csv", s.index, s.count),
         None => "sweep.csv".to_string(),
     };
     let path = dir.join(file);
-    let key = match sweep_key(job, &graph) {
-        Ok(k) => k,
-        Err(m) => {
-            eprintln!("{m}");
-            return EXIT_INPUT;
-        }
-    };
-    if let Err(m) = guard(&path, &key, job.overwrite) {
-        eprintln!("error: {m}");
-        return EXIT_INPUT;
-    }
+    let key = sweep_key(job, &graph)?;
+    guard(&path, &key, job.overwrite)?;
     let mpath = manifest_path(&path);
     let mut fixed = overrides(&job.graph.set, job.graph.duration, job.graph.dt);
     fixed.extend(job.grid.iter().map(|g| format!("--grid {g}")));
@@ -219,19 +199,12 @@ pub fn run_job(job: &Job<'_>) -> i32 {
     let mut manifest = Manifest::start("sweep", &job.graph.graph, key.clone(), fixed);
     manifest.dt = graph.dt;
     manifest.cycles = shard_len(grid.len(), job.opts.shard);
-    if let Err(e) = manifest.write(&mpath) {
-        eprintln!("error: cannot write `{}`: {e}", mpath.display());
-        return EXIT_INPUT;
-    }
+    manifest
+        .write(&mpath)
+        .map_err(|e| CliError::write(&mpath, e))?;
     let header = header(&grid);
     let jpath = journal_path(&path);
-    let (mut journal, done) = match open_journal(&jpath, &key, &header, job.resume) {
-        Ok(j) => j,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-    };
+    let (mut journal, done) = open_journal(&jpath, &key, &header, job.resume)?;
     let done: HashSet<usize> = done
         .iter()
         .filter_map(|r| r.first().and_then(|i| i.parse().ok()))
@@ -271,16 +244,9 @@ pub fn run_job(job: &Job<'_>) -> i32 {
         },
     );
     pb.finish_and_clear();
-    let ended = match ended {
-        Ok(e) => e,
-        Err(e) => {
-            eprintln!("{e}");
-            return EXIT_INPUT;
-        }
-    };
+    let ended = ended?;
     if let Some(e) = write_error {
-        eprintln!("error: cannot write `{}`: {e}", jpath.display());
-        return EXIT_INPUT;
+        return Err(CliError::write(&jpath, e));
     }
     let wall = start.elapsed().as_secs_f64();
     if ended == Ended::Stopped {
@@ -290,31 +256,26 @@ pub fn run_job(job: &Job<'_>) -> i32 {
         manifest.wall_s = wall;
         manifest.status = format!("interrupted by {}", interrupt::name(sig));
         manifest.exit_code = Some(interrupt::exit_code(sig));
-        if let Err(e) = manifest.write(&mpath) {
-            eprintln!("error: cannot write `{}`: {e}", mpath.display());
-        }
-        eprintln!(
-            "interrupted by {} after {wall:.2} s: {rows} of {} are done, kept in `{}`\n  resume with: {}",
-            interrupt::name(sig),
-            count(total, "run"),
-            jpath.display(),
-            resume_command()
-        );
-        return interrupt::exit_code(sig);
+        let unsaved = match manifest.write(&mpath) {
+            Ok(()) => String::new(),
+            Err(e) => format!("\n  {}", CliError::write(&mpath, e)),
+        };
+        return Err(CliError::Interrupted {
+            message: format!(
+                "interrupted by {} after {wall:.2} s: {rows} of {} are done, kept in `{}`\n  resume with: {}{unsaved}",
+                interrupt::name(sig),
+                count(total, "run"),
+                jpath.display(),
+                resume_command()
+            ),
+            code: interrupt::exit_code(sig),
+        });
     }
-    let mut rows = match journal.rows() {
-        Ok(r) => r,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-    };
+    let mut rows = journal.rows()?;
     rows.sort_by_key(|r| r[0].parse::<usize>().unwrap_or(usize::MAX));
     let table = SweepTable { header, rows };
-    if let Err(e) = fpiac::engine::write_atomically(&path, table.to_csv().as_bytes()) {
-        eprintln!("error: cannot write `{}`: {e}", path.display());
-        return EXIT_INPUT;
-    }
+    fpiac::engine::write_atomically(&path, table.to_csv().as_bytes())
+        .map_err(|e| CliError::write(&path, e))?;
     let _ = std::fs::remove_file(&jpath);
     let ok = table.rows.iter().filter(|r| r[status] == "ok").count();
     println!(
@@ -329,23 +290,25 @@ pub fn run_job(job: &Job<'_>) -> i32 {
         let fixed = overrides(&job.graph.set, job.graph.duration, job.graph.dt);
         println!("overrides (every run): {}", fixed.join(" "));
     }
-    let code = match &job.map {
+    let drawn = match &job.map {
         Some(m) => {
             let title = job.title.clone().unwrap_or_else(|| graph.name.clone());
             draw_map(&table, m, &title, &dir, job.formats)
         }
-        None => 0,
+        None => Ok(()),
     };
     manifest.done = table.rows.len();
     manifest.wall_s = wall;
-    manifest.status = if code == 0 { "ok" } else { "map failed" }.into();
-    manifest.exit_code = Some(code);
+    manifest.status = if drawn.is_ok() { "ok" } else { "map failed" }.into();
+    manifest.exit_code = Some(drawn.as_ref().map_or_else(CliError::exit_code, |_| 0));
     if let Err(e) = manifest.write(&mpath) {
-        eprintln!("error: cannot write `{}`: {e}", mpath.display());
-        return EXIT_INPUT;
+        if let Err(first) = drawn {
+            eprintln!("{first}");
+        }
+        return Err(CliError::write(&mpath, e));
     }
     println!("manifest: {}", mpath.display());
-    code
+    drawn
 }
 
 /// Checks `--map X,Y` against the grid before anything runs: two
@@ -419,7 +382,7 @@ fn draw_map(
     title: &str,
     dir: &Path,
     formats: &[Format],
-) -> i32 {
+) -> Result<(), CliError> {
     let spec = MapSpec {
         x: x.clone(),
         y: y.clone(),
@@ -428,42 +391,22 @@ fn draw_map(
         size: (800, 560),
     };
     let file = format!("map_{metric}");
-    match render_map(table, &spec, dir, &file, formats) {
-        Ok(files) => {
-            for f in files {
-                println!("map: {}", f.display());
-            }
-            0
-        }
-        Err(m) => {
-            eprintln!("error: {m}");
-            EXIT_INPUT
-        }
+    for f in render_map(table, &spec, dir, &file, formats)? {
+        println!("map: {}", f.display());
     }
+    Ok(())
 }
 
-fn merge(files: &[PathBuf], out: &Path, map: &MapArgs) -> i32 {
+fn merge(files: &[PathBuf], out: &Path, map: &MapArgs) -> Result<(), CliError> {
     let mut tables = Vec::new();
     for f in files {
         let name = f.display().to_string();
-        let parsed = std::fs::read_to_string(f)
-            .map_err(|e| format!("{name}: cannot read: {e}"))
-            .and_then(|t| SweepTable::from_csv(&t, &name));
-        match parsed {
-            Ok(t) => tables.push((name, t)),
-            Err(m) => {
-                eprintln!("error: {m}");
-                return EXIT_INPUT;
-            }
-        }
+        // a file the user names is input (exit 2), as the graph file of `run`
+        let text = std::fs::read_to_string(f)
+            .map_err(|e| CliError::Input(format!("{name}: cannot read: {e}")))?;
+        tables.push((name.clone(), SweepTable::from_csv(&text, &name)?));
     }
-    let (table, missing) = match SweepTable::merge(tables) {
-        Ok(t) => t,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-    };
+    let (table, missing) = SweepTable::merge(tables)?;
     if !missing.is_empty() {
         let shown: Vec<String> = missing.iter().take(10).map(usize::to_string).collect();
         eprintln!(
@@ -473,84 +416,79 @@ fn merge(files: &[PathBuf], out: &Path, map: &MapArgs) -> i32 {
             if missing.len() > 10 { ", ..." } else { "" }
         );
     }
-    if let Err(e) = fpiac::engine::write_atomically(out, table.to_csv().as_bytes()) {
-        eprintln!("error: cannot write `{}`: {e}", out.display());
-        return EXIT_INPUT;
-    }
+    fpiac::engine::write_atomically(out, table.to_csv().as_bytes())
+        .map_err(|e| CliError::write(out, e))?;
     println!("merged {} rows into {}", table.rows.len(), out.display());
     match &map.map {
-        Some(text) => match parse_map(text, &map.metric) {
-            Ok(m) => {
-                let dir = out.parent().filter(|p| !p.as_os_str().is_empty());
-                draw_map(
-                    &table,
-                    &m,
-                    "sweep",
-                    dir.unwrap_or(Path::new(".")),
-                    &[Format::Png, Format::Svg],
-                )
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                EXIT_INPUT
-            }
-        },
-        None => 0,
+        Some(text) => {
+            let m = parse_map(text, &map.metric)?;
+            let dir = out.parent().filter(|p| !p.as_os_str().is_empty());
+            draw_map(
+                &table,
+                &m,
+                "sweep",
+                dir.unwrap_or(Path::new(".")),
+                &[Format::Png, Format::Svg],
+            )
+        }
+        None => Ok(()),
     }
 }
 
 /// `fpiac sweep`; returns the exit code.
 pub fn main(args: SweepArgs) -> i32 {
     if let Some(SweepCommand::Merge { files, out, map }) = &args.command {
-        return merge(files, out, map);
+        return finish(merge(files, out, map));
     }
+    match job_of(args) {
+        Ok(f) => f(),
+        Err(e) => finish(Err(e)),
+    }
+}
+
+/// Checks the flags of `fpiac sweep`; the sweep to run.
+fn job_of(args: SweepArgs) -> Result<impl FnOnce() -> i32, CliError> {
     let Some(graph) = args.graph else {
-        eprintln!("error: give a graph file (or `fpiac sweep merge ...`)");
-        return EXIT_INPUT;
+        return Err(CliError::Input(
+            "give a graph file (or `fpiac sweep merge ...`)".into(),
+        ));
     };
-    let shard = match args.shard.as_deref().map(Shard::parse).transpose() {
-        Ok(s) => s,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-    };
-    let map = match args
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    let map = args
         .map
         .map
         .as_deref()
         .map(|m| parse_map(m, &args.map.metric))
-        .transpose()
-    {
-        Ok(m) => m,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return EXIT_INPUT;
-        }
-    };
+        .transpose()?;
     if !(args.settle.is_finite() && args.settle >= 0.0) {
-        eprintln!("error: --settle {}: must be a time >= 0 (s)", args.settle);
-        return EXIT_INPUT;
+        return Err(CliError::Input(format!(
+            "--settle {}: must be a time >= 0 (s)",
+            args.settle
+        )));
     }
-    run_job(&Job {
-        graph: GraphArgs {
-            graph,
-            set: args.set,
-            duration: args.duration,
-            dt: args.dt,
-        },
-        grid: &args.grid,
-        opts: SweepOptions {
-            settle: args.settle,
-            shard,
-        },
-        out: args.out,
-        threads: args.threads,
-        map,
-        title: None,
-        formats: &[Format::Png, Format::Svg],
-        resume: if args.resume { Resume::On } else { Resume::Off },
-        allow_invalid: args.allow_invalid,
-        overwrite: args.overwrite,
+    let grid = args.grid;
+    let (set, duration, dt, out, threads) =
+        (args.set, args.duration, args.dt, args.out, args.threads);
+    let (resume, allow_invalid, overwrite) = (args.resume, args.allow_invalid, args.overwrite);
+    let settle = args.settle;
+    Ok(move || {
+        run_job(&Job {
+            graph: GraphArgs {
+                graph,
+                set,
+                duration,
+                dt,
+            },
+            grid: &grid,
+            opts: SweepOptions { settle, shard },
+            out,
+            threads,
+            map,
+            title: None,
+            formats: &[Format::Png, Format::Svg],
+            resume: if resume { Resume::On } else { Resume::Off },
+            allow_invalid,
+            overwrite,
+        })
     })
 }

@@ -1,6 +1,6 @@
 //! The catalogue of bad inputs and run-time faults, each run through the
 //! binary with its whole standard error pinned in `<case>.expected` (first
-//! line `exit: N`). A case is `<case>.ron` (run as `fpiac run <case>.ron`)
+//! line `exit: N`; `cases/` exit 2, `faults/` 3, `io/` 4). A case is `<case>.ron` (run as `fpiac run <case>.ron`)
 //! or `<case>.args` (the arguments of `fpiac run`, one per line).
 //! `UPDATE_EXPECTED=1 cargo test --test bad_inputs` rewrites the expected
 //! files; read the diff before committing.
@@ -97,6 +97,13 @@ fn every_bad_input_exits_2_with_its_message() {
             "nothing is run on bad input"
         );
     }
+}
+
+#[test]
+fn every_output_failure_exits_4() {
+    // not the user's input: the output cannot be written
+    let done = check_folder("io", 4);
+    assert!(!done.is_empty());
 }
 
 #[test]

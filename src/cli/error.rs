@@ -1,0 +1,105 @@
+//! The command line's errors: one type per layer, one mapping to exit
+//! codes ([`CliError::exit_code`]), and one place that prints them
+//! ([`finish`]).
+//!
+//! | layer | variant | exit |
+//! |---|---|---|
+//! | loading a graph (file, syntax, parameters, wiring) | [`CliError::Load`] | 2 |
+//! | checking the command line (flags, grid, map, earlier output) | [`CliError::Input`] | 2 |
+//! | a run-time fault | [`CliError::Fault`] | 3 |
+//! | writing or reading the output (not the user's input) | [`CliError::Io`], [`CliError::Output`] | 4 |
+//! | SIGINT / SIGTERM / SIGHUP | [`CliError::Interrupted`] | 130 / 143 / 129 |
+
+use fpiac::engine::LoadError;
+use std::path::{Path, PathBuf};
+
+/// Exit code of invalid input (graph file, parameters, flags).
+pub const EXIT_INPUT: i32 = 2;
+/// Exit code of a run-time fault (the signals so far are written).
+pub const EXIT_FAULT: i32 = 3;
+/// Exit code of a failure to read or write the output (disk full, no
+/// permission, a file where a folder should be).
+pub const EXIT_IO: i32 = 4;
+
+/// An error of the command line.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// The graph does not load or fails its checks (every problem listed).
+    #[error("{0}")]
+    Load(#[from] LoadError),
+    /// A flag, grid or option that cannot work, found before any run.
+    #[error("error: {0}")]
+    Input(String),
+    /// A run-time fault: the message, then the note on what was written.
+    #[error("error: {message}{note}")]
+    Fault {
+        /// The fault (block, cycle, time, reason).
+        message: String,
+        /// What follows it (`\n  note: ...`), or nothing.
+        note: String,
+    },
+    /// Reading or writing the output failed.
+    #[error("error: cannot {action} `{}`: {source}{help}", path.display())]
+    Io {
+        /// `write`, `create the output folder`, `read`.
+        action: &'static str,
+        /// The file or folder.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+        /// `\n  help: ...`, or nothing.
+        help: String,
+    },
+    /// Writing the output failed, as a layer that reports it as text
+    /// (the plots) tells it.
+    #[error("error: {0}")]
+    Output(String),
+    /// Stopped by a signal: the message and the exit code of the signal.
+    #[error("{message}")]
+    Interrupted {
+        /// What was done and kept.
+        message: String,
+        /// 128 + the signal.
+        code: i32,
+    },
+}
+
+impl CliError {
+    /// The exit code of the error.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::Load(_) | CliError::Input(_) => EXIT_INPUT,
+            CliError::Fault { .. } => EXIT_FAULT,
+            CliError::Io { .. } | CliError::Output(_) => EXIT_IO,
+            CliError::Interrupted { code, .. } => *code,
+        }
+    }
+
+    /// A failure to write `path`.
+    pub fn write(path: &Path, source: std::io::Error) -> CliError {
+        CliError::Io {
+            action: "write",
+            path: path.to_path_buf(),
+            source,
+            help: String::new(),
+        }
+    }
+}
+
+/// `Input` from a message.
+impl From<String> for CliError {
+    fn from(m: String) -> CliError {
+        CliError::Input(m)
+    }
+}
+
+/// Prints the error (if any) on stderr; returns the exit code.
+pub fn finish(result: Result<(), CliError>) -> i32 {
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("{e}");
+            e.exit_code()
+        }
+    }
+}
