@@ -56,9 +56,12 @@ enum LogChoice {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run a graph and write its signals as CSV.
+    /// Run a graph; write its signals as CSV and what the run was
+    /// (signals.manifest.ron).
     Run(run::RunArgs),
-    /// Run a graph over a grid of parameters, in parallel; write sweep.csv.
+    /// Run a graph over a grid of parameters, in parallel; write sweep.csv
+    /// and sweep.manifest.ron (`fpiac sweep merge ... --map X,Y` joins
+    /// shards and redraws a map without running).
     Sweep(Box<sweep::SweepArgs>),
     /// Regenerate every figure panel and both stability maps (docs/figures).
     Figures(figures::FiguresArgs),
