@@ -283,6 +283,17 @@ fn summaries_read_well() {
     // 71 cycles of 1 ms: 0.071 s, not 0.07100000000000001 s; the plots
     // line after the summary and the signals line
     let dir = temp_dir("plots-order");
+    let fig13 = [
+        "run",
+        "graphs/fig13_springs_affine.ron",
+        "--duration",
+        "0.071",
+        "--out",
+        dir.to_str().unwrap(),
+    ];
+    assert_eq!(fpiac(&fig13).0, 0);
+    let before = std::fs::read_to_string(dir.join("signals.csv")).unwrap();
+    // the same run with its panels: the same signals, so not refused
     let (code, out, err) = fpiac(&[
         "run",
         "graphs/fig13_springs_affine.ron",
@@ -302,6 +313,10 @@ fn summaries_read_well() {
     assert_eq!(lines[2], "overrides: --duration 0.071", "{out}");
     assert!(lines[3].starts_with("plots: "), "{out}");
     assert!(lines[4].starts_with("manifest: "), "{out}");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("signals.csv")).unwrap(),
+        before
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

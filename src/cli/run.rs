@@ -230,16 +230,17 @@ fn note_written(written: Option<&str>, rows: usize, every: usize, dt: f64) -> St
 }
 
 /// The key of a run: what decides its rows (fpiac's version, the graph
-/// file's bytes, the loaded graph with its overrides, the log options).
+/// file's bytes, the loaded graph with its overrides, the log options;
+/// not `--plots`, which adds the panels' files and keeps the same signals).
 fn run_key(args: &RunArgs, graph: &fpiac::engine::Graph) -> String {
     let bytes = std::fs::read(&args.graph.graph).unwrap_or_default();
     let mut loaded = String::new();
     super::resume::describe(graph, &mut loaded);
+    // not `--plots`: the panels add files, the signals are the same
     let options = format!(
-        "log {:?} every {} plots {}",
+        "log {:?} every {}",
         args.log.map(|l| l as u8),
-        args.log_every,
-        args.plots
+        args.log_every
     );
     fingerprint([
         env!("CARGO_PKG_VERSION").as_bytes(),
