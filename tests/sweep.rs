@@ -97,8 +97,11 @@ fn an_unknown_parameter_gives_the_message_of_graph_set() {
     let g = fig13(0.1);
     let grid = grid(&["desired.aa=[1.0]"], &[]);
     let e = run(&g, &grid, &SweepOptions::default(), &ProgressBar::hidden()).unwrap_err();
-    let expected = g.clone().set("desired.aa", "1.0").unwrap_err();
-    assert_eq!(e.to_string(), expected.to_string());
+    // Graph::set's message, its `--set desired.aa=1.0` prefix naming the
+    // grid axis the value came from
+    let expected = g.clone().set("desired.aa", "1.0").unwrap_err().to_string();
+    let expected = expected.replace("--set desired.aa=1.0", "--grid desired.aa: value 1.0");
+    assert_eq!(e.to_string(), expected);
     assert!(
         e.to_string()
             .contains("has no parameter `aa`; its parameters are: a, b")

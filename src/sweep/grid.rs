@@ -338,7 +338,16 @@ impl Grid {
         let point = self.point(index);
         for (a, v) in self.axes.iter().zip(&point) {
             if a.is_parameter() {
-                g.set(&a.name, v.as_ref())?;
+                // the value comes from `--grid`: say so, not `--set`
+                g.set(&a.name, v.as_ref()).map_err(|mut e| {
+                    let set = format!("--set {}={}", a.name, v);
+                    for p in &mut e.problems {
+                        if let Some(rest) = p.message.strip_prefix(&set) {
+                            p.message = format!("--grid {}: value {v}{rest}", a.name);
+                        }
+                    }
+                    e
+                })?;
             }
         }
         for (path, template) in &self.templates {

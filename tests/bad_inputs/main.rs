@@ -1,7 +1,8 @@
 //! The catalogue of bad inputs and run-time faults, each run through the
 //! binary with its whole standard error pinned in `<case>.expected` (first
 //! line `exit: N`; `cases/` exit 2, `faults/` 3, `io/` 4). A case is `<case>.ron` (run as `fpiac run <case>.ron`)
-//! or `<case>.args` (the arguments of `fpiac run`, one per line).
+//! or `<case>.args` (the arguments of `fpiac run`, one per line; of
+//! `fpiac sweep` when the first line is `sweep`).
 //! `UPDATE_EXPECTED=1 cargo test --test bad_inputs` rewrites the expected
 //! files; read the diff before committing.
 
@@ -20,6 +21,10 @@ fn run_case(case: &Path, out: &Path) -> Outcome {
     } else {
         let text = std::fs::read_to_string(case).unwrap();
         args.extend(text.lines().map(str::to_string));
+        // an .args file that starts with `sweep` is a sweep's arguments
+        if args.get(1).is_some_and(|a| a == "sweep") {
+            args.remove(0);
+        }
     }
     if !args.iter().any(|a| a == "--out") {
         args.push("--out".into());
