@@ -150,6 +150,14 @@ fn sigterm_stops_within_a_second_and_says_how_to_resume() {
     assert!(stderr.trim_end().ends_with(" --resume"), "{stderr}");
     let journal = journal_path(&out.join("sweep.csv"));
     assert!(journal.exists());
+    // the manifest says what happened, and the refusals below leave it so
+    let manifest = out.join("sweep.manifest.ron");
+    let interrupted = std::fs::read_to_string(&manifest).unwrap();
+    assert!(
+        interrupted.contains("status: \"interrupted by SIGTERM\"")
+            && interrupted.contains("exit_code: Some(143)"),
+        "{interrupted}"
+    );
     // without --resume: refused, the journal kept
     let o = run(&out, &[]);
     let stderr = String::from_utf8_lossy(&o.stderr);
@@ -182,6 +190,7 @@ fn sigterm_stops_within_a_second_and_says_how_to_resume() {
         "{stderr}"
     );
     assert!(journal.exists());
+    assert_eq!(std::fs::read_to_string(&manifest).unwrap(), interrupted);
     std::fs::remove_dir_all(&out).unwrap();
 }
 

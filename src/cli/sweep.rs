@@ -199,12 +199,13 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
     let mut manifest = Manifest::start("sweep", &job.graph.graph, key.clone(), fixed);
     manifest.dt = graph.dt;
     manifest.cycles = shard_len(grid.len(), job.opts.shard);
+    let header = header(&grid);
+    let jpath = journal_path(&path);
+    // the journal first: refused, it leaves an interrupted sweep's manifest as it was
+    let (mut journal, done) = open_journal(&jpath, &key, &header, job.resume)?;
     manifest
         .write(&mpath)
         .map_err(|e| CliError::write(&mpath, e))?;
-    let header = header(&grid);
-    let jpath = journal_path(&path);
-    let (mut journal, done) = open_journal(&jpath, &key, &header, job.resume)?;
     let done: HashSet<usize> = done
         .iter()
         .filter_map(|r| r.first().and_then(|i| i.parse().ok()))
