@@ -296,10 +296,14 @@ fn main() -> Result<(), String> {
         &series,
     )?;
     let png = dir.join("period_sweep.png");
+    let size = (800, 500);
+    let mut rgb = vec![0u8; 800 * 500 * 3];
     draw(
-        BitMapBackend::new(&png, (800, 500)).into_drawing_area(),
+        fpiac::plot::Bitmap::with_buffer(&mut rgb, size).into_drawing_area(),
         &series,
     )?;
+    let bytes = fpiac::plot::encode_png(&rgb, size)?;
+    std::fs::write(&png, bytes).map_err(|e| e.to_string())?;
     println!("\nplot: {} and {}", png.display(), svg.display());
     Ok(())
 }

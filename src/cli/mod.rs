@@ -6,6 +6,7 @@ mod error;
 mod figures;
 mod interrupt;
 mod manifest;
+mod models;
 mod plots;
 mod progress;
 mod resume;
@@ -77,6 +78,8 @@ enum Command {
     },
     /// List every registered block type with its parameters and ports.
     Blocks,
+    /// List every model type (`model:` of Plant, InverseDynamics) with its parameters.
+    Models,
     /// Print a model's M(q) and h(q, qd) at one state as JSON.
     Dynamics(dynamics::DynamicsArgs),
 }
@@ -162,6 +165,10 @@ pub fn main() -> i32 {
         Command::Dynamics(args) => dynamics::main(args),
         Command::Blocks => {
             blocks::list();
+            0
+        }
+        Command::Models => {
+            models::list();
             0
         }
     }

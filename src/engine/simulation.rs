@@ -4,6 +4,7 @@
 use super::block::{Block, Cycle};
 use super::log::{EMPTY_LOG, Recorder, SignalLog};
 use super::port::{Inputs, Outputs};
+use super::signal::Signal;
 use std::fmt;
 
 /// A block's buffers: where its inputs are read and its outputs written.
@@ -54,12 +55,11 @@ impl BlockIo {
     }
 
     /// Whether the block runs in base cycle `k`, and the cycle it sees then:
-    /// its own index `k / rate`, the time of `k`, and its period. `MULTI`
-    /// is false when every block of the graph has rate 1: then every block
-    /// runs, with no test.
+    /// its own index `k / rate`, the time of `k`, and its period. (A graph
+    /// whose blocks all have rate 1 never asks: every block runs.)
     #[inline(always)]
-    fn runs<const MULTI: bool>(&self, base: &Cycle) -> Option<Cycle> {
-        if !MULTI || self.rate == 1 {
+    fn runs(&self, base: &Cycle) -> Option<Cycle> {
+        if self.rate == 1 {
             Some(*base)
         } else if base.k % self.rate == 0 {
             Some(Cycle {
@@ -129,6 +129,8 @@ pub(crate) struct Parts {
     pub types: Vec<&'static str>,
     /// Output port names per block.
     pub ports: Vec<Vec<String>>,
+    /// Resolved output port types per block (for `fpiac dot`).
+    pub output_types: Vec<Vec<Option<Signal>>>,
     pub io: Vec<BlockIo>,
     /// The schedule: block indices in output order.
     pub order: Vec<usize>,
@@ -164,6 +166,7 @@ pub struct Simulation {
     names: Vec<String>,
     types: Vec<&'static str>,
     ports: Vec<Vec<String>>,
+    output_types: Vec<Vec<Option<Signal>>>,
     io: Vec<BlockIo>,
     order: Vec<usize>,
     /// The blocks with a state ([`Block::has_state`]), in graph order.
@@ -193,6 +196,7 @@ impl Simulation {
             names: parts.names,
             types: parts.types,
             ports: parts.ports,
+            output_types: parts.output_types,
             io: parts.io,
             order: parts.order,
             stateful,
@@ -273,6 +277,12 @@ impl Simulation {
         std::mem::replace(&mut self.log, recorder)
     }
 
+    /// The resolved type of output `port` (by index) of block `b` (flat
+    /// graph order, as [`Simulation::blocks`]).
+    pub(crate) fn output_type(&self, b: usize, port: usize) -> Option<Signal> {
+        self.output_types.get(b)?.get(port).copied().flatten()
+    }
+
     /// The current value of output `port` of block `block`, as of the last
     /// computed cycle.
     pub fn output(&self, block: &str, port: &str) -> Option<&[f64]> {
@@ -316,8 +326,17 @@ impl Simulation {
             let io = &mut self.io[b];
             // a block of rate N runs in cycles k % N == 0 and holds its
             // outputs (they stay in the signal buffer) in between
-            let Some(cycle) = io.runs::<MULTI>(&base) else {
-                continue;
+            let own;
+            let cycle = if MULTI {
+                match io.runs(&base) {
+                    Some(c) => {
+                        own = c;
+                        &own
+                    }
+                    None => continue,
+                }
+            } else {
+                &base
             };
             let (o0, o1) = io.out;
             let result = if io.out_buf.is_empty() {
@@ -326,11 +345,11 @@ impl Simulation {
                 let (out, hi) = rest.split_at_mut(o1 - o0);
                 let u = Inputs::split(lo, hi, o1, &io.in_ranges);
                 let mut y = Outputs::new(out, &io.out_ranges);
-                self.blocks[b].output(&cycle, &u, &mut y)
+                self.blocks[b].output(cycle, &u, &mut y)
             } else {
                 let u = Inputs::new(&self.signals, &io.in_ranges);
                 let mut y = Outputs::new(&mut io.out_buf, &io.out_ranges);
-                let r = self.blocks[b].output(&cycle, &u, &mut y);
+                let r = self.blocks[b].output(cycle, &u, &mut y);
                 self.signals[o0..o1].copy_from_slice(&io.out_buf);
                 r
             };
@@ -353,11 +372,20 @@ impl Simulation {
         }
         for &b in &self.stateful {
             let io = &self.io[b];
-            let Some(cycle) = io.runs::<MULTI>(&base) else {
-                continue;
+            let own;
+            let cycle = if MULTI {
+                match io.runs(&base) {
+                    Some(c) => {
+                        own = c;
+                        &own
+                    }
+                    None => continue,
+                }
+            } else {
+                &base
             };
             let u = Inputs::new(&self.signals, &io.in_ranges);
-            if let Err(f) = self.blocks[b].update(&cycle, &u) {
+            if let Err(f) = self.blocks[b].update(cycle, &u) {
                 return Err(self.fault(b, &base, f.message));
             }
         }

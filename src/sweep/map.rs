@@ -338,7 +338,8 @@ pub fn render_map(
                 let (w, h) = spec.size;
                 let mut buf = vec![0u8; w as usize * h as usize * 3];
                 {
-                    let root = BitMapBackend::with_buffer(&mut buf, spec.size).into_drawing_area();
+                    let root =
+                        crate::plot::Bitmap::with_buffer(&mut buf, spec.size).into_drawing_area();
                     draw(&root, &d, spec).map_err(|e| err(e.to_string()))?;
                 }
                 let bytes = encode_png(&buf, spec.size)?;

@@ -223,6 +223,21 @@ impl Urdf {
     }
 }
 
+crate::register_model!(
+    Urdf,
+    summary: "a fixed-base robot read from a URDF file: M(q) by the composite-rigid-body algorithm, h(q, qd) by recursive Newton-Euler; M(q) qdd + h(q, qd) = tau",
+    coordinates: "one per movable joint, in the order of the file (`fpiac dynamics` prints their names): revolute and continuous joints an angle (rad), prismatic joints a displacement (m), about/along the joint's axis; forces are joint torques (N m) or forces (N); fixed joints merge their child into the parent",
+    gravity: "the vector `gravity` in the base frame, by default [0.0, 0.0, -9.81]: down along the base's -z",
+    domain: "no restriction (joint limits are ignored)",
+    params: [
+        crate::engine::ParamInfo::new("file", "", "a readable URDF with revolute, continuous, prismatic or fixed joints, one root link, no closed chains or mimic joints, at least one movable joint", "the robot; a relative path is relative to the graph (or model) file that names it"),
+        crate::engine::ParamInfo::new("gravity", "m/s^2", "3 finite components", "gravitational acceleration in the base frame").or("[0.0, 0.0, -9.81]"),
+        crate::engine::ParamInfo::new("mass_scale", "", "> 0 (finite)", "every link's mass and inertia tensor times this factor (an approximate model)").or("1.0"),
+        crate::engine::ParamInfo::new("links", "kg", "a map from links of the file to `(mass: m)`, each m > 0 (finite)", "per link, its mass instead of the scaled one (its inertia scaled by the same ratio, its centre of mass kept): `{\"wrist_1_link\": (mass: 1.6)}`").or("{}"),
+    ],
+    example: r#"{"Urdf": (file: "robots/ur5.urdf", mass_scale: 1.2)}"#,
+);
+
 #[typetag::serde]
 impl Model for Urdf {
     fn dof(&self) -> usize {
