@@ -93,7 +93,7 @@ fn bad_input_exits_2_without_panic() {
 }
 
 #[test]
-fn unwritable_output_folder_exits_2() {
+fn unwritable_output_folder_exits_4() {
     let dir = temp_dir("blocked");
     std::fs::write(&dir, "a file, not a folder").unwrap();
     let (code, _, err) = fpiac(&[
@@ -102,7 +102,7 @@ fn unwritable_output_folder_exits_2() {
         "--out",
         dir.join("sub").to_str().unwrap(),
     ]);
-    assert_eq!(code, 2, "{err}");
+    assert_eq!(code, 4, "{err}");
     assert!(err.contains("cannot create the output folder"), "{err}");
     std::fs::remove_file(&dir).unwrap();
 }
@@ -139,4 +139,229 @@ fn blocks_lists_every_type_with_ports() {
         );
     }
     assert!(out.contains("  inputs:  u: any[2]\n  outputs: q: (as inputs), qd: (as inputs), qdd: (as inputs), qddd: (as inputs)\n"));
+}
+
+#[test]
+fn a_run_writes_its_manifest_and_echoes_its_overrides() {
+    let dir = temp_dir("manifest");
+    let d = dir.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["run", "graphs/demo_filtered_sine.ron", "--out", d];
+        args.extend(extra);
+        fpiac(&args)
+    };
+    let (code, out, err) = run(&["--set", "gain.k=0.5", "--duration", "0.071"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.lines()
+            .any(|l| l == "overrides: --set gain.k=0.5 --duration 0.071"),
+        "{out}"
+    );
+    let manifest_line = format!("manifest: {d}/signals.manifest.ron");
+    assert_eq!(out.lines().last(), Some(manifest_line.as_str()), "{out}");
+    let m = std::fs::read_to_string(dir.join("signals.manifest.ron")).unwrap();
+    for field in [
+        "fpiac: \"0.1.0\"",
+        "command: \"run\"",
+        "graph: \"graphs/demo_filtered_sine.ron\"",
+        "graph_hash: \"",
+        "\"--set gain.k=0.5\"",
+        "\"--duration 0.071\"",
+        "dt: 0.001",
+        "cycles: 71",
+        "done: 71",
+        "wall_s: ",
+        "status: \"ok\"",
+        "exit_code: Some(0)",
+    ] {
+        assert!(m.contains(field), "{field} not in\n{m}");
+    }
+    // the same run again replaces it (nothing is lost: runs are deterministic)
+    let before = std::fs::read_to_string(dir.join("signals.csv")).unwrap();
+    let (code, _, err) = run(&["--set", "gain.k=0.5", "--duration", "0.071"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("signals.csv")).unwrap(),
+        before
+    );
+    // another run is refused before it runs, the earlier one kept
+    let (code, out, err) = run(&["--duration", "0.071"]);
+    assert_eq!(code, 2);
+    assert_eq!(out, "");
+    assert_eq!(
+        err,
+        format!(
+            "error: `{d}/signals.csv` holds an earlier run with other settings (see `{d}/signals.manifest.ron`); nothing was run\n  help: add `--overwrite` to replace it, or choose another folder with `--out DIR`\n"
+        )
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("signals.csv")).unwrap(),
+        before
+    );
+    // a CSV with no manifest (an older fpiac) is kept as well
+    std::fs::remove_file(dir.join("signals.manifest.ron")).unwrap();
+    let (code, _, err) = run(&["--set", "gain.k=0.5", "--duration", "0.071"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("holds an earlier run with no manifest"),
+        "{err}"
+    );
+    // --overwrite replaces it
+    let (code, _, err) = run(&["--duration", "0.071", "--overwrite"]);
+    assert_eq!(code, 0, "{err}");
+    let m = std::fs::read_to_string(dir.join("signals.manifest.ron")).unwrap();
+    assert!(!m.contains("gain.k"), "{m}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_sweep_writes_its_manifest_and_refuses_to_replace_another_sweep() {
+    let dir = temp_dir("sweep-manifest");
+    let d = dir.to_str().unwrap();
+    let sweep = |extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "graphs/demo_filtered_sine.ron",
+            "--duration",
+            "0.1",
+            "--grid",
+            "gain.k=[0.5,1.0]",
+            "--out",
+            d,
+        ];
+        args.extend(extra);
+        fpiac(&args)
+    };
+    let (code, out, err) = sweep(&[]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("overrides (every run): --duration 0.1"),
+        "{out}"
+    );
+    let m = std::fs::read_to_string(dir.join("sweep.manifest.ron")).unwrap();
+    for field in [
+        "command: \"sweep\"",
+        "\"--grid gain.k=[0.5,1.0]\"",
+        "cycles: 2",
+        "done: 2",
+        "status: \"ok\"",
+    ] {
+        assert!(m.contains(field), "{field} not in\n{m}");
+    }
+    assert_eq!(sweep(&[]).0, 0, "the same sweep again");
+    let (code, _, err) = sweep(&["--settle", "0.05"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("sweep.csv` holds an earlier run"), "{err}");
+    assert_eq!(sweep(&["--settle", "0.05", "--overwrite"]).0, 0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn summaries_read_well() {
+    // one run on one thread, in the singular
+    let dir = temp_dir("singular");
+    let (code, out, err) = fpiac(&[
+        "sweep",
+        "graphs/demo_filtered_sine.ron",
+        "--duration",
+        "0.1",
+        "--grid",
+        "gain.k=[0.5]",
+        "--threads",
+        "1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let first = out.lines().next().unwrap();
+    assert!(
+        first.starts_with("demo_filtered_sine: 1 run (1 ok, 0 stopped or invalid) in "),
+        "{first}"
+    );
+    assert!(first.ends_with(" s wall on 1 thread"), "{first}");
+    std::fs::remove_dir_all(&dir).unwrap();
+    // 71 cycles of 1 ms: 0.071 s, not 0.07100000000000001 s; the plots
+    // line after the summary and the signals line
+    let dir = temp_dir("plots-order");
+    let fig13 = [
+        "run",
+        "graphs/fig13_springs_affine.ron",
+        "--duration",
+        "0.071",
+        "--out",
+        dir.to_str().unwrap(),
+    ];
+    assert_eq!(fpiac(&fig13).0, 0);
+    let before = std::fs::read_to_string(dir.join("signals.csv")).unwrap();
+    // the same run with its panels: the same signals, so not refused
+    let (code, out, err) = fpiac(&[
+        "run",
+        "graphs/fig13_springs_affine.ron",
+        "--duration",
+        "0.071",
+        "--plots",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(
+        lines[0].starts_with("fig13_springs_affine: 71 cycles, 0.071 s simulated, "),
+        "{out}"
+    );
+    assert!(lines[1].starts_with("signals: "), "{out}");
+    assert_eq!(lines[2], "overrides: --duration 0.071", "{out}");
+    assert!(lines[3].starts_with("plots: "), "{out}");
+    assert!(lines[4].starts_with("manifest: "), "{out}");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("signals.csv")).unwrap(),
+        before
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn each_layer_has_its_exit_code() {
+    let blocked = temp_dir("io-layer");
+    std::fs::write(&blocked, "a file, not a folder").unwrap();
+    let out = blocked.join("sub");
+    let out = out.to_str().unwrap();
+    // I/O: the output folder cannot be created (run and sweep alike)
+    let (code, _, err) = fpiac(&["run", "graphs/demo_filtered_sine.ron", "--out", out]);
+    assert_eq!(code, 4, "{err}");
+    let (code, _, err) = fpiac(&[
+        "sweep",
+        "graphs/demo_filtered_sine.ron",
+        "--grid",
+        "gain.k=[1.0]",
+        "--out",
+        out,
+    ]);
+    assert_eq!(code, 4, "{err}");
+    assert_eq!(
+        err,
+        format!("error: cannot create the output folder `{out}`: Not a directory (os error 20)\n")
+    );
+    std::fs::remove_file(&blocked).unwrap();
+    // input: a graph that does not load, a flag that cannot work, a
+    // shard file that does not exist
+    let (code, _, err) = fpiac(&["check", "no/such.ron"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = fpiac(&[
+        "sweep",
+        "graphs/demo_filtered_sine.ron",
+        "--grid",
+        "gain.k=[1.0]",
+        "--settle=-1",
+    ]);
+    assert_eq!(
+        (code, err.as_str()),
+        (2, "error: --settle -1: must be a time >= 0 (s)\n")
+    );
+    let (code, _, err) = fpiac(&["sweep", "merge", "no/such.csv", "--out", "/tmp/x.csv"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.starts_with("error: no/such.csv: cannot read: "),
+        "{err}"
+    );
 }

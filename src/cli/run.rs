@@ -8,10 +8,13 @@
 //! second old). With `--plots` the signals are kept in memory instead (the
 //! panels need them), and written at the end.
 
+use super::error::{CliError, finish};
 use super::interrupt::{self, Stop};
+use super::manifest::{Manifest, guard, manifest_path, overrides};
 use super::progress::RunProgress;
-use super::{EXIT_FAULT, EXIT_INPUT, GraphArgs, LogChoice, load};
+use super::{GraphArgs, LogChoice, load};
 use fpiac::engine::{Simulation, StreamLog, round_time};
+use fpiac::sweep::fingerprint;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -37,75 +40,77 @@ pub struct RunArgs {
     /// Also draw the graph's `plots` panels (PNG and SVG) in the output folder.
     #[arg(long)]
     plots: bool,
+    /// Replace an earlier run in the output folder. Without it, a folder
+    /// whose `signals.csv` came from another run (other graph, overrides or
+    /// fpiac version, per its `signals.manifest.ron`) is refused (exit 2);
+    /// the same run again replaces it (runs are deterministic).
+    #[arg(long)]
+    overwrite: bool,
 }
 
 /// Runs the graph; returns the exit code.
 pub fn run(args: &RunArgs) -> i32 {
+    finish(run_graph(args))
+}
+
+/// Runs the graph: Ok when every cycle ran.
+fn run_graph(args: &RunArgs) -> Result<(), CliError> {
     let log = args.log;
     let plots = args.plots;
     if args.log_every == 0 {
-        eprintln!("error: --log-every 0: keep one row in N needs N >= 1");
-        return EXIT_INPUT;
+        return Err(input("--log-every 0: keep one row in N needs N >= 1"));
     }
-    let mut graph = match load(&args.graph) {
-        Ok(g) => g,
-        Err(e) => {
-            eprintln!("{e}");
-            return EXIT_INPUT;
-        }
-    };
+    let mut graph = load(&args.graph)?;
     if matches!(log, Some(LogChoice::All)) {
         graph.log = None;
     }
     let mut panels = Vec::new();
     if plots {
         if matches!(log, Some(LogChoice::None)) {
-            eprintln!("error: `--plots` needs recorded signals: drop `--log none`");
-            return EXIT_INPUT;
+            return Err(input("`--plots` needs recorded signals: drop `--log none`"));
         }
         if args.log_every != 1 {
-            eprintln!("error: `--plots` draws every cycle: drop `--log-every`");
-            return EXIT_INPUT;
+            return Err(input("`--plots` draws every cycle: drop `--log-every`"));
         }
-        match super::plots::prepare(&mut graph) {
-            Ok(p) => panels = p,
-            Err(e) => {
-                eprintln!("{e}");
-                return EXIT_INPUT;
-            }
-        }
+        panels = super::plots::prepare(&mut graph)?;
     }
-    let mut sim = match graph.build() {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("{e}");
-            return EXIT_INPUT;
-        }
-    };
+    let mut sim = graph.build()?;
     let recording = !matches!(log, Some(LogChoice::None));
     sim.set_recording(recording);
     let dir = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&graph.name));
-    if recording && let Err(e) = std::fs::create_dir_all(&dir) {
-        eprintln!(
-            "error: cannot create the output folder `{}`: {e}\n  help: choose another with `--out DIR`",
-            dir.display()
-        );
-        return EXIT_INPUT;
+    if recording && let Err(source) = std::fs::create_dir_all(&dir) {
+        return Err(CliError::Io {
+            action: "create the output folder",
+            path: dir,
+            source,
+            help: "\n  help: choose another with `--out DIR`".into(),
+        });
     }
     let csv = dir.join("signals.csv");
+    let mpath = manifest_path(&csv);
+    let mut manifest = Manifest::start(
+        "run",
+        &args.graph.graph,
+        run_key(args, &graph),
+        overrides(&args.graph.set, args.graph.duration, args.graph.dt),
+    );
+    manifest.dt = sim.dt();
+    manifest.cycles = sim.cycles();
+    if recording {
+        guard(&csv, &manifest.key, args.overwrite)?;
+        manifest
+            .write(&mpath)
+            .map_err(|e| CliError::write(&mpath, e))?;
+    }
     if recording && !plots {
         warn_if_big(&sim, args.log_every);
         let columns = sim.recorder().columns().to_vec();
-        match StreamLog::create(&csv, columns, args.log_every) {
-            Ok(s) => drop(sim.set_recorder(Box::new(s))),
-            Err(e) => {
-                eprintln!("error: cannot write `{}`: {e}", csv.display());
-                return EXIT_INPUT;
-            }
-        }
+        let stream = StreamLog::create(&csv, columns, args.log_every)
+            .map_err(|e| CliError::write(&csv, e))?;
+        drop(sim.set_recorder(Box::new(stream)));
     }
     let start = Instant::now();
     let mut progress = RunProgress::new(sim.cycles(), sim.dt());
@@ -114,29 +119,22 @@ pub fn run(args: &RunArgs) -> i32 {
     let wall = start.elapsed().as_secs_f64();
     let cycles = sim.cycle();
     let written = if recording {
-        let done = if plots {
+        if plots {
             sim.log().write_csv(&csv)
         } else {
             sim.recorder_mut().finish()
-        };
-        match done {
-            Ok(()) => Some(csv.display().to_string()),
-            Err(e) => {
-                eprintln!("error: cannot write `{}`: {e}", csv.display());
-                return EXIT_INPUT;
-            }
         }
+        .map_err(|e| CliError::write(&csv, e))?;
+        Some(csv.display().to_string())
     } else {
         None
     };
+    let mut drawn = None;
     if plots {
-        match fpiac::plot::write_panels(&panels, sim.log(), &dir, &super::plots::FORMATS, None) {
-            Ok(files) => println!("plots: {} files in {}", files.len(), dir.display()),
-            Err(e) => {
-                eprintln!("error: {}: {e}", graph.source.file);
-                return EXIT_INPUT;
-            }
-        }
+        let files =
+            fpiac::plot::write_panels(&panels, sim.log(), &dir, &super::plots::FORMATS, None)
+                .map_err(|e| CliError::Output(format!("{}: {e}", graph.source.file)))?;
+        drawn = Some(format!("plots: {} files in {}", files.len(), dir.display()));
     }
     let rate = if wall > 0.0 {
         cycles as f64 / wall
@@ -146,44 +144,75 @@ pub fn run(args: &RunArgs) -> i32 {
     let summary = format!(
         "{}: {cycles} cycles, {} s simulated, {wall:.3} s wall, {rate:.0} cycles/s",
         sim.name(),
-        cycles as f64 * sim.dt(),
+        round_time(cycles as f64 * sim.dt()),
     );
     let rows = sim.recorder().rows();
     let width = sim.recorder().columns().len() + 1;
-    match result {
+    let (outcome, status) = match result {
         Ok(()) => {
             println!("{summary}");
-            if let Some(p) = written {
+            if let Some(p) = &written {
                 println!("signals: {p} ({width} columns, {rows} rows)");
             }
-            0
+            (Ok(()), "ok".to_string())
         }
         Err(stop) => {
-            let code = match stop {
+            println!("{summary} (stopped)");
+            let note = note_written(written.as_deref(), rows, args.log_every, sim.dt());
+            match stop {
                 Stop::Fault(fault) => {
-                    eprintln!("error: {fault}");
-                    EXIT_FAULT
+                    let status = format!("fault: {fault}");
+                    let e = CliError::Fault {
+                        message: fault.to_string(),
+                        note,
+                    };
+                    (Err(e), status)
                 }
                 Stop::Interrupted(sig) => {
-                    eprintln!(
-                        "interrupted at cycle {cycles} (t = {} s) by {}",
-                        round_time(cycles as f64 * sim.dt()),
-                        interrupt::name(sig)
-                    );
-                    interrupt::exit_code(sig)
+                    let e = CliError::Interrupted {
+                        message: format!(
+                            "interrupted at cycle {cycles} (t = {} s) by {}{note}",
+                            round_time(cycles as f64 * sim.dt()),
+                            interrupt::name(sig)
+                        ),
+                        code: interrupt::exit_code(sig),
+                    };
+                    (Err(e), format!("interrupted by {}", interrupt::name(sig)))
                 }
-            };
-            println!("{summary} (stopped)");
-            note_written(written.as_deref(), rows, args.log_every, sim.dt());
-            code
+            }
         }
+    };
+    if !manifest.overrides.is_empty() {
+        println!("overrides: {}", manifest.overrides.join(" "));
     }
+    if let Some(d) = drawn {
+        println!("{d}");
+    }
+    if recording {
+        manifest.done = cycles;
+        manifest.wall_s = wall;
+        manifest.status = status;
+        manifest.exit_code = Some(outcome.as_ref().map_or_else(CliError::exit_code, |_| 0));
+        if let Err(e) = manifest.write(&mpath) {
+            // the run's own error first; then this one
+            if let Err(first) = outcome {
+                eprintln!("{first}");
+            }
+            return Err(CliError::write(&mpath, e));
+        }
+        println!("manifest: {}", mpath.display());
+    }
+    outcome
 }
 
-/// The note after a stop: which cycles the file holds.
-fn note_written(written: Option<&str>, rows: usize, every: usize, dt: f64) {
+fn input(m: &str) -> CliError {
+    CliError::Input(m.to_string())
+}
+
+/// The note after a stop: which cycles the file holds (`\n  note: ...`).
+fn note_written(written: Option<&str>, rows: usize, every: usize, dt: f64) -> String {
     match (written, rows) {
-        (Some(p), 0) => eprintln!("  note: no cycle was recorded; `{p}` holds the header only"),
+        (Some(p), 0) => format!("\n  note: no cycle was recorded; `{p}` holds the header only"),
         (Some(p), k) => {
             let last = (k - 1) * every;
             let step = if every > 1 {
@@ -191,13 +220,34 @@ fn note_written(written: Option<&str>, rows: usize, every: usize, dt: f64) {
             } else {
                 String::new()
             };
-            eprintln!(
-                "  note: the signals of cycles 0..{last}{step} (t <= {} s) were written to `{p}`",
+            format!(
+                "\n  note: the signals of cycles 0..{last}{step} (t <= {} s) were written to `{p}`",
                 round_time(last as f64 * dt)
             )
         }
-        (None, _) => eprintln!("  note: recording was off (`--log none`): no signals written"),
+        (None, _) => "\n  note: recording was off (`--log none`): no signals written".to_string(),
     }
+}
+
+/// The key of a run: what decides its rows (fpiac's version, the graph
+/// file's bytes, the loaded graph with its overrides, the log options;
+/// not `--plots`, which adds the panels' files and keeps the same signals).
+fn run_key(args: &RunArgs, graph: &fpiac::engine::Graph) -> String {
+    let bytes = std::fs::read(&args.graph.graph).unwrap_or_default();
+    let mut loaded = String::new();
+    super::resume::describe(graph, &mut loaded);
+    // not `--plots`: the panels add files, the signals are the same
+    let options = format!(
+        "log {:?} every {}",
+        args.log.map(|l| l as u8),
+        args.log_every
+    );
+    fingerprint([
+        env!("CARGO_PKG_VERSION").as_bytes(),
+        &bytes,
+        loaded.as_bytes(),
+        options.as_bytes(),
+    ])
 }
 
 /// Warns before a run whose log would exceed [`BIG_LOG_BYTES`].

@@ -2,15 +2,18 @@
 //! `sweep.csv`, optionally a stability map; `fpiac sweep merge` joins the
 //! outputs of shards.
 
+use super::error::{CliError, finish};
 use super::interrupt;
+use super::manifest::{Manifest, guard, manifest_path, overrides};
 use super::progress::sweep_bar;
 use super::resume::{Resume, open_journal, resume_command, sweep_key};
-use super::{EXIT_INPUT, GraphArgs, load_with};
+use super::{GraphArgs, count, load_with};
 use clap::Subcommand;
+use clap::builder::PossibleValuesParser;
 use fpiac::plot::Format;
 use fpiac::sweep::{
-    Axis, Ended, Grid, MapSpec, Shard, SweepOptions, SweepTable, header, journal_path, render_map,
-    run_points, shard_len,
+    Axis, Checked, Ended, Grid, METRIC_NAMES, MapSpec, Shard, SweepOptions, SweepTable,
+    check_points, header, journal_path, render_map, run_points, shard_len,
 };
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -57,6 +60,18 @@ pub struct SweepArgs {
     /// (`<output>.journal`), with the same graph, grid and options.
     #[arg(long)]
     resume: bool,
+    /// Run the grid even if some of its points are invalid (they get the
+    /// status `invalid` in sweep.csv). Without it, the points are checked
+    /// before the first run (every point of a grid of up to 2048, a sample
+    /// of a larger one: see docs/SWEEPS.md) and an invalid one refuses the
+    /// sweep (exit 2), listing the invalid points.
+    #[arg(long)]
+    allow_invalid: bool,
+    /// Replace an earlier sweep's CSV in the output folder. Without it, a
+    /// `sweep.csv` from another sweep (per its `sweep.manifest.ron`) is
+    /// refused (exit 2); the same sweep again replaces it.
+    #[arg(long)]
+    overwrite: bool,
     #[command(flatten)]
     map: MapArgs,
 }
@@ -64,18 +79,23 @@ pub struct SweepArgs {
 /// `--map` and `--metric`.
 #[derive(clap::Args)]
 struct MapArgs {
-    /// Draw a stability map (PNG, SVG) over two swept axes: `--map X,Y`.
+    /// Draw a stability map (PNG, SVG) over two swept axes: `--map X,Y`,
+    /// where X and Y are two names given to `--grid` (every other axis must
+    /// have one value); checked before the first run. `fpiac sweep merge
+    /// FILE... --out F --map X,Y` redraws a map from existing sweep.csv
+    /// files without running anything.
     #[arg(long, value_name = "X,Y")]
     map: Option<String>,
-    /// The metric of the map: rms_error, max_error, max_force,
-    /// max_force_settled or final_angle.
-    #[arg(long, default_value = "rms_error")]
+    /// The metric of the map.
+    #[arg(long, default_value = "rms_error", value_parser = PossibleValuesParser::new(METRIC_NAMES))]
     metric: String,
 }
 
 #[derive(Subcommand)]
 enum SweepCommand {
-    /// Join the sweep.csv files of shards into one (sorted by grid index).
+    /// Join the sweep.csv files of shards into one (sorted by grid index),
+    /// and with `--map X,Y` draw (or redraw) its map; one file is enough to
+    /// redraw the map of a finished sweep without running it again.
     Merge {
         /// The shard files.
         #[arg(required = true)]
@@ -108,6 +128,10 @@ pub struct Job<'a> {
     pub formats: &'a [Format],
     /// Whether to continue from the journal (`--resume`).
     pub resume: Resume,
+    /// Run invalid grid points instead of refusing the sweep.
+    pub allow_invalid: bool,
+    /// Replace an earlier sweep's CSV even if it came from another sweep.
+    pub overwrite: bool,
 }
 
 fn parse_map(text: &str, metric: &str) -> Result<(String, String, String), String> {
@@ -121,59 +145,67 @@ fn parse_map(text: &str, metric: &str) -> Result<(String, String, String), Strin
 
 /// Runs a sweep job; returns the exit code.
 pub fn run_job(job: &Job<'_>) -> i32 {
-    let axes: Result<Vec<Axis>, String> = job.grid.iter().map(|g| Axis::parse(g)).collect();
-    let (grid, plain) = match axes.and_then(|a| Grid::new(a, &job.graph.set)) {
-        Ok(g) => g,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-    };
-    let graph = match load_with(&job.graph, &plain) {
-        Ok(g) => g,
-        Err(e) => {
-            eprintln!("{e}");
-            return EXIT_INPUT;
-        }
-    };
+    finish(sweep(job))
+}
+
+/// Runs a sweep job: Ok when every point ran (and the map was drawn).
+fn sweep(job: &Job<'_>) -> Result<(), CliError> {
+    let axes: Vec<Axis> = job
+        .grid
+        .iter()
+        .map(|g| Axis::parse(g))
+        .collect::<Result<_, _>>()?;
+    let (grid, plain) = Grid::new(axes, &job.graph.set)?;
+    let graph = load_with(&job.graph, &plain)?;
     if job.map.is_some() && job.opts.shard.is_some() {
-        eprintln!(
-            "error: --map needs the whole grid: draw it after `fpiac sweep merge ... --map X,Y`"
-        );
-        return EXIT_INPUT;
+        return Err(CliError::Input(
+            "--map needs the whole grid: draw it after `fpiac sweep merge ... --map X,Y`".into(),
+        ));
+    }
+    if let Some(m) = &job.map {
+        check_map(&grid, m)?;
+    }
+    grid.check(&graph)?;
+    if !job.allow_invalid {
+        let checked = check_points(&graph, &grid, job.opts.shard);
+        if !checked.invalid.is_empty() {
+            return Err(CliError::Input(refusal(&checked, grid.len())));
+        }
     }
     let dir = job
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&graph.name).join("sweep"));
-    if let Err(e) = std::fs::create_dir_all(&dir) {
-        eprintln!(
-            "error: cannot create the output folder `{}`: {e}",
-            dir.display()
-        );
-        return EXIT_INPUT;
-    }
+    std::fs::create_dir_all(&dir).map_err(|source| CliError::Io {
+        action: "create the output folder",
+        path: dir.clone(),
+        source,
+        help: String::new(),
+    })?;
     let file = match job.opts.shard {
         Some(s) => format!("sweep-shard-{}-of-{}.csv", s.index, s.count),
         None => "sweep.csv".to_string(),
     };
     let path = dir.join(file);
-    let key = match sweep_key(job, &graph) {
-        Ok(k) => k,
-        Err(m) => {
-            eprintln!("{m}");
-            return EXIT_INPUT;
-        }
-    };
+    let key = sweep_key(job, &graph)?;
+    guard(&path, &key, job.overwrite)?;
+    let mpath = manifest_path(&path);
+    let mut fixed = overrides(&job.graph.set, job.graph.duration, job.graph.dt);
+    fixed.extend(job.grid.iter().map(|g| format!("--grid {g}")));
+    fixed.push(format!("--settle {}", job.opts.settle));
+    if let Some(s) = job.opts.shard {
+        fixed.push(format!("--shard {}/{}", s.index, s.count));
+    }
+    let mut manifest = Manifest::start("sweep", &job.graph.graph, key.clone(), fixed);
+    manifest.dt = graph.dt;
+    manifest.cycles = shard_len(grid.len(), job.opts.shard);
     let header = header(&grid);
     let jpath = journal_path(&path);
-    let (mut journal, done) = match open_journal(&jpath, &key, &header, job.resume) {
-        Ok(j) => j,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-    };
+    // the journal first: refused, it leaves an interrupted sweep's manifest as it was
+    let (mut journal, done) = open_journal(&jpath, &key, &header, job.resume)?;
+    manifest
+        .write(&mpath)
+        .map_err(|e| CliError::write(&mpath, e))?;
     let done: HashSet<usize> = done
         .iter()
         .filter_map(|r| r.first().and_then(|i| i.parse().ok()))
@@ -213,58 +245,136 @@ pub fn run_job(job: &Job<'_>) -> i32 {
         },
     );
     pb.finish_and_clear();
-    let ended = match ended {
-        Ok(e) => e,
-        Err(e) => {
-            eprintln!("{e}");
-            return EXIT_INPUT;
-        }
-    };
+    let ended = ended?;
     if let Some(e) = write_error {
-        eprintln!("error: cannot write `{}`: {e}", jpath.display());
-        return EXIT_INPUT;
+        return Err(CliError::write(&jpath, e));
     }
     let wall = start.elapsed().as_secs_f64();
     if ended == Ended::Stopped {
         let sig = interrupt::received().unwrap_or(libc::SIGINT);
         let rows = journal.rows().map_or(0, |r| r.len());
-        eprintln!(
-            "interrupted by {} after {wall:.2} s: {rows} of {total} runs are done, kept in `{}`\n  resume with: {}",
-            interrupt::name(sig),
-            jpath.display(),
-            resume_command()
-        );
-        return interrupt::exit_code(sig);
+        manifest.done = rows;
+        manifest.wall_s = wall;
+        manifest.status = format!("interrupted by {}", interrupt::name(sig));
+        manifest.exit_code = Some(interrupt::exit_code(sig));
+        let unsaved = match manifest.write(&mpath) {
+            Ok(()) => String::new(),
+            Err(e) => format!("\n  {}", CliError::write(&mpath, e)),
+        };
+        return Err(CliError::Interrupted {
+            message: format!(
+                "interrupted by {} after {wall:.2} s: {rows} of {} are done, kept in `{}`\n  resume with: {}{unsaved}",
+                interrupt::name(sig),
+                count(total, "run"),
+                jpath.display(),
+                resume_command()
+            ),
+            code: interrupt::exit_code(sig),
+        });
     }
-    let mut rows = match journal.rows() {
-        Ok(r) => r,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-    };
+    let mut rows = journal.rows()?;
     rows.sort_by_key(|r| r[0].parse::<usize>().unwrap_or(usize::MAX));
     let table = SweepTable { header, rows };
-    if let Err(e) = fpiac::engine::write_atomically(&path, table.to_csv().as_bytes()) {
-        eprintln!("error: cannot write `{}`: {e}", path.display());
-        return EXIT_INPUT;
-    }
+    fpiac::engine::write_atomically(&path, table.to_csv().as_bytes())
+        .map_err(|e| CliError::write(&path, e))?;
     let _ = std::fs::remove_file(&jpath);
     let ok = table.rows.iter().filter(|r| r[status] == "ok").count();
     println!(
-        "{}: {} runs ({ok} ok, {} stopped or invalid) in {wall:.2} s wall on {threads} threads",
+        "{}: {} ({ok} ok, {} stopped or invalid) in {wall:.2} s wall on {}",
         graph.name,
-        table.rows.len(),
-        table.rows.len() - ok
+        count(table.rows.len(), "run"),
+        table.rows.len() - ok,
+        count(threads, "thread")
     );
     println!("sweep: {}", path.display());
-    match &job.map {
+    if !job.graph.set.is_empty() || job.graph.duration.is_some() || job.graph.dt.is_some() {
+        let fixed = overrides(&job.graph.set, job.graph.duration, job.graph.dt);
+        println!("overrides (every run): {}", fixed.join(" "));
+    }
+    let drawn = match &job.map {
         Some(m) => {
             let title = job.title.clone().unwrap_or_else(|| graph.name.clone());
             draw_map(&table, m, &title, &dir, job.formats)
         }
-        None => 0,
+        None => Ok(()),
+    };
+    manifest.done = table.rows.len();
+    manifest.wall_s = wall;
+    manifest.status = if drawn.is_ok() { "ok" } else { "map failed" }.into();
+    manifest.exit_code = Some(drawn.as_ref().map_or_else(CliError::exit_code, |_| 0));
+    if let Err(e) = manifest.write(&mpath) {
+        if let Err(first) = drawn {
+            eprintln!("{first}");
+        }
+        return Err(CliError::write(&mpath, e));
     }
+    println!("manifest: {}", mpath.display());
+    drawn
+}
+
+/// Checks `--map X,Y` against the grid before anything runs: two
+/// different axes, every other axis with one value.
+fn check_map(grid: &Grid, (x, y, _): &(String, String, String)) -> Result<(), String> {
+    let names: Vec<&str> = grid.axes.iter().map(|a| a.name.as_str()).collect();
+    for a in [x, y] {
+        if !names.contains(&a.as_str()) {
+            return Err(format!(
+                "--map {x},{y}: `{a}` is not a swept axis; the axes are: {}",
+                names.join(", ")
+            ));
+        }
+    }
+    if x == y {
+        return Err(format!("--map {x},{y}: give two different swept axes"));
+    }
+    if let Some(a) = grid
+        .axes
+        .iter()
+        .find(|a| a.name != *x && a.name != *y && a.values.len() > 1)
+    {
+        return Err(format!(
+            "--map {x},{y}: axis `{}` has several values; a map needs every other axis fixed (sweep it with one value)",
+            a.name
+        ));
+    }
+    Ok(())
+}
+
+/// Invalid points shown in the refusal.
+const SHOWN_INVALID: usize = 10;
+
+/// The error of a sweep refused for its invalid points.
+fn refusal(c: &Checked, total: usize) -> String {
+    let how = if c.exhaustive {
+        format!(
+            "{} of {} grid points are invalid",
+            c.invalid.len(),
+            c.checked
+        )
+    } else {
+        format!(
+            "{} of the {} grid points checked (a sample of {total}) are invalid",
+            c.invalid.len(),
+            c.checked
+        )
+    };
+    let mut s = format!("{how}; nothing was run");
+    for p in c.invalid.iter().take(SHOWN_INVALID) {
+        s.push_str(&format!(
+            "\n  point {} ({}): {}",
+            p.index,
+            p.values.join(", "),
+            p.reason
+        ));
+    }
+    if c.invalid.len() > SHOWN_INVALID {
+        s.push_str(&format!(
+            "\n  ... and {} more",
+            c.invalid.len() - SHOWN_INVALID
+        ));
+    }
+    s.push_str("\n  help: narrow the grid to valid values, or add `--allow-invalid` to run them anyway (status `invalid` in sweep.csv)");
+    s
 }
 
 fn draw_map(
@@ -273,7 +383,7 @@ fn draw_map(
     title: &str,
     dir: &Path,
     formats: &[Format],
-) -> i32 {
+) -> Result<(), CliError> {
     let spec = MapSpec {
         x: x.clone(),
         y: y.clone(),
@@ -282,42 +392,22 @@ fn draw_map(
         size: (800, 560),
     };
     let file = format!("map_{metric}");
-    match render_map(table, &spec, dir, &file, formats) {
-        Ok(files) => {
-            for f in files {
-                println!("map: {}", f.display());
-            }
-            0
-        }
-        Err(m) => {
-            eprintln!("error: {m}");
-            EXIT_INPUT
-        }
+    for f in render_map(table, &spec, dir, &file, formats)? {
+        println!("map: {}", f.display());
     }
+    Ok(())
 }
 
-fn merge(files: &[PathBuf], out: &Path, map: &MapArgs) -> i32 {
+fn merge(files: &[PathBuf], out: &Path, map: &MapArgs) -> Result<(), CliError> {
     let mut tables = Vec::new();
     for f in files {
         let name = f.display().to_string();
-        let parsed = std::fs::read_to_string(f)
-            .map_err(|e| format!("{name}: cannot read: {e}"))
-            .and_then(|t| SweepTable::from_csv(&t, &name));
-        match parsed {
-            Ok(t) => tables.push((name, t)),
-            Err(m) => {
-                eprintln!("error: {m}");
-                return EXIT_INPUT;
-            }
-        }
+        // a file the user names is input (exit 2), as the graph file of `run`
+        let text = std::fs::read_to_string(f)
+            .map_err(|e| CliError::Input(format!("{name}: cannot read: {e}")))?;
+        tables.push((name.clone(), SweepTable::from_csv(&text, &name)?));
     }
-    let (table, missing) = match SweepTable::merge(tables) {
-        Ok(t) => t,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-    };
+    let (table, missing) = SweepTable::merge(tables)?;
     if !missing.is_empty() {
         let shown: Vec<String> = missing.iter().take(10).map(usize::to_string).collect();
         eprintln!(
@@ -327,82 +417,79 @@ fn merge(files: &[PathBuf], out: &Path, map: &MapArgs) -> i32 {
             if missing.len() > 10 { ", ..." } else { "" }
         );
     }
-    if let Err(e) = fpiac::engine::write_atomically(out, table.to_csv().as_bytes()) {
-        eprintln!("error: cannot write `{}`: {e}", out.display());
-        return EXIT_INPUT;
-    }
+    fpiac::engine::write_atomically(out, table.to_csv().as_bytes())
+        .map_err(|e| CliError::write(out, e))?;
     println!("merged {} rows into {}", table.rows.len(), out.display());
     match &map.map {
-        Some(text) => match parse_map(text, &map.metric) {
-            Ok(m) => {
-                let dir = out.parent().filter(|p| !p.as_os_str().is_empty());
-                draw_map(
-                    &table,
-                    &m,
-                    "sweep",
-                    dir.unwrap_or(Path::new(".")),
-                    &[Format::Png, Format::Svg],
-                )
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                EXIT_INPUT
-            }
-        },
-        None => 0,
+        Some(text) => {
+            let m = parse_map(text, &map.metric)?;
+            let dir = out.parent().filter(|p| !p.as_os_str().is_empty());
+            draw_map(
+                &table,
+                &m,
+                "sweep",
+                dir.unwrap_or(Path::new(".")),
+                &[Format::Png, Format::Svg],
+            )
+        }
+        None => Ok(()),
     }
 }
 
 /// `fpiac sweep`; returns the exit code.
 pub fn main(args: SweepArgs) -> i32 {
     if let Some(SweepCommand::Merge { files, out, map }) = &args.command {
-        return merge(files, out, map);
+        return finish(merge(files, out, map));
     }
+    match job_of(args) {
+        Ok(f) => f(),
+        Err(e) => finish(Err(e)),
+    }
+}
+
+/// Checks the flags of `fpiac sweep`; the sweep to run.
+fn job_of(args: SweepArgs) -> Result<impl FnOnce() -> i32, CliError> {
     let Some(graph) = args.graph else {
-        eprintln!("error: give a graph file (or `fpiac sweep merge ...`)");
-        return EXIT_INPUT;
+        return Err(CliError::Input(
+            "give a graph file (or `fpiac sweep merge ...`)".into(),
+        ));
     };
-    let shard = match args.shard.as_deref().map(Shard::parse).transpose() {
-        Ok(s) => s,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return EXIT_INPUT;
-        }
-    };
-    let map = match args
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    let map = args
         .map
         .map
         .as_deref()
         .map(|m| parse_map(m, &args.map.metric))
-        .transpose()
-    {
-        Ok(m) => m,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return EXIT_INPUT;
-        }
-    };
+        .transpose()?;
     if !(args.settle.is_finite() && args.settle >= 0.0) {
-        eprintln!("error: --settle {}: must be a time >= 0 (s)", args.settle);
-        return EXIT_INPUT;
+        return Err(CliError::Input(format!(
+            "--settle {}: must be a time >= 0 (s)",
+            args.settle
+        )));
     }
-    run_job(&Job {
-        graph: GraphArgs {
-            graph,
-            set: args.set,
-            duration: args.duration,
-            dt: args.dt,
-        },
-        grid: &args.grid,
-        opts: SweepOptions {
-            settle: args.settle,
-            shard,
-        },
-        out: args.out,
-        threads: args.threads,
-        map,
-        title: None,
-        formats: &[Format::Png, Format::Svg],
-        resume: if args.resume { Resume::On } else { Resume::Off },
+    let grid = args.grid;
+    let (set, duration, dt, out, threads) =
+        (args.set, args.duration, args.dt, args.out, args.threads);
+    let (resume, allow_invalid, overwrite) = (args.resume, args.allow_invalid, args.overwrite);
+    let settle = args.settle;
+    Ok(move || {
+        run_job(&Job {
+            graph: GraphArgs {
+                graph,
+                set,
+                duration,
+                dt,
+            },
+            grid: &grid,
+            opts: SweepOptions { settle, shard },
+            out,
+            threads,
+            map,
+            title: None,
+            formats: &[Format::Png, Format::Svg],
+            resume: if resume { Resume::On } else { Resume::Off },
+            allow_invalid,
+            overwrite,
+        })
     })
 }

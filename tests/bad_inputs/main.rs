@@ -1,7 +1,8 @@
 //! The catalogue of bad inputs and run-time faults, each run through the
 //! binary with its whole standard error pinned in `<case>.expected` (first
-//! line `exit: N`). A case is `<case>.ron` (run as `fpiac run <case>.ron`)
-//! or `<case>.args` (the arguments of `fpiac run`, one per line).
+//! line `exit: N`; `cases/` exit 2, `faults/` 3, `io/` 4). A case is `<case>.ron` (run as `fpiac run <case>.ron`)
+//! or `<case>.args` (the arguments of `fpiac run`, one per line; of
+//! `fpiac sweep` when the first line is `sweep`).
 //! `UPDATE_EXPECTED=1 cargo test --test bad_inputs` rewrites the expected
 //! files; read the diff before committing.
 
@@ -20,6 +21,10 @@ fn run_case(case: &Path, out: &Path) -> Outcome {
     } else {
         let text = std::fs::read_to_string(case).unwrap();
         args.extend(text.lines().map(str::to_string));
+        // an .args file that starts with `sweep` is a sweep's arguments
+        if args.get(1).is_some_and(|a| a == "sweep") {
+            args.remove(0);
+        }
     }
     if !args.iter().any(|a| a == "--out") {
         args.push("--out".into());
@@ -100,6 +105,13 @@ fn every_bad_input_exits_2_with_its_message() {
 }
 
 #[test]
+fn every_output_failure_exits_4() {
+    // not the user's input: the output cannot be written
+    let done = check_folder("io", 4);
+    assert!(!done.is_empty());
+}
+
+#[test]
 fn every_fault_exits_3_and_keeps_the_signals() {
     let done = check_folder("faults", 3);
     assert_eq!(done.len(), 6);
@@ -121,11 +133,19 @@ fn every_fault_exits_3_and_keeps_the_signals() {
             l.split(',')
                 .all(|v| v.parse::<f64>().is_ok_and(f64::is_finite))
         }));
-        let names: Vec<_> = std::fs::read_dir(&out)
+        let mut names: Vec<_> = std::fs::read_dir(&out)
             .unwrap()
             .map(|e| e.unwrap().file_name())
             .collect();
-        assert_eq!(names, ["signals.csv"], "no temporary file left");
+        names.sort();
+        assert_eq!(
+            names,
+            ["signals.csv", "signals.manifest.ron"],
+            "no temporary file left"
+        );
+        let manifest = std::fs::read_to_string(out.join("signals.manifest.ron")).unwrap();
+        assert!(manifest.contains("exit_code: Some(3)"), "{manifest}");
+        assert!(manifest.contains("status: \"fault: "), "{manifest}");
         std::fs::remove_dir_all(&out).unwrap();
     }
 }
@@ -164,10 +184,16 @@ fn ctrl_c_keeps_the_signals_and_leaves_no_partial_file() {
     let csv = std::fs::read_to_string(out.join("signals.csv")).unwrap();
     assert!(csv.lines().count() > 2);
     assert!(csv.ends_with('\n'));
-    let names: Vec<_> = std::fs::read_dir(&out)
+    let mut names: Vec<_> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name())
         .collect();
-    assert_eq!(names, ["signals.csv"]);
+    names.sort();
+    assert_eq!(names, ["signals.csv", "signals.manifest.ron"]);
+    let manifest = std::fs::read_to_string(out.join("signals.manifest.ron")).unwrap();
+    assert!(
+        manifest.contains("status: \"interrupted by SIGINT\"") && manifest.contains("Some(130)"),
+        "{manifest}"
+    );
     std::fs::remove_dir_all(&out).unwrap();
 }
