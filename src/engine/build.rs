@@ -587,8 +587,8 @@ fn resolve_log(c: &mut Checker<'_>) -> LogSpec {
             problems.push(src.at_line(
                 line,
                 format!(
-                    "log: `{s}` selects beyond the {} components of the signal",
-                    sig.dim
+                    "log: `{s}` selects beyond the {} of the signal",
+                    super::error::count(sig.dim, "component")
                 ),
             ));
             continue;

@@ -153,6 +153,16 @@ impl fmt::Display for LoadError {
 
 impl std::error::Error for LoadError {}
 
+/// `n` followed by `noun`, in the plural unless `n` is 1: `count(1,
+/// "component")` is `1 component`, `count(3, "component")` `3 components`.
+pub fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 /// The closest candidate to `word` by edit distance, if it is close enough
 /// to be a likely typo (used for "did you mean ...?" hints).
 pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {

@@ -333,8 +333,8 @@ impl<'g> Flat<'g> {
                     (Some((a, b)), Some(_)) => {
                         return Err((
                             format!(
-                                "the selection goes beyond the {} components of `{}{first}.{port}`",
-                                b - a,
+                                "the selection goes beyond the {} of `{}{first}.{port}`",
+                                super::error::count(b - a, "component"),
                                 level.prefix
                             ),
                             None,

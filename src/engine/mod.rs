@@ -104,7 +104,7 @@ pub use block::{
     Block, BlockClone, BlockInfo, Cycle, Fault, ParamInfo, ParamProblem, PortProblem, Setup,
     registered_blocks,
 };
-pub use error::{LoadError, Problem, closest};
+pub use error::{LoadError, Problem, closest, count};
 pub use graph::{Graph, NamedBlock, Node, Wire};
 pub use log::{Recorder, SignalLog, write_atomically, write_number};
 pub use port::{InputPort, Inputs, OutputPort, Outputs};

@@ -185,7 +185,7 @@ fn parameter_problems_are_named() {
                 "index 2 is out of range: the model has 2 coordinates, 0 to 1 (indices are 0-based)"
             ),
             ("actuated", "index 0 appears more than once"),
-            ("q0", "has 1 components but the model has 2 coordinates"),
+            ("q0", "has 1 component but the model has 2 coordinates"),
             ("qd0", "must be finite, got inf"),
         ]
     );

@@ -103,7 +103,7 @@ fn bad_source_parameters() {
     assert_eq!(
         p,
         [
-            "omega: has 1 components but `amplitude` has 2",
+            "omega: has 1 component but `amplitude` has 2",
             "offset: must be finite, got NaN"
         ]
     );

@@ -151,3 +151,18 @@ fn a_syntax_error_on_a_very_long_line_shows_a_window_around_it() {
     assert!(e.starts_with("error: long.ron:1:"), "{e}");
     assert!(e.contains("..."), "{e}");
 }
+
+#[test]
+fn one_component_is_singular_in_messages() {
+    let text = r#"(name: "c", dt: 0.1, duration: 1.0, blocks: {"s": {"Sine": (amplitude: [1.0, 2.0], omega: [1.0, 1.0], phase: [0.0])}})"#;
+    let e = fpiac::engine::Graph::from_ron(text, "c.ron")
+        .unwrap()
+        .build()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("parameter `phase`: has 1 component but `amplitude` has 2"),
+        "{e}"
+    );
+    assert_eq!(fpiac::engine::count(3, "component"), "3 components");
+}

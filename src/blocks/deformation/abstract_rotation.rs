@@ -129,8 +129,8 @@ impl AbstractRotation {
         for (name, v) in [("previous", previous), ("response", response)] {
             if v.len() != n {
                 return Err(Fault::new(format!(
-                    "`{name}` has {} components but `desired` has {n}",
-                    v.len()
+                    "`{name}` has {} but `desired` has {n}",
+                    crate::engine::count(v.len(), "component")
                 )));
             }
         }

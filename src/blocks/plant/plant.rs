@@ -200,8 +200,9 @@ impl Block for Plant {
                 p.push(ParamProblem::new(
                     name,
                     format!(
-                        "has {} components but the model has {n} coordinates",
-                        v.len()
+                        "has {} but the model has {}",
+                        crate::engine::count(v.len(), "component"),
+                        crate::engine::count(n, "coordinate")
                     ),
                 ));
             }

@@ -59,8 +59,8 @@ impl Block for Ramp {
                 p.push(ParamProblem::new(
                     "offset",
                     format!(
-                        "has {} components but `rate` has {}",
-                        self.offset.len(),
+                        "has {} but `rate` has {}",
+                        crate::engine::count(self.offset.len(), "component"),
                         self.rate.len()
                     ),
                 ));

@@ -73,7 +73,10 @@ impl Block for Sine {
             if v.len() != n {
                 p.push(ParamProblem::new(
                     name,
-                    format!("has {} components but `amplitude` has {n}", v.len()),
+                    format!(
+                        "has {} but `amplitude` has {n}",
+                        crate::engine::count(v.len(), "component")
+                    ),
                 ));
             }
         }
