@@ -2,68 +2,34 @@
 //! allocation while a built graph runs (recording into the preallocated log
 //! included).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+#[path = "common/counting.rs"]
+mod counting;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Whether allocations on this thread count: only the test's own thread
-    /// does, so the harness's threads (printing while a loaded machine
-    /// delays them) cannot make the test fail.
-    static COUNTED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-fn counted() -> bool {
-    COUNTED.try_with(|c| c.get()).unwrap_or(false)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if counted() {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if counted() {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+use counting::{allocations, count_this_thread};
 
 /// Allocations made while running `path` (built beforehand), with and
 /// without recording.
 fn allocations_while_running(path: &str) -> (usize, usize) {
     let mut sim = fpiac::engine::Graph::load(path).unwrap().build().unwrap();
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     sim.run().unwrap();
-    let recorded = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    let recorded = allocations() - before;
     sim.reset();
     sim.set_recording(false);
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     sim.run().unwrap();
-    let silent = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    let silent = allocations() - before;
     (recorded, silent)
 }
 
 /// One test only: the counter is global, and tests run on parallel threads.
 #[test]
 fn cycle_loop_does_not_allocate() {
-    COUNTED.with(|c| c.set(true));
+    count_this_thread();
     // the counter counts
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     let v = std::hint::black_box(vec![1u8; 10]);
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before);
+    assert!(allocations() > before);
     drop(v);
     // Every graph under graphs/ runs without a single allocation.
     let mut graphs: Vec<_> = std::fs::read_dir("graphs")

@@ -4,48 +4,14 @@
 //! the file whole).
 
 use fpiac::engine::{Graph, StreamLog};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+#[path = "common/counting.rs"]
+mod counting;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Whether allocations on this thread count: only the test's own thread
-    /// does, so the harness's threads (printing while a loaded machine
-    /// delays them) cannot make the test fail.
-    static COUNTED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-fn counted() -> bool {
-    COUNTED.try_with(|c| c.get()).unwrap_or(false)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if counted() {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if counted() {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+use counting::{allocations, count_this_thread};
 
 #[test]
 fn the_streamed_cycle_loop_does_not_allocate() {
-    COUNTED.with(|c| c.set(true));
+    count_this_thread();
     let dir = std::env::temp_dir().join(format!("fpiac-alloc-stream-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("signals.csv");
@@ -54,9 +20,9 @@ fn the_streamed_cycle_loop_does_not_allocate() {
     let mut sim = g.build().unwrap();
     let columns = sim.recorder().columns().to_vec();
     sim.set_recorder(Box::new(StreamLog::create(&path, columns, 1).unwrap()));
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     sim.run().unwrap();
-    let during = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    let during = allocations() - before;
     sim.recorder_mut().finish().unwrap();
     assert_eq!(during, 0, "allocations while streaming");
     let size = std::fs::metadata(&path).unwrap().len();

@@ -73,6 +73,22 @@ impl BlockIo {
     }
 }
 
+/// The cycle that block `io` sees in base cycle `base`, if it runs then:
+/// `base` itself in a graph without rates (`MULTI` false: no test at all),
+/// else its own cycle, written into `own`.
+#[inline(always)]
+fn seen<'a, const MULTI: bool>(
+    io: &BlockIo,
+    base: &'a Cycle,
+    own: &'a mut Cycle,
+) -> Option<&'a Cycle> {
+    if !MULTI {
+        return Some(base);
+    }
+    *own = io.runs(base)?;
+    Some(own)
+}
+
 /// Whether every value of `v` is below `limit` in absolute value (NaN is
 /// not, and with `limit = inf` neither is an infinity). No branch per value:
 /// the loop vectorises.
@@ -326,17 +342,9 @@ impl Simulation {
             let io = &mut self.io[b];
             // a block of rate N runs in cycles k % N == 0 and holds its
             // outputs (they stay in the signal buffer) in between
-            let own;
-            let cycle = if MULTI {
-                match io.runs(&base) {
-                    Some(c) => {
-                        own = c;
-                        &own
-                    }
-                    None => continue,
-                }
-            } else {
-                &base
+            let mut own = base;
+            let Some(cycle) = seen::<MULTI>(io, &base, &mut own) else {
+                continue;
             };
             let (o0, o1) = io.out;
             let result = if io.out_buf.is_empty() {
@@ -372,17 +380,9 @@ impl Simulation {
         }
         for &b in &self.stateful {
             let io = &self.io[b];
-            let own;
-            let cycle = if MULTI {
-                match io.runs(&base) {
-                    Some(c) => {
-                        own = c;
-                        &own
-                    }
-                    None => continue,
-                }
-            } else {
-                &base
+            let mut own = base;
+            let Some(cycle) = seen::<MULTI>(io, &base, &mut own) else {
+                continue;
             };
             let u = Inputs::new(&self.signals, &io.in_ranges);
             if let Err(f) = self.blocks[b].update(cycle, &u) {
