@@ -110,11 +110,11 @@ fn sigkill_leaves_complete_rows_at_most_a_second_old() {
 
 #[test]
 fn rare_rows_are_flushed_once_a_second() {
-    // one row in 1000: far less than the 1 MB buffer in a second, so only
-    // the clock flushes
     let out = temp_dir("clock");
-    // 1e10 cycles: this cheap graph must not finish within the test
-    let mut child = spawn_long_run(&out, &["--log-every", "1000", "--duration", "1e7"]);
+    // one row in 1e5 cycles: a few kB a second however fast the machine, far
+    // less than the 1 MB buffer, so only the clock flushes; 1e10 cycles: the
+    // cheap graph must not finish within the test
+    let mut child = spawn_long_run(&out, &["--log-every", "100000", "--duration", "1e7"]);
     let partial = partial_path(&out.join("signals.csv"));
     std::thread::sleep(Duration::from_millis(1300));
     let mut sizes = Vec::new();
@@ -128,7 +128,7 @@ fn rare_rows_are_flushed_once_a_second() {
     assert!(*sizes.last().unwrap() < fpiac::engine::FLUSH_BYTES as u64);
     let csv = std::fs::read_to_string(&partial).unwrap();
     assert!(csv.ends_with('\n'));
-    assert_complete_rows(&csv, 1000);
+    assert_complete_rows(&csv, 100000);
     std::fs::remove_dir_all(&out).unwrap();
 }
 
