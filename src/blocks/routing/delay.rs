@@ -50,6 +50,18 @@ impl Block for Delay {
         }]
     }
     fn outputs(&self, inputs: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem> {
+        if let Some(u) = inputs[0]
+            && u.dim != self.initial.len()
+        {
+            return Err(PortProblem::new(
+                "u",
+                format!(
+                    "has {} but the parameter `initial` has {} (the delay outputs `initial` at cycle 0 and its input after: both need the same length)",
+                    crate::engine::count(u.dim, "component"),
+                    crate::engine::count(self.initial.len(), "component")
+                ),
+            ));
+        }
         let kind = self.kind.or(inputs[0].map(|s| s.kind));
         let s = kind.map(|k| Signal::new(self.initial.len(), k));
         Ok(vec![OutputPort::state("y", s)])
