@@ -11,6 +11,11 @@
 //! robots` rewrites the files and `tests/golden/robots_table.md` (paste it
 //! into `docs/ROBOTS.md`; inspect the diffs).
 
+#[path = "common/golden.rs"]
+mod golden_table;
+
+use golden_table::{Table, from_csv, to_csv};
+
 use fpiac::engine::{Graph, SignalLog};
 
 struct Config {
@@ -89,87 +94,12 @@ fn tolerance(column: &str) -> f64 {
     }
 }
 
-type Table = (Vec<String>, Vec<Vec<f64>>);
-
 fn table(log: &SignalLog) -> Table {
-    let keep: Vec<usize> = log
-        .columns()
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| SIGNALS.iter().any(|s| c.starts_with(&format!("{s}["))))
-        .map(|(i, _)| i + 1)
-        .collect();
-    let mut header = vec!["t".to_string()];
-    header.extend(keep.iter().map(|&i| log.columns()[i - 1].clone()));
-    let rows = (0..log.rows())
-        .step_by(STRIDE)
-        .map(|r| {
-            let row = log.row(r);
-            std::iter::once(row[0])
-                .chain(keep.iter().map(|&i| row[i]))
-                .collect()
-        })
-        .collect();
-    (header, rows)
-}
-
-fn to_csv(t: &Table) -> String {
-    let mut s = t.0.join(",");
-    s.push('\n');
-    for r in &t.1 {
-        for (i, v) in r.iter().enumerate() {
-            if i > 0 {
-                s.push(',');
-            }
-            fpiac::engine::write_number(&mut s, *v);
-        }
-        s.push('\n');
-    }
-    s
-}
-
-fn from_csv(text: &str) -> Table {
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap_or_default()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
+    golden_table::table(log, SIGNALS, STRIDE)
 }
 
 fn compare(golden: &Table, actual: &Table) -> Result<(), String> {
-    if golden.0 != actual.0 {
-        return Err(format!(
-            "columns differ:\n golden {:?}\n actual {:?}",
-            golden.0, actual.0
-        ));
-    }
-    if golden.1.len() != actual.1.len() {
-        return Err(format!(
-            "{} rows, golden has {}",
-            actual.1.len(),
-            golden.1.len()
-        ));
-    }
-    for (r, (g, a)) in golden.1.iter().zip(&actual.1).enumerate() {
-        for (c, (gv, av)) in g.iter().zip(a).enumerate() {
-            let name = &golden.0[c];
-            let tol = tolerance(name) + 1e-9 * gv.abs();
-            let within = (gv - av).abs() <= tol; // false for NaN too
-            if !within {
-                return Err(format!(
-                    "column {name}, row {r} (t = {}): {av} differs from the golden {gv} by more than {tol:e}",
-                    g[0]
-                ));
-            }
-        }
-    }
-    Ok(())
+    golden_table::compare(golden, actual, tolerance)
 }
 
 /// The tracking error `nominal - realised` of the task's coordinates over

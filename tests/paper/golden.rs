@@ -12,6 +12,7 @@
 //! equations.
 
 use super::{CONFIGS, Config, run};
+use crate::golden_table::{Table, from_csv, to_csv};
 use fpiac::engine::SignalLog;
 
 /// The recorded signals of a golden file, by the block and port names of
@@ -47,91 +48,12 @@ fn tolerance(column: &str) -> f64 {
     }
 }
 
-/// The downsampled golden table of a log: header and rows.
-fn table(log: &SignalLog) -> (Vec<String>, Vec<Vec<f64>>) {
-    let keep: Vec<usize> = log
-        .columns()
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| SIGNALS.iter().any(|s| c.starts_with(&format!("{s}["))))
-        .map(|(i, _)| i + 1)
-        .collect();
-    let mut header = vec!["t".to_string()];
-    header.extend(keep.iter().map(|&i| log.columns()[i - 1].clone()));
-    let rows = (0..log.rows())
-        .step_by(STRIDE)
-        .map(|r| {
-            let row = log.row(r);
-            std::iter::once(row[0])
-                .chain(keep.iter().map(|&i| row[i]))
-                .collect()
-        })
-        .collect();
-    (header, rows)
+fn table(log: &SignalLog) -> Table {
+    crate::golden_table::table(log, SIGNALS, STRIDE)
 }
 
-fn to_csv(header: &[String], rows: &[Vec<f64>]) -> String {
-    let mut s = header.join(",");
-    s.push('\n');
-    for r in rows {
-        for (i, v) in r.iter().enumerate() {
-            if i > 0 {
-                s.push(',');
-            }
-            fpiac::engine::write_number(&mut s, *v);
-        }
-        s.push('\n');
-    }
-    s
-}
-
-fn from_csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap_or_default()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
-}
-
-/// Compares a run with its golden table; the error names the first
-/// offending column, row and values.
-fn compare(
-    golden: &(Vec<String>, Vec<Vec<f64>>),
-    actual: &(Vec<String>, Vec<Vec<f64>>),
-) -> Result<(), String> {
-    if golden.0 != actual.0 {
-        return Err(format!(
-            "columns differ:\n golden {:?}\n actual {:?}",
-            golden.0, actual.0
-        ));
-    }
-    if golden.1.len() != actual.1.len() {
-        return Err(format!(
-            "{} rows, golden has {}",
-            actual.1.len(),
-            golden.1.len()
-        ));
-    }
-    for (r, (g, a)) in golden.1.iter().zip(&actual.1).enumerate() {
-        for (c, (gv, av)) in g.iter().zip(a).enumerate() {
-            let name = &golden.0[c];
-            let tol = tolerance(name) + 1e-9 * gv.abs();
-            let within = (gv - av).abs() <= tol; // false for NaN too
-            if !within {
-                return Err(format!(
-                    "column {name}, row {r} (t = {}): {av} differs from the golden {gv} by more than {tol:e}",
-                    g[0]
-                ));
-            }
-        }
-    }
-    Ok(())
+fn compare(golden: &Table, actual: &Table) -> Result<(), String> {
+    crate::golden_table::compare(golden, actual, tolerance)
 }
 
 fn check(config: &Config) {
@@ -140,7 +62,7 @@ fn check(config: &Config) {
     let actual = table(&log);
     let path = format!("tests/golden/{}.csv", config.name);
     if std::env::var("UPDATE_GOLDEN").is_ok_and(|v| v == "1") {
-        std::fs::write(&path, to_csv(&actual.0, &actual.1)).unwrap();
+        std::fs::write(&path, to_csv(&actual)).unwrap();
         return;
     }
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| {
@@ -184,5 +106,5 @@ fn a_perturbed_signal_fails_the_comparison() {
             .starts_with("column plant.q[1], row 10 ")
     );
     // round trip through the file format is exact
-    assert_eq!(from_csv(&to_csv(&golden.0, &golden.1)), golden);
+    assert_eq!(from_csv(&to_csv(&golden)), golden);
 }

@@ -4,6 +4,8 @@
 
 mod claims;
 mod golden;
+#[path = "../common/golden.rs"]
+mod golden_table;
 
 use fpiac::engine::{Graph, RunFault, SignalLog};
 
