@@ -91,21 +91,39 @@ fn each_termination_signal_stops_flushes_and_renames() {
     }
 }
 
+/// The partial file as the run's writer leaves it: a shared lock waits for
+/// the writer, which holds an exclusive one until it has exited.
+fn read_when_written(path: &std::path::Path) -> String {
+    use std::os::fd::AsRawFd as _;
+    let file = std::fs::File::open(path).unwrap();
+    // SAFETY: flock on an open descriptor.
+    assert_eq!(unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_SH) }, 0);
+    std::fs::read_to_string(path).unwrap()
+}
+
 #[test]
 fn sigkill_leaves_complete_rows_at_most_a_second_old() {
-    let out = temp_dir("kill");
-    let mut child = spawn_long_run(&out, &[]);
-    let partial = partial_path(&out.join("signals.csv"));
-    std::thread::sleep(Duration::from_millis(2500));
-    child.kill().unwrap(); // SIGKILL
-    child.wait().unwrap();
-    assert!(!out.join("signals.csv").exists());
-    let csv = std::fs::read_to_string(&partial).unwrap();
-    assert!(csv.ends_with('\n'), "no torn last row");
-    let rows = assert_complete_rows(&csv, 1);
-    // at least the first second and a half is there (flushes each second)
-    assert!(rows > 1000, "{rows} rows");
-    std::fs::remove_dir_all(&out).unwrap();
+    // killed at moments spread over a flush period (the run writes about a
+    // megabyte a millisecond or two, so most kills land while rows are
+    // being written), then once after 2.5 s
+    let delays = [310, 370, 430, 490, 550, 610, 670, 730, 790, 850, 2500];
+    for (i, ms) in delays.into_iter().enumerate() {
+        let out = temp_dir(&format!("kill{i}"));
+        let mut child = spawn_long_run(&out, &[]);
+        let partial = partial_path(&out.join("signals.csv"));
+        std::thread::sleep(Duration::from_millis(ms));
+        child.kill().unwrap(); // SIGKILL
+        child.wait().unwrap();
+        assert!(!out.join("signals.csv").exists());
+        let csv = read_when_written(&partial);
+        assert!(csv.ends_with('\n'), "killed after {ms} ms: torn last row");
+        let rows = assert_complete_rows(&csv, 1);
+        if ms >= 2500 {
+            // at least the first second and a half is there (flushes each second)
+            assert!(rows > 1000, "{rows} rows");
+        }
+        std::fs::remove_dir_all(&out).unwrap();
+    }
 }
 
 #[test]

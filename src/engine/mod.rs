@@ -91,6 +91,7 @@ mod overrides;
 mod parse;
 mod port;
 mod probe;
+mod row_writer;
 mod schedule;
 mod section;
 mod signal;

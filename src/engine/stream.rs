@@ -2,14 +2,18 @@
 //! the run goes, so that memory does not grow with the duration and a
 //! killed run leaves every row up to the last flush.
 //!
-//! Rows go into a text buffer that is written to `<final>.partial` whole
-//! (never a part of a row) when it exceeds [`FLUSH_BYTES`] or when a second
-//! has passed since the last write. [`Recorder::finish`] writes the rest,
-//! syncs the file and renames it to its final name.
+//! Rows go into a text buffer that is sent whole (never a part of a row)
+//! when it exceeds [`FLUSH_BYTES`] or when a second has passed since the
+//! last write, to a [`RowWriter`] helper process that appends them to
+//! `<final>.partial`; the helper writes only whole rows, even when the run
+//! is killed while it sends them (see [`RowWriter`] for why a process).
+//! [`Recorder::finish`] sends the rest, waits for the helper, syncs the file
+//! and renames it to its final name.
 
 use super::log::{Recorder, SignalLog, csv_header, csv_row};
+use super::row_writer::RowWriter;
 use std::fs::File;
-use std::io::{Seek as _, Write as _};
+use std::io::Seek as _;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -28,6 +32,7 @@ const SLOW_STRIDE: Duration = Duration::from_millis(1);
 pub struct StreamLog {
     columns: Vec<String>,
     file: Option<File>,
+    writer: Option<RowWriter>,
     partial: PathBuf,
     path: PathBuf,
     buf: String,
@@ -58,9 +63,11 @@ impl StreamLog {
     pub fn create(path: &Path, columns: Vec<String>, every: usize) -> std::io::Result<StreamLog> {
         let partial = partial_path(path);
         let file = File::create(&partial)?;
+        let writer = RowWriter::spawn(&file)?;
         let mut s = StreamLog {
             columns,
             file: Some(file),
+            writer: Some(writer),
             partial,
             path: path.to_path_buf(),
             buf: String::with_capacity(FLUSH_BYTES + (1 << 16)),
@@ -93,22 +100,22 @@ impl StreamLog {
         &self.partial
     }
 
-    /// Rows already written to the file (the others are in the buffer).
+    /// Rows already sent to the file's writer (the others are in the buffer).
     pub fn flushed_rows(&self) -> usize {
         self.flushed_rows
     }
 
-    /// Writes the buffer (whole rows) to the file.
+    /// Sends the buffer (whole rows) to the file's writer.
     fn write_buffer(&mut self) -> std::io::Result<()> {
         self.last_flush = Instant::now();
         if self.buf.is_empty() {
             return Ok(());
         }
-        let file = self
-            .file
+        let writer = self
+            .writer
             .as_mut()
             .ok_or_else(|| std::io::Error::other("the log file is closed"))?;
-        file.write_all(self.buf.as_bytes())?;
+        writer.write_all(self.buf.as_bytes())?;
         self.buf.clear();
         self.flushed_rows = self.rows;
         Ok(())
@@ -159,12 +166,16 @@ impl Recorder for StreamLog {
         self.flushed_rows = 0;
         self.buf.clear();
         let restart = (|| {
+            if let Some(mut writer) = self.writer.take() {
+                writer.finish()?;
+            }
             let file = self
                 .file
                 .as_mut()
                 .ok_or_else(|| std::io::Error::other("the log file is closed"))?;
             file.set_len(0)?;
             file.rewind()?;
+            self.writer = Some(RowWriter::spawn(file)?);
             self.start()
         })();
         if let Err(e) = restart {
@@ -176,10 +187,17 @@ impl Recorder for StreamLog {
         self.rows
     }
 
-    /// Writes the buffered rows, syncs the file and renames it to its final
-    /// name. The first write error of the run, if any, is returned instead.
+    /// Sends the buffered rows, waits for the writer to write them, syncs
+    /// the file and renames it to its final name. The first write error of
+    /// the run, if any, is returned instead (the writer's own error before
+    /// the broken pipe it causes).
     fn finish(&mut self) -> std::io::Result<()> {
         self.flush_or_keep_error();
+        if let Some(mut writer) = self.writer.take()
+            && let Err(e) = writer.finish()
+        {
+            return Err(e);
+        }
         if let Some(e) = self.error.take() {
             return Err(e);
         }
@@ -197,10 +215,10 @@ impl Recorder for StreamLog {
 }
 
 impl Drop for StreamLog {
-    /// An unfinished stream writes its buffer, so the partial file holds
-    /// every row recorded.
+    /// An unfinished stream writes its buffer and waits for the writer, so
+    /// the partial file holds every row recorded.
     fn drop(&mut self) {
-        if self.file.is_some() {
+        if self.writer.is_some() {
             self.flush_or_keep_error();
         }
     }
