@@ -79,8 +79,16 @@ fn bad_grids_are_clear_errors() {
     );
     assert_eq!(
         e("desired.a=[1.0,,2.0]"),
-        "--grid desired.a=[1.0,,2.0]: bad list `[1.0,,2.0]`: empty value"
+        "--grid desired.a=[1.0,,2.0]: bad list `[1.0,,2.0]`: it is not valid RON: 1:6: Unexpected char ','"
     );
+    assert_eq!(
+        e("desired.a=[]"),
+        "--grid desired.a=[]: bad list `[]`: the list is empty"
+    );
+    // the elements are what the RON parser reads: a comma in a string or a
+    // bracket in a comment does not split or unbalance them
+    let a = Axis::parse(r#"x.y=["a,b", /* ] */ [1.0, 2.0]]"#).unwrap();
+    assert_eq!(a.values.to_vec(), [r#""a,b""#, "[1.0, 2.0]"]);
     assert!(e("desired.a").starts_with("--grid desired.a: expected NAME=START:STOP:COUNT"));
     let axes = vec![Axis::parse("Lambda=1:2:2").unwrap()];
     let e = Grid::new(axes, &[]).unwrap_err();

@@ -81,10 +81,7 @@ fn load_model(path: &Path, file: &str) -> Result<Box<dyn Model>, Box<Problem>> {
             .from_str::<Box<dyn Model>>(&text)
     });
     parsed.map_err(|e| {
-        let source = Source {
-            file: file.to_string(),
-            text: Some(text.clone()),
-        };
+        let source = Source::new(file, Some(text.clone()));
         Box::new(source.at(e.span.start.line, e.span.start.col, e.code.to_string()))
     })
 }

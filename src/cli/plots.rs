@@ -7,78 +7,21 @@ use fpiac::plot::{Format, PlotSpec};
 /// The formats `fpiac run --plots` writes.
 pub const FORMATS: [Format; 2] = [Format::Png, Format::Svg];
 
-/// The text with its comments (`// ...`, `/* ... */`, nested) blanked
-/// out, byte for byte (newlines kept), so that a search in it finds no
-/// text inside a comment and its offsets are the original's.
-fn without_comments(text: &str) -> String {
-    let b = text.as_bytes();
-    let mut out = b.to_vec();
-    let (mut i, mut quoted, mut depth) = (0, false, 0usize);
-    let blank = |out: &mut Vec<u8>, i: usize| {
-        if out[i] != b'\n' {
-            out[i] = b' ';
-        }
-    };
-    while i < b.len() {
-        let next = b.get(i + 1).copied();
-        if depth > 0 {
-            if b[i] == b'*' && next == Some(b'/') {
-                depth -= 1;
-                blank(&mut out, i);
-                blank(&mut out, i + 1);
-                i += 2;
-                continue;
-            }
-            if b[i] == b'/' && next == Some(b'*') {
-                depth += 1;
-                blank(&mut out, i);
-                blank(&mut out, i + 1);
-                i += 2;
-                continue;
-            }
-            blank(&mut out, i);
-        } else if quoted {
-            if b[i] == b'\\' {
-                i += 1;
-            } else if b[i] == b'"' {
-                quoted = false;
-            }
-        } else if b[i] == b'"' {
-            quoted = true;
-        } else if b[i] == b'/' && next == Some(b'/') {
-            while i < b.len() && b[i] != b'\n' {
-                blank(&mut out, i);
-                i += 1;
-            }
-            continue;
-        } else if b[i] == b'/' && next == Some(b'*') {
-            depth = 1;
-            blank(&mut out, i);
-            blank(&mut out, i + 1);
-            i += 2;
-            continue;
-        }
-        i += 1;
-    }
-    // only ASCII bytes were replaced, by ASCII spaces
-    String::from_utf8(out).unwrap_or_default()
-}
-
-/// The line of the `nth` (from 0) `file: "<name>"` of the graph's text,
-/// comments left out.
+/// The line of the `nth` (from 0) `file: "<name>"` in the graph's `plots`
+/// section, as the RON parser read it.
 fn plot_line(graph: &Graph, name: &str, nth: usize) -> Option<usize> {
-    let text = without_comments(graph.source.text.as_deref()?);
-    let quoted = format!("\"{name}\"");
-    let at = text
-        .match_indices(&quoted)
-        .filter(|(at, _)| {
-            let before = text[..*at].trim_end();
-            before
-                .strip_suffix(':')
-                .is_some_and(|b| b.trim_end().ends_with("file"))
-        })
+    let spans = graph.source.spans();
+    let plots = spans.child(0, "plots")?;
+    let at = spans
+        .descendants(plots)
+        .into_iter()
+        .map(|i| spans.part(i))
+        .filter(|p| p.key.as_deref() == Some("file"))
+        .filter_map(|p| p.string.as_ref())
+        .filter(|(s, _)| s == name)
         .nth(nth)?
-        .0;
+        .1?;
+    let text = graph.source.text.as_deref()?;
     Some(text[..at].matches('\n').count() + 1)
 }
 

@@ -150,6 +150,9 @@ pub fn run_job(job: &Job<'_>) -> i32 {
 
 /// Runs a sweep job: Ok when every point ran (and the map was drawn).
 fn sweep(job: &Job<'_>) -> Result<(), CliError> {
+    // from the start: a signal during the checks stops the sweep before its
+    // first run, with the sweep's own exit code and message
+    interrupt::install();
     let axes: Vec<Axis> = job
         .grid
         .iter()
@@ -210,7 +213,6 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
         .iter()
         .filter_map(|r| r.first().and_then(|i| i.parse().ok()))
         .collect();
-    interrupt::install();
     let total = shard_len(grid.len(), job.opts.shard);
     let pb = sweep_bar(total as u64);
     pb.set_position(done.len() as u64);

@@ -61,10 +61,10 @@ fn load_file(path: &Path, chain: &[Including]) -> Result<Graph, LoadError> {
 }
 
 fn from_text(text: &str, file: &str, chain: &[Including]) -> Result<Graph, LoadError> {
-    let source = Source {
-        file: file.to_string(),
-        text: Some(text.to_string()),
-    };
+    let source = Source::new(file, Some(text.to_string()));
+    // parsed for its positions once, before the graph is cloned (a sweep
+    // builds a clone for every grid point)
+    let _ = source.spans();
     let raw: GraphFile = ron_options()
         .from_str(text)
         .map_err(|e| LoadError::single(super::parse::syntax_problem(&source, &e)))?;
@@ -201,7 +201,7 @@ fn include(
     let mut graph = from_text(&text, &path.display().to_string(), chain).map_err(within)?;
     let mut problems = Vec::new();
     for (param, value) in &spec.set.0 {
-        if let Err(e) = graph.set(param, value.get_ron().trim()) {
+        if let Err(e) = graph.set(param, value.trim().get_ron()) {
             for mut p in e.problems {
                 p.file = outer.file.clone();
                 p.line = line;
@@ -220,7 +220,7 @@ fn include(
             .set
             .0
             .into_iter()
-            .map(|(p, v)| (p, v.get_ron().trim().to_string()))
+            .map(|(p, v)| (p, v.trim().get_ron().to_string()))
             .collect(),
         graph,
     })

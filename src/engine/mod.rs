@@ -69,6 +69,16 @@
 //! sampled-data system: the controller samples the plant every `N dt` and
 //! holds its force in between.
 //!
+//! # Where errors point
+//!
+//! Every position in an error (the line of a block, a parameter, a wire, a
+//! log entry, the block around a parse error, the parameter whose value has
+//! the wrong kind) comes from the RON parser: [`Spans`] walks the file with
+//! `ron` and records where it read each key and string, so text in comments
+//! or strings that looks like a block never moves an error. `--set` values,
+//! `--grid` lists, subsystem `set` values and graph files are all read by
+//! the same parser with the same options.
+//!
 //! # Writing a block
 //!
 //! A block type is a serde struct of its parameters (with
@@ -97,6 +107,7 @@ mod section;
 mod signal;
 mod simulation;
 mod source;
+pub(crate) mod spans;
 mod stream;
 mod subsystem;
 mod tree;
@@ -114,6 +125,7 @@ pub use section::{SectionInfo, parse_section, registered_sections};
 pub use signal::{Kind, Signal};
 pub use simulation::{RunFault, Simulation, round_time};
 pub use source::Source;
+pub use spans::{Part, Spans};
 pub use stream::{FLUSH_BYTES, FLUSH_INTERVAL, StreamLog, partial_path};
 pub use subsystem::Subsystem;
 

@@ -123,7 +123,8 @@ impl Graph {
         // list, ...): patch the block's RON text instead
         let mut text = ron::to_string(&*target)
             .map_err(|e| err(format!("cannot serialise the block: {e}")))?;
-        let (a, b) = value_span(&text, param).map_err(no_param)?;
+        let span = super::spans::value_span(&text, param).map_err(no_param)?;
+        let (a, b) = (span.start, span.end);
         let old = text[a..b].to_string();
         if let Ok(old_value) = ron::from_str::<ron::Value>(&old) {
             let (was, now) = (shape(&old_value), shape(&new_value));
@@ -279,90 +280,4 @@ fn shape(v: &ron::Value) -> &'static str {
         Value::Seq(_) => "a list",
         Value::Unit => "a name",
     }
-}
-
-/// Byte span of the value at dotted `path` in compact RON `text` (as
-/// `ron::to_string` writes it), stepping through one-entry type tags
-/// (`{"Gain":(...)}`, `{"CoupledSprings":(...)}`) transparently. On failure:
-/// the path segment not found and the names available there.
-fn value_span(text: &str, path: &str) -> Result<(usize, usize), (String, Vec<String>)> {
-    let b = text.as_bytes();
-    let mut span = (0, skip_value(b, 0));
-    for seg in path.split('.') {
-        loop {
-            let entries = entries(b, span.0);
-            if let Some(e) = entries.iter().find(|e| e.0 == seg) {
-                span = (e.1, e.2);
-                break;
-            }
-            // a one-entry map is a type tag: look inside it
-            if b.get(span.0) == Some(&b'{') && entries.len() == 1 {
-                span = (entries[0].1, entries[0].2);
-                continue;
-            }
-            return Err((seg.to_string(), entries.into_iter().map(|e| e.0).collect()));
-        }
-    }
-    Ok(span)
-}
-
-/// The entries of the struct `( name: v, ...)` or map `{"k": v, ...}`
-/// starting at `open`: `(name, value start, value end)`.
-fn entries(b: &[u8], open: usize) -> Vec<(String, usize, usize)> {
-    let mut out = Vec::new();
-    let (Some(&o), true) = (b.get(open), true) else {
-        return out;
-    };
-    let close = match o {
-        b'(' => b')',
-        b'{' => b'}',
-        _ => return out,
-    };
-    let mut i = open + 1;
-    while i < b.len() && b[i] != close {
-        let key_end = skip_value(b, i);
-        let key = String::from_utf8_lossy(&b[i..key_end])
-            .trim_matches('"')
-            .to_string();
-        if b.get(key_end) != Some(&b':') {
-            return Vec::new(); // a tuple or a list: no names
-        }
-        let v = key_end + 1;
-        let v_end = skip_value(b, v);
-        out.push((key, v, v_end));
-        i = v_end;
-        if b.get(i) == Some(&b',') {
-            i += 1;
-        }
-    }
-    out
-}
-
-/// The end of the value (or key) starting at `i`.
-fn skip_value(b: &[u8], mut i: usize) -> usize {
-    let mut depth = 0usize;
-    while i < b.len() {
-        match b[i] {
-            b'"' => {
-                i += 1;
-                while i < b.len() && b[i] != b'"' {
-                    i += if b[i] == b'\\' { 2 } else { 1 };
-                }
-            }
-            b'(' | b'[' | b'{' => depth += 1,
-            b')' | b']' | b'}' => {
-                if depth == 0 {
-                    return i;
-                }
-                depth -= 1;
-                if depth == 0 {
-                    return i + 1;
-                }
-            }
-            b',' | b':' if depth == 0 => return i,
-            _ => {}
-        }
-        i += 1;
-    }
-    i
 }

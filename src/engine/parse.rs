@@ -75,11 +75,11 @@ fn syntax_problem_of(source: &Source, err: &SpannedError, code: RonError) -> Pro
             // typetag lists every block type linked in, registered for
             // `fpiac blocks` or not: all the registered ones are there
             let is_block = !blocks.is_empty() && blocks.iter().all(|b| expected.contains(b));
+            // the value of a parameter named `model` (as the parser read it)
             let is_model = !is_block
-                && source.line_text(line).is_some_and(|l| {
-                    let before: String = l.chars().take(column.saturating_sub(1)).collect();
-                    before.contains("model")
-                });
+                && source
+                    .param_at(line, column)
+                    .is_some_and(|p| p.rsplit('.').next() == Some("model"));
             let (what, at, extra) = if is_block {
                 let at = block
                     .as_ref()
@@ -146,7 +146,13 @@ fn syntax_problem_of(source: &Source, err: &SpannedError, code: RonError) -> Pro
                     return syntax_problem_of(source, err, code);
                 }
             }
-            (format!("{within}{text}"), hint_from_text(text))
+            // a value of the wrong kind names its parameter
+            let param = is_value_error(text)
+                .then(|| source.param_at(line, column))
+                .flatten()
+                .map(|p| format!("parameter `{p}`: "))
+                .unwrap_or_default();
+            (format!("{within}{param}{text}"), hint_from_text(text))
         }
         // a syntax error sits between blocks as often as inside one
         code => (format!("syntax error: {code}"), hint(code)),
@@ -191,6 +197,16 @@ fn registered_block_names() -> Vec<&'static str> {
         .iter()
         .map(|b| b.name)
         .collect()
+}
+
+/// Whether ron's error `text` is about a value (a number where a list was
+/// expected, ...), not about the punctuation between values.
+fn is_value_error(text: &str) -> bool {
+    let punctuation = ["comma", "closing", "opening", "colon", "map colon"];
+    (text.starts_with("Expected ") && !punctuation.iter().any(|p| text.contains(p)))
+        || text.starts_with("invalid type")
+        || text.starts_with("invalid value")
+        || text.starts_with("invalid length")
 }
 
 /// Hints for ron's errors that reach us as text only (through typetag).

@@ -2,23 +2,41 @@
 //! that problems found after parsing still point into the file.
 
 use super::error::Problem;
+use super::spans::Spans;
+use std::sync::{Arc, OnceLock};
 
 /// The text of a graph file and its name, for locating problems.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Default)]
 pub struct Source {
     /// File name as given by the user (`<code>` for graphs built in Rust).
     pub file: String,
     /// The file's text, when the graph came from a file.
     pub text: Option<String>,
+    /// Where the parts of `text` are, parsed once (clones share it).
+    spans: OnceLock<Arc<Spans>>,
 }
 
+impl PartialEq for Source {
+    fn eq(&self, other: &Source) -> bool {
+        self.file == other.file && self.text == other.text
+    }
+}
+
+impl Eq for Source {}
+
 impl Source {
+    /// The source of the file `file` with its text.
+    pub fn new(file: impl Into<String>, text: Option<String>) -> Self {
+        Source {
+            file: file.into(),
+            text,
+            spans: OnceLock::new(),
+        }
+    }
+
     /// The source of a graph built in code.
     pub fn code() -> Self {
-        Source {
-            file: "<code>".to_string(),
-            text: None,
-        }
+        Source::new("<code>", None)
     }
 
     /// A problem at `line` (1-based), with that line as its snippet.
@@ -44,183 +62,132 @@ impl Source {
             .map(|l| l.trim_end().to_string())
     }
 
-    /// The line of the top-level field `field:` (`dt`, `duration`, ...).
-    pub fn field_line(&self, field: &str) -> Option<usize> {
-        let text = self.text.as_deref()?;
-        let at = find_word_followed_by(text, 0, field, ':')?;
-        Some(line_of(text, at))
+    /// Where the parts of the file are, as the RON parser read them (empty
+    /// for a graph built in code).
+    pub fn spans(&self) -> Arc<Spans> {
+        self.spans
+            .get_or_init(|| Arc::new(self.text.as_deref().map(Spans::of).unwrap_or_default()))
+            .clone()
     }
 
-    /// The byte offset where block `name` is defined (`"name": ...`).
-    fn block_offset(&self, name: &str) -> Option<usize> {
+    /// The line of byte `offset`.
+    fn line_at(&self, offset: Option<usize>) -> Option<usize> {
         let text = self.text.as_deref()?;
-        let quoted = format!("\"{name}\"");
-        let mut from = 0;
-        while let Some(i) = text[from..].find(&quoted) {
-            let at = from + i;
-            let rest = text[at + quoted.len()..].trim_start();
-            if let Some(rest) = rest.strip_prefix(':')
-                && rest.trim_start().starts_with('{')
-            {
-                return Some(at);
-            }
-            from = at + quoted.len();
-        }
-        None
+        Some(line_of(text, offset?.min(text.len())))
+    }
+
+    /// The line of the top-level field `field:` (`dt`, `duration`, ...).
+    pub fn field_line(&self, field: &str) -> Option<usize> {
+        let s = self.spans();
+        self.line_at(s.part(s.child(0, field)?).at)
+    }
+
+    /// The part that defines block `name` (`"name": ...` in `blocks`).
+    fn block_part(s: &Spans, name: &str) -> Option<usize> {
+        s.child(s.child(0, "blocks")?, name)
     }
 
     /// The line where block `name` is defined.
     pub fn block_line(&self, name: &str) -> Option<usize> {
-        let text = self.text.as_deref()?;
-        self.block_offset(name).map(|at| line_of(text, at))
+        let s = self.spans();
+        self.line_at(s.part(Self::block_part(&s, name)?).at)
     }
 
-    /// The line of parameter `param` of block `name` (the first path
-    /// segment of a dotted parameter is searched), or the block's line.
+    /// The line of parameter `param` of block `name` (a dotted path is
+    /// followed as far as the file writes it), or the block's line.
     pub fn param_line(&self, name: &str, param: &str) -> Option<usize> {
-        let text = self.text.as_deref()?;
-        let start = self.block_offset(name)?;
-        let first = param.split(['.', '[']).next().unwrap_or(param);
-        let end = next_block_offset(text, start).unwrap_or(text.len());
-        match find_word_followed_by(text, start, first, ':') {
-            Some(at) if at < end => Some(line_of(text, at)),
-            _ => Some(line_of(text, start)),
-        }
+        let s = self.spans();
+        let block = Self::block_part(&s, name)?;
+        let (at, _) = s.find(block, param);
+        self.line_at(s.first_at(at))
     }
 
     /// The line of the wire `(from, to)`.
     pub fn wire_line(&self, from: &str, to: &str) -> Option<usize> {
-        let text = self.text.as_deref()?;
-        let wires = find_word_followed_by(text, 0, "wires", ':').unwrap_or(0);
-        let quoted = format!("\"{from}\"");
-        let mut at = wires;
-        while let Some(i) = text[at..].find(&quoted) {
-            let p = at + i;
-            let rest = text[p + quoted.len()..].trim_start();
-            if let Some(rest) = rest.strip_prefix(',')
-                && rest.trim_start().starts_with(&format!("\"{to}\""))
-            {
-                return Some(line_of(text, p));
-            }
-            at = p + quoted.len();
-        }
-        None
+        let s = self.spans();
+        let wires = s.child(0, "wires")?;
+        let wire = s.children(wires).find(|&w| {
+            let ends: Vec<Option<&str>> = s
+                .children(w)
+                .map(|e| s.part(e).string.as_ref().map(|x| x.0.as_str()))
+                .collect();
+            ends == [Some(from), Some(to)]
+        })?;
+        self.line_at(s.first_at(wire))
     }
 
     /// The block (name and type) whose definition encloses line `line`,
-    /// found in the text alone (for errors raised while parsing).
-    /// The whole line counts, so that an error on a block's type name
+    /// for errors raised while parsing: the last block whose name comes
+    /// before the end of that line, if the line is inside `blocks`. The
+    /// whole line counts, so that an error on a block's type name
     /// (`"b": {"Gainn": ...}`) names block `b`.
     pub fn block_before(&self, line: usize) -> Option<(String, String)> {
         let text = self.text.as_deref()?;
-        let offset: usize = text.split_inclusive('\n').take(line).map(str::len).sum();
-        let head = &text[..offset.min(text.len())];
-        let start = find_word_followed_by(head, 0, "blocks", ':')?;
-        // the last `"name": {"Type"` before the position
-        let mut found = None;
-        let mut at = start;
-        while let Some(i) = head[at..].find('"') {
-            let open = at + i;
-            let Some(len) = head[open + 1..].find('"') else {
-                break;
-            };
-            let name = &head[open + 1..open + 1 + len];
-            let rest = head[open + 2 + len..].trim_start();
-            if let Some(rest) = rest.strip_prefix(':')
-                && let Some(rest) = rest.trim_start().strip_prefix('{')
-                && let Some(rest) = rest.trim_start().strip_prefix('"')
-                && let Some(end) = rest.find('"')
-            {
-                found = Some((name.to_string(), rest[..end].to_string()));
-            }
-            at = open + 2 + len;
+        let end: usize = text.split_inclusive('\n').take(line).map(str::len).sum();
+        let s = self.spans();
+        let blocks = s.child(0, "blocks")?;
+        // the section after `blocks` starts where it is no longer inside
+        let after = s
+            .children(0)
+            .filter(|&c| c > blocks)
+            .find_map(|c| s.part(c).at);
+        if after.is_some_and(|a| a < end) || s.part(blocks).at.is_some_and(|a| a >= end) {
+            return None;
         }
-        found
+        let block = s
+            .children(blocks)
+            .take_while(|&b| s.part(b).at.is_some_and(|a| a < end))
+            .last()?;
+        let name = s.part(block).key.clone()?;
+        let kind = s
+            .children(block)
+            .next()
+            .and_then(|t| s.part(t).key.clone())
+            .unwrap_or_default();
+        Some((name, kind))
+    }
+
+    /// The parameter (a dotted path below its block, type tags left out)
+    /// whose value holds `line:column`: the innermost entry of a block
+    /// that starts before that position.
+    pub fn param_at(&self, line: usize, column: usize) -> Option<String> {
+        let text = self.text.as_deref()?;
+        let before: usize = text
+            .split_inclusive('\n')
+            .take(line - 1)
+            .map(str::len)
+            .sum();
+        let offset = before + column.saturating_sub(1);
+        let s = self.spans();
+        let blocks = s.child(0, "blocks")?;
+        let inside = s.descendants(blocks);
+        let mut at = *inside
+            .iter()
+            .rfind(|&&i| s.part(i).key.is_some() && s.part(i).at.is_some_and(|a| a <= offset))?;
+        let mut path = Vec::new();
+        while s.part(at).parent != Some(blocks) {
+            let key = s.part(at).key.as_deref();
+            // type tags (`Gain`, `CoupledSprings`) are CamelCase, parameters not
+            if let Some(k) = key.filter(|k| !k.starts_with(|c: char| c.is_ascii_uppercase())) {
+                path.push(k.to_string());
+            }
+            at = s.part(at).parent?;
+        }
+        path.reverse();
+        (!path.is_empty()).then(|| path.join("."))
     }
 
     /// The line of the signal `signal` in the `log` list.
     pub fn log_line(&self, signal: &str) -> Option<usize> {
-        let text = self.text.as_deref()?;
-        let log = find_word_followed_by(text, 0, "log", ':')?;
-        let i = text[log..].find(&format!("\"{signal}\""))?;
-        Some(line_of(text, log + i))
+        let s = self.spans();
+        let log = s.child(0, "log")?;
+        let entry = s
+            .children(log)
+            .find(|&e| s.part(e).string.as_ref().is_some_and(|x| x.0 == signal))?;
+        self.line_at(s.part(entry).at)
     }
 }
 
 fn line_of(text: &str, offset: usize) -> usize {
     text[..offset].matches('\n').count() + 1
-}
-
-/// Offset of the next `"name":` after `start` (the end of a block's text).
-fn next_block_offset(text: &str, start: usize) -> Option<usize> {
-    let bytes = text.as_bytes();
-    let mut i = start + 1;
-    // skip the block's own name
-    while i < bytes.len() && bytes[i] != b'"' {
-        i += 1;
-    }
-    i += 1;
-    while i < bytes.len() {
-        if bytes[i] == b'"' {
-            let close = text[i + 1..].find('"')? + i + 1;
-            if let Some(rest) = text[close + 1..].trim_start().strip_prefix(':')
-                && rest.trim_start().starts_with('{')
-            {
-                return Some(i);
-            }
-            i = close + 1;
-        } else {
-            i += 1;
-        }
-    }
-    None
-}
-
-/// Offset of `word` (as a whole identifier) followed by `next` after
-/// optional whitespace, searching from `from`.
-fn find_word_followed_by(text: &str, from: usize, word: &str, next: char) -> Option<usize> {
-    let mut at = from;
-    while let Some(i) = text.get(at..)?.find(word) {
-        let p = at + i;
-        let before_ok = p == 0 || {
-            let c = text[..p].chars().next_back().unwrap_or(' ');
-            !(c.is_alphanumeric() || c == '_' || c == '"')
-        };
-        let after = &text[p + word.len()..];
-        let after_ok = !after
-            .chars()
-            .next()
-            .is_some_and(|c| c.is_alphanumeric() || c == '_');
-        if before_ok && after_ok && after.trim_start().starts_with(next) {
-            return Some(p);
-        }
-        at = p + word.len();
-    }
-    None
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    const TEXT: &str = "(\n    name: \"x\",\n    dt: 0.001,\n    blocks: {\n        \"a\": {\"Gain\": (\n            k: 2.0,\n        )},\n        \"b\": {\"Gain\": (k: 1.0)},\n    },\n    wires: [\n        (\"a.y\", \"b.u\"),\n    ],\n)\n";
-
-    fn src() -> Source {
-        Source {
-            file: "x.ron".into(),
-            text: Some(TEXT.into()),
-        }
-    }
-
-    #[test]
-    fn finds_blocks_params_and_wires() {
-        let s = src();
-        assert_eq!(s.field_line("dt"), Some(3));
-        assert_eq!(s.block_line("a"), Some(5));
-        assert_eq!(s.param_line("a", "k"), Some(6));
-        assert_eq!(s.param_line("b", "k"), Some(8));
-        assert_eq!(s.param_line("b", "missing"), Some(8));
-        assert_eq!(s.wire_line("a.y", "b.u"), Some(11));
-        assert_eq!(s.wire_line("a.y", "c.u"), None);
-    }
 }

@@ -169,41 +169,15 @@ pub fn format_number(v: f64) -> String {
     format!("{r:?}")
 }
 
-/// The top-level elements of a RON list `[a, b, ...]`, as text.
+/// The elements of a RON list `[a, b, ...]`, as text, read by the RON
+/// parser of graph files.
 fn list(text: &str) -> Result<Vec<String>, String> {
-    let inner = text
-        .strip_prefix('[')
-        .and_then(|t| t.strip_suffix(']'))
-        .ok_or_else(|| format!("bad list `{text}`: it must end with `]`"))?;
-    let mut out = Vec::new();
-    let (mut depth, mut start, mut quoted) = (0i32, 0usize, false);
-    let bytes = inner.as_bytes();
-    for (i, &c) in bytes.iter().enumerate() {
-        match c {
-            b'"' => quoted = !quoted,
-            b'[' | b'(' | b'{' if !quoted => depth += 1,
-            b']' | b')' | b'}' if !quoted => depth -= 1,
-            b',' if !quoted && depth == 0 => {
-                out.push(inner[start..i].trim().to_string());
-                start = i + 1;
-            }
-            _ => {}
-        }
-        if depth < 0 {
-            return Err(format!("bad list `{text}`: unbalanced brackets"));
-        }
+    let items =
+        crate::engine::spans::list_items(text).map_err(|m| format!("bad list `{text}`: {m}"))?;
+    if items.is_empty() {
+        return Err(format!("bad list `{text}`: the list is empty"));
     }
-    if depth != 0 || quoted {
-        return Err(format!("bad list `{text}`: unbalanced brackets or quotes"));
-    }
-    let last = inner[start..].trim();
-    if !last.is_empty() {
-        out.push(last.to_string());
-    }
-    if out.is_empty() || out.iter().any(String::is_empty) {
-        return Err(format!("bad list `{text}`: empty value"));
-    }
-    Ok(out)
+    Ok(items)
 }
 
 /// The slice `index` of `count` of a grid: the points whose grid index `i`

@@ -197,3 +197,157 @@ fn ctrl_c_keeps_the_signals_and_leaves_no_partial_file() {
     );
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// The stderr lines that carry positions and messages (`error:`, `warning:`,
+/// `included from`, the summary), with the variant's folder written as the
+/// catalogue's and every `cases/NAME.ron:L` moved up by `shift` lines.
+fn positions(stderr: &str, folder: &Path, shift: usize) -> Vec<String> {
+    let root = folder.display().to_string();
+    stderr
+        .lines()
+        .map(|l| l.replace(&root, "tests/bad_inputs"))
+        .filter(|l| {
+            l.contains("tests/bad_inputs/") || l.starts_with("error") || l.starts_with("warning")
+        })
+        .map(|l| {
+            let mut out = String::new();
+            let mut rest = l.as_str();
+            // `cases/NAME.ron:L` -> `cases/NAME.ron:(L - shift)`
+            while let Some(i) = rest.find(".ron:") {
+                let (head, tail) = rest.split_at(i + 5);
+                out.push_str(head);
+                let digits: String = tail.chars().take_while(char::is_ascii_digit).collect();
+                let in_case = head
+                    .rsplit(' ')
+                    .next()
+                    .is_some_and(|p| p.contains("cases/"));
+                match digits.parse::<usize>() {
+                    Ok(line) if in_case => out.push_str(&moved(line, shift)),
+                    _ => out.push_str(&digits),
+                }
+                rest = &tail[digits.len()..];
+            }
+            out.push_str(rest);
+            shift_line_mentions(&out, shift)
+        })
+        .collect()
+}
+
+/// Line `line` of a variant as a line of the case (a line inside the
+/// copied comment says so).
+fn moved(line: usize, shift: usize) -> String {
+    line.checked_sub(shift)
+        .filter(|&l| l > 0)
+        .map_or_else(|| format!("{line} (inside the copy)"), |l| l.to_string())
+}
+
+/// `(line L)` in a message (another place in the same file) moved up by
+/// `shift`.
+fn shift_line_mentions(l: &str, shift: usize) -> String {
+    let mut out = String::new();
+    let mut rest = l;
+    while let Some(i) = rest.find("(line ") {
+        let (head, tail) = rest.split_at(i + 6);
+        out.push_str(head);
+        let digits: String = tail.chars().take_while(char::is_ascii_digit).collect();
+        match digits.parse::<usize>() {
+            Ok(line) => out.push_str(&moved(line, shift)),
+            Err(_) => out.push_str(&digits),
+        }
+        rest = &tail[digits.len()..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// A held-out check of where errors point: every case of `cases/` is run
+/// again with its whole text copied into comments, before it (every line
+/// then moves by the copy's length) and after it. A position found by
+/// searching the text would land in the copy, which holds every block,
+/// parameter, wire and log entry of the case; positions from the parser do
+/// not move, and no message changes.
+#[test]
+fn comments_that_look_like_the_graph_move_no_error() {
+    let folder = std::env::temp_dir().join(format!("fpiac-held-out-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&folder);
+    std::fs::create_dir_all(folder.join("cases")).unwrap();
+    // the subsystem files the cases include, at the same relative place
+    let subsystems = std::fs::canonicalize("tests/bad_inputs/subsystems").unwrap();
+    std::os::unix::fs::symlink(subsystems, folder.join("subsystems")).unwrap();
+    let mut failures = Vec::new();
+    let mut checked = 0;
+    for case in cases("cases") {
+        if case.extension().is_none_or(|e| e != "ron") {
+            continue;
+        }
+        let name = case.file_name().unwrap();
+        // (the case that is not UTF-8 has no text to copy)
+        let Ok(text) = std::fs::read_to_string(&case) else {
+            continue;
+        };
+        let commented: String = text.lines().map(|l| format!("// {l}\n")).collect();
+        let copy = folder.join("cases").join(name);
+        let out = folder.join("out");
+        let original = run_case(&case, &out);
+        let want = positions(&original.stderr, &folder, 0);
+        for (variant, shift) in [
+            (format!("{commented}{text}"), text.lines().count()),
+            (format!("{text}\n{commented}"), 0),
+        ] {
+            std::fs::write(&copy, variant).unwrap();
+            let got = run_case(&copy, &out);
+            let got_lines = positions(&got.stderr, &folder, shift);
+            if got.code != original.code || got_lines != want {
+                failures.push(format!(
+                    "{} (copy {}): exit {} not {}\n--- expected\n{}\n--- actual\n{}",
+                    case.display(),
+                    if shift > 0 { "before" } else { "after" },
+                    got.code,
+                    original.code,
+                    want.join("\n"),
+                    got_lines.join("\n")
+                ));
+            }
+        }
+        checked += 1;
+    }
+    std::fs::remove_dir_all(&folder).unwrap();
+    assert!(checked >= 40, "{checked} cases");
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+/// Every case whose error is caused by one parameter names it (`parameter
+/// `k``, `missing parameter `g``, `unknown parameter `lambda_A``).
+#[test]
+fn an_error_caused_by_a_parameter_names_it() {
+    let cases = [
+        ("cases/delay_initial_length", "initial"),
+        ("cases/filter_order_zero", "order"),
+        ("cases/infinite_parameter", "amplitude"),
+        ("cases/inverse_dynamics_non_square", "actuated"),
+        ("cases/inverse_dynamics_singular", "actuated"),
+        ("cases/lambda_a_out_of_range", "lambda_a"),
+        ("cases/missing_parameter", "lambda"),
+        ("cases/misspelt_parameter", "lambda_A"),
+        ("cases/model_missing_parameter", "g"),
+        ("cases/model_parameter_type", "model.masses"),
+        ("cases/nan_parameter", "k"),
+        ("cases/negative_sigma", "sigma"),
+        ("cases/r_a_not_positive", "r_a"),
+        ("cases/spring_rest_length", "model.l2"),
+        ("cases/syntax_bad_number", "k"),
+        ("cases/wrong_parameter_type", "lambda"),
+        ("faults/r_a_exceeded", "r_a"),
+    ];
+    for (case, param) in cases {
+        let expected =
+            std::fs::read_to_string(format!("tests/bad_inputs/{case}.expected")).unwrap();
+        let named = format!("parameter `{param}`");
+        assert!(
+            expected
+                .lines()
+                .any(|l| l.starts_with("error") && l.contains(&named)),
+            "{case}: {expected}"
+        );
+    }
+}

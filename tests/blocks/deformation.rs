@@ -236,12 +236,12 @@ fn norm_at_or_above_radius_is_a_fault() {
     let e = pr.output(&[&[1.2e6], &[0.0], &[0.0]]).unwrap_err();
     assert_eq!(
         e.message,
-        "norm of `desired` is 1.2e6, not below R_a = 1e6: the augmentation needs |v| < R_a"
+        "norm of `desired` is 1.2e6, not below R_a = 1e6 (parameter `r_a`): the augmentation needs |v| < R_a"
     );
     let e = pr.output(&[&[0.0], &[-1e6], &[0.0]]).unwrap_err();
     assert_eq!(
         e.message,
-        "norm of `previous` is 1e6, not below R_a = 1e6: the augmentation needs |v| < R_a"
+        "norm of `previous` is 1e6, not below R_a = 1e6 (parameter `r_a`): the augmentation needs |v| < R_a"
     );
     let mut pr = probe_at(rotation(5.0, 0.9), 2, 1);
     let e = pr
@@ -249,14 +249,14 @@ fn norm_at_or_above_radius_is_a_fault() {
         .unwrap_err();
     assert_eq!(
         e.message,
-        "norm of `response` is 5e0, not below R_a = 5e0: the augmentation needs |v| < R_a"
+        "norm of `response` is 5e0, not below R_a = 5e0 (parameter `r_a`): the augmentation needs |v| < R_a"
     );
     let e = pr
         .output(&[&[f64::NAN, 0.0], &[0.0, 0.0], &[0.0, 0.0]])
         .unwrap_err();
     assert_eq!(
         e.message,
-        "norm of `desired` is NaN, not below R_a = 5e0: the augmentation needs |v| < R_a"
+        "norm of `desired` is NaN, not below R_a = 5e0 (parameter `r_a`): the augmentation needs |v| < R_a"
     );
     // the warm-up does not look at the vectors
     let mut pr = probe_at(rotation(1e6, 0.9), 1, 0);

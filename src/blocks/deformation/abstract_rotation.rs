@@ -163,7 +163,7 @@ fn checked_norm(name: &str, v: &[f64], r_a: f64) -> Result<f64, Fault> {
 #[cold]
 fn norm_fault(name: &str, nv: f64, r_a: f64) -> Fault {
     Fault::new(format!(
-        "norm of `{name}` is {nv:e}, not below R_a = {r_a:e}: the augmentation needs |v| < R_a"
+        "norm of `{name}` is {nv:e}, not below R_a = {r_a:e} (parameter `r_a`): the augmentation needs |v| < R_a"
     ))
 }
 

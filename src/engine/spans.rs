@@ -1,0 +1,488 @@
+//! Where the parts of a RON text are, as `ron`'s own parser finds them: no
+//! text search, so a comment or a string that looks like a block, a wire or
+//! a parameter is never mistaken for one.
+//!
+//! [`Spans::of`] walks the text with `ron` (the same options as graph
+//! files) and records every map or struct entry (its key and the key's
+//! offset), every list element and every string value (its offset), each
+//! with its parent. The offsets come from the parser itself: keys and
+//! strings without escapes are borrowed from the text, so their position is
+//! exact. The walk records as it goes, so on a syntax error everything
+//! before the error is kept: what a syntax error needs to name its block.
+//!
+//! [`value_span`] gives the exact byte range of the value at a dotted path
+//! (for patching a value in a block's RON text), and [`list_items`] the
+//! elements of a RON list, each as its text (for `--grid NAME=[...]`).
+
+use ron::value::RawValue;
+use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
+use std::cell::RefCell;
+use std::fmt;
+use std::ops::Range;
+
+/// One part of a RON text: the root, an entry of a map or a struct, or an
+/// element of a list or a tuple.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    /// The entry's key (a struct field name or a map key); `None` for the
+    /// root and for list elements.
+    pub key: Option<String>,
+    /// Byte offset of the key, or for a list element of its first string;
+    /// `None` when the parser did not lend it (a key with escapes, a number).
+    pub at: Option<usize>,
+    /// The value when it is a string, with its offset when known.
+    pub string: Option<(String, Option<usize>)>,
+    /// The enclosing part (`None` for the root).
+    pub parent: Option<usize>,
+}
+
+/// Every part of a RON text, in text order (parents before children).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Spans {
+    parts: Vec<Part>,
+}
+
+impl Spans {
+    /// Walks `text` with `ron`; on a syntax error the parts before it are
+    /// kept.
+    pub fn of(text: &str) -> Spans {
+        let parts = RefCell::new(vec![Part {
+            key: None,
+            at: None,
+            string: None,
+            parent: None,
+        }]);
+        let walk = Walk {
+            parts: &parts,
+            text,
+            me: 0,
+        };
+        let _ = super::file::ron_options().from_str_seed(text, walk);
+        Spans {
+            parts: parts.into_inner(),
+        }
+    }
+
+    /// The part with index `i` (0 is the root).
+    pub fn part(&self, i: usize) -> &Part {
+        &self.parts[i]
+    }
+
+    /// The children of part `i`, in text order.
+    pub fn children(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+        (i + 1..self.parts.len()).filter(move |&c| self.parts[c].parent == Some(i))
+    }
+
+    /// The child of part `i` whose key is `key`.
+    pub fn child(&self, i: usize, key: &str) -> Option<usize> {
+        self.children(i)
+            .find(|&c| self.parts[c].key.as_deref() == Some(key))
+    }
+
+    /// The part at the dotted `path` of keys below part `i`, stepping
+    /// through one-entry maps (type tags such as `{"Gain": (...)}`)
+    /// transparently; list indices (`poles[1]`) are not followed. Returns
+    /// the deepest part found and whether the whole path was.
+    pub fn find(&self, i: usize, path: &str) -> (usize, bool) {
+        let mut at = i;
+        for seg in path.split('.') {
+            let seg = seg.split('[').next().unwrap_or(seg);
+            loop {
+                if let Some(c) = self.child(at, seg) {
+                    at = c;
+                    break;
+                }
+                let kids: Vec<usize> = self.children(at).collect();
+                match kids[..] {
+                    [tag] if self.parts[tag].key.is_some() => at = tag,
+                    _ => return (at, false),
+                }
+            }
+        }
+        (at, true)
+    }
+
+    /// Where part `i` is: its own offset, or else the first known offset
+    /// inside it (a tuple `("a.y", "b.u")` is where its first string is).
+    pub fn first_at(&self, i: usize) -> Option<usize> {
+        self.parts[i].at.or_else(|| {
+            self.descendants(i)
+                .into_iter()
+                .find_map(|c| self.parts[c].at)
+        })
+    }
+
+    /// The parts below part `i` (all depths), in text order.
+    pub fn descendants(&self, i: usize) -> Vec<usize> {
+        let mut inside = vec![false; self.parts.len()];
+        inside[i] = true;
+        let mut out = Vec::new();
+        for c in i + 1..self.parts.len() {
+            if let Some(p) = self.parts[c].parent
+                && inside[p]
+            {
+                inside[c] = true;
+                out.push(c);
+            }
+        }
+        out
+    }
+}
+
+/// The seed that walks one value and records it as part `me`.
+struct Walk<'a, 't> {
+    parts: &'a RefCell<Vec<Part>>,
+    text: &'t str,
+    me: usize,
+}
+
+/// The offset of `s` in `text`, if `s` is borrowed from it.
+fn offset_in(text: &str, s: &str) -> Option<usize> {
+    let start = text.as_ptr() as usize;
+    let p = s.as_ptr() as usize;
+    (p >= start && p + s.len() <= start + text.len()).then(|| p - start)
+}
+
+impl Walk<'_, '_> {
+    fn push(&self, key: Option<String>, at: Option<usize>) -> usize {
+        let mut parts = self.parts.borrow_mut();
+        parts.push(Part {
+            key,
+            at,
+            string: None,
+            parent: Some(self.me),
+        });
+        parts.len() - 1
+    }
+
+    fn child(&self, me: usize) -> Walk<'_, '_> {
+        Walk {
+            parts: self.parts,
+            text: self.text,
+            me,
+        }
+    }
+}
+
+impl<'de> DeserializeSeed<'de> for Walk<'_, '_> {
+    type Value = ();
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Walk<'_, '_> {
+    type Value = ();
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("any RON value")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+        while let Some((key, at)) = map.next_key_seed(KeySeed(self.text))? {
+            let c = self.push(Some(key), at);
+            map.next_value_seed(self.child(c))?;
+        }
+        Ok(())
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        loop {
+            let c = self.push(None, None);
+            if seq.next_element_seed(self.child(c))?.is_none() {
+                self.parts.borrow_mut().pop();
+                return Ok(());
+            }
+        }
+    }
+
+    fn visit_borrowed_str<E>(self, s: &'de str) -> Result<(), E> {
+        let at = offset_in(self.text, s);
+        let mut parts = self.parts.borrow_mut();
+        let me = &mut parts[self.me];
+        me.string = Some((s.to_string(), at));
+        if me.key.is_none() && me.at.is_none() {
+            me.at = at;
+        }
+        Ok(())
+    }
+
+    fn visit_str<E>(self, s: &str) -> Result<(), E> {
+        self.parts.borrow_mut()[self.me].string = Some((s.to_string(), None));
+        Ok(())
+    }
+
+    fn visit_some<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_any(self)
+    }
+
+    fn visit_newtype_struct<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_any(self)
+    }
+
+    fn visit_bool<E>(self, _: bool) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_i64<E>(self, _: i64) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_u64<E>(self, _: u64) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_i128<E>(self, _: i128) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_u128<E>(self, _: u128) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_f64<E>(self, _: f64) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_char<E>(self, _: char) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_bytes<E>(self, _: &[u8]) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_unit<E>(self) -> Result<(), E> {
+        Ok(())
+    }
+    fn visit_none<E>(self) -> Result<(), E> {
+        Ok(())
+    }
+}
+
+/// Reads a key as text, with its offset when the parser lends it.
+struct KeySeed<'t>(&'t str);
+
+impl<'de> DeserializeSeed<'de> for KeySeed<'_> {
+    type Value = (String, Option<usize>);
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for KeySeed<'_> {
+    type Value = (String, Option<usize>);
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a key")
+    }
+    fn visit_borrowed_str<E>(self, s: &'de str) -> Result<Self::Value, E> {
+        Ok((s.to_string(), offset_in(self.0, s)))
+    }
+    fn visit_str<E>(self, s: &str) -> Result<Self::Value, E> {
+        Ok((s.to_string(), None))
+    }
+    fn visit_bool<E>(self, v: bool) -> Result<Self::Value, E> {
+        Ok((v.to_string(), None))
+    }
+    fn visit_i64<E>(self, v: i64) -> Result<Self::Value, E> {
+        Ok((v.to_string(), None))
+    }
+    fn visit_u64<E>(self, v: u64) -> Result<Self::Value, E> {
+        Ok((v.to_string(), None))
+    }
+    fn visit_f64<E>(self, v: f64) -> Result<Self::Value, E> {
+        Ok((v.to_string(), None))
+    }
+    fn visit_char<E>(self, v: char) -> Result<Self::Value, E> {
+        Ok((v.to_string(), None))
+    }
+    fn visit_unit<E>(self) -> Result<Self::Value, E> {
+        Ok(("()".to_string(), None))
+    }
+}
+
+/// One level of a RON value: its entries or elements, each as raw text.
+enum Level<'de> {
+    Entries(Vec<(String, &'de RawValue)>),
+    Elements(Vec<&'de RawValue>),
+    Scalar,
+}
+
+impl<'de> de::Deserialize<'de> for Level<'de> {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Level<'de>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("any RON value")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Level<'de>, A::Error> {
+                let mut out = Vec::new();
+                while let Some((key, _)) = map.next_key_seed(KeySeed(""))? {
+                    out.push((key, map.next_value::<&'de RawValue>()?));
+                }
+                Ok(Level::Entries(out))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Level<'de>, A::Error> {
+                let mut out = Vec::new();
+                while let Some(v) = seq.next_element::<&'de RawValue>()? {
+                    out.push(v);
+                }
+                Ok(Level::Elements(out))
+            }
+            fn visit_some<D: de::Deserializer<'de>>(self, d: D) -> Result<Level<'de>, D::Error> {
+                de::Deserialize::deserialize(d)
+            }
+            fn visit_newtype_struct<D: de::Deserializer<'de>>(
+                self,
+                d: D,
+            ) -> Result<Level<'de>, D::Error> {
+                de::Deserialize::deserialize(d)
+            }
+            fn visit_bool<E>(self, _: bool) -> Result<Level<'de>, E> {
+                Ok(Level::Scalar)
+            }
+            fn visit_i64<E>(self, _: i64) -> Result<Level<'de>, E> {
+                Ok(Level::Scalar)
+            }
+            fn visit_u64<E>(self, _: u64) -> Result<Level<'de>, E> {
+                Ok(Level::Scalar)
+            }
+            fn visit_f64<E>(self, _: f64) -> Result<Level<'de>, E> {
+                Ok(Level::Scalar)
+            }
+            fn visit_char<E>(self, _: char) -> Result<Level<'de>, E> {
+                Ok(Level::Scalar)
+            }
+            fn visit_str<E>(self, _: &str) -> Result<Level<'de>, E> {
+                Ok(Level::Scalar)
+            }
+            fn visit_bytes<E>(self, _: &[u8]) -> Result<Level<'de>, E> {
+                Ok(Level::Scalar)
+            }
+            fn visit_unit<E>(self) -> Result<Level<'de>, E> {
+                Ok(Level::Scalar)
+            }
+            fn visit_none<E>(self) -> Result<Level<'de>, E> {
+                Ok(Level::Scalar)
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// The byte range of `raw` in `text` (`raw` is borrowed from it).
+fn range_in(text: &str, raw: &RawValue) -> Range<usize> {
+    let s = raw.trim().get_ron();
+    let start = s.as_ptr() as usize - text.as_ptr() as usize;
+    start..start + s.len()
+}
+
+/// The exact byte range of the value at dotted `path` in the RON `text`,
+/// stepping through one-entry maps (type tags) transparently. On failure:
+/// the path segment not found and the names available there.
+pub fn value_span(text: &str, path: &str) -> Result<Range<usize>, (String, Vec<String>)> {
+    let options = super::file::ron_options();
+    let mut span = 0..text.len();
+    for seg in path.split('.') {
+        loop {
+            let here = &text[span.clone()];
+            let entries = match options.from_str::<Level<'_>>(here) {
+                Ok(Level::Entries(e)) => e,
+                _ => return Err((seg.to_string(), Vec::new())),
+            };
+            let base = span.start;
+            if let Some((_, v)) = entries.iter().find(|(k, _)| k == seg) {
+                let r = range_in(here, v);
+                span = base + r.start..base + r.end;
+                break;
+            }
+            // a one-entry map is a type tag: look inside it
+            if here.trim_start().starts_with('{') && entries.len() == 1 {
+                let r = range_in(here, entries[0].1);
+                span = base + r.start..base + r.end;
+                continue;
+            }
+            return Err((seg.to_string(), entries.into_iter().map(|e| e.0).collect()));
+        }
+    }
+    Ok(span)
+}
+
+/// The elements of the RON list `text` (`[a, b, ...]`), each as its text;
+/// the parser's message when `text` is not one.
+pub fn list_items(text: &str) -> Result<Vec<String>, String> {
+    let options = super::file::ron_options();
+    match options.from_str::<Level<'_>>(text) {
+        Ok(Level::Elements(items)) if text.trim_start().starts_with('[') => Ok(items
+            .into_iter()
+            .map(|v| v.trim().get_ron().to_string())
+            .collect()),
+        Ok(_) => Err("it is not a list [V1, V2, ...]".to_string()),
+        Err(e) => Err(format!("it is not valid RON: {e}")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TEXT: &str = r#"// "g": {"Gain": (k: 9.0)}, ("a.y", "g.u")
+(
+    dt: 0.1, /* log: ["g.y"] */
+    blocks: {
+        "a": {"Ramp": (rate: [1.0])},
+        "g": {"Gain": (k: 2.0)},
+    },
+    wires: [("a.q", "g.u")],
+    log: ["g.y"],
+)"#;
+
+    #[test]
+    fn keys_and_strings_are_found_where_the_parser_read_them_never_in_comments() {
+        let s = Spans::of(TEXT);
+        let blocks = s.child(0, "blocks").unwrap();
+        let g = s.child(blocks, "g").unwrap();
+        assert_eq!(
+            s.part(g).at,
+            TEXT.find("\"g\": {\"Gain\": (k: 2").map(|i| i + 1)
+        );
+        let (k, whole) = s.find(g, "k");
+        assert!(whole);
+        assert_eq!(s.part(k).at, TEXT.find("k: 2.0"));
+        let wires = s.child(0, "wires").unwrap();
+        let wire = s.children(wires).next().unwrap();
+        let ends: Vec<_> = s
+            .children(wire)
+            .map(|c| s.part(c).string.clone().unwrap().0)
+            .collect();
+        assert_eq!(ends, ["a.q", "g.u"]);
+        let log = s.child(0, "log").unwrap();
+        let y = s.children(log).next().unwrap();
+        assert_eq!(s.part(y).at, TEXT.rfind("g.y"));
+    }
+
+    #[test]
+    fn a_syntax_error_keeps_the_parts_before_it() {
+        let broken = TEXT.replace("(k: 2.0)", "(k: 2.0 3.0)");
+        let s = Spans::of(&broken);
+        let blocks = s.child(0, "blocks").unwrap();
+        assert!(s.child(blocks, "a").is_some());
+        assert!(s.child(blocks, "g").is_some());
+        assert!(s.child(0, "wires").is_none());
+    }
+
+    #[test]
+    fn value_spans_are_exact_and_step_through_type_tags() {
+        let text = r#"{"Plant":(model:{"CoupledSprings":(l1:1.0,g:9.81)},q0:[1.0,2.5])}"#;
+        let r = value_span(text, "q0").unwrap();
+        assert_eq!(&text[r], "[1.0,2.5]");
+        let r = value_span(text, "model.g").unwrap();
+        assert_eq!(&text[r], "9.81");
+        let (seg, names) = value_span(text, "model.h").unwrap_err();
+        assert_eq!((seg.as_str(), names), ("h", vec!["l1".into(), "g".into()]));
+    }
+
+    #[test]
+    fn list_items_are_the_parsers_elements() {
+        assert_eq!(
+            list_items(r#"[[4.0], [8.0, 1.0], "a,]b", (x: 1)]"#).unwrap(),
+            ["[4.0]", "[8.0, 1.0]", "\"a,]b\"", "(x: 1)"]
+        );
+        assert!(list_items("[1.0, [2.0]").is_err());
+        assert!(list_items("(1.0, 2.0)").is_err());
+    }
+}
