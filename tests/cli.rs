@@ -365,3 +365,42 @@ fn each_layer_has_its_exit_code() {
         "{err}"
     );
 }
+
+/// `fpiac blocks | head -1`, `fpiac run ... 2>&1 | head -1`: a reader that
+/// leaves early is no error (exit 0, no panic), and the run's files are
+/// written all the same.
+#[test]
+fn a_reader_that_leaves_early_is_no_error() {
+    use std::process::Stdio;
+    let dir = temp_dir("closed");
+    let cases: [(&[&str], bool); 3] = [
+        (&["blocks"], true),
+        (&["dot", "graphs/fig13_springs_affine.ron"], true),
+        (
+            &[
+                "run",
+                "graphs/demo_filtered_sine.ron",
+                "--out",
+                dir.to_str().unwrap(),
+            ],
+            false,
+        ),
+    ];
+    for (args, on_stdout) in cases {
+        // the pipe is closed before the program writes to it
+        let mut c = Command::new(env!("CARGO_BIN_EXE_fpiac"));
+        c.args(args);
+        if on_stdout {
+            c.stdout(Stdio::piped()).stderr(Stdio::null());
+        } else {
+            c.stderr(Stdio::piped()).stdout(Stdio::null());
+        }
+        let mut child = c.spawn().unwrap();
+        drop(child.stdout.take());
+        drop(child.stderr.take());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(0), "{args:?}");
+    }
+    assert!(dir.join("signals.csv").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

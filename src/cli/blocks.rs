@@ -24,25 +24,25 @@ pub(super) fn one_line<T: serde::Serialize + ?Sized>(v: &T) -> String {
 /// Prints the parameter lines of a listing (or `none`).
 pub(super) fn print_params(params: &[ParamInfo]) {
     if params.is_empty() {
-        println!("  parameters: none");
+        outln!("  parameters: none");
         return;
     }
-    println!("  parameters:");
+    outln!("  parameters:");
     for p in params {
-        println!("    {}", p.line());
+        outln!("    {}", p.line());
     }
 }
 
 /// Prints every registered block type.
 pub fn list() {
-    println!(
+    outln!(
         "Every block type, with its parameters (valid range [unit] (default): meaning), an example \
          and the example's ports. Models (the `model` parameter) are listed by `fpiac models`."
     );
     for info in registered_blocks() {
         let b = (info.example)();
-        println!();
-        println!("{}: {}", info.name, info.summary);
+        outln!();
+        outln!("{}: {}", info.name, info.summary);
         print_params(info.params);
         let text = one_line(&b);
         // {"Type": (params)} -> (params)
@@ -50,7 +50,7 @@ pub fn list() {
             .split_once(": ")
             .map(|(_, rest)| rest.strip_suffix('}').unwrap_or(rest).to_string())
             .unwrap_or_default();
-        println!("  example: {params}");
+        outln!("  example: {params}");
         let ins: Vec<String> = b
             .inputs()
             .iter()
@@ -73,7 +73,7 @@ pub fn list() {
                 format!("{}: {ty}{ft}", p.name)
             })
             .collect();
-        println!(
+        outln!(
             "  inputs:  {}",
             if ins.is_empty() {
                 "none".into()
@@ -81,9 +81,9 @@ pub fn list() {
                 ins.join(", ")
             }
         );
-        println!("  outputs: {}", outs.join(", "));
+        outln!("  outputs: {}", outs.join(", "));
         if !info.ports.is_empty() {
-            println!("  ports depend on the parameters: {}", info.ports);
+            outln!("  ports depend on the parameters: {}", info.ports);
         }
     }
 }

@@ -27,11 +27,11 @@ pub struct DynamicsArgs {
 pub fn main(args: DynamicsArgs) -> i32 {
     match evaluate(&args) {
         Ok(json) => {
-            println!("{json}");
+            outln!("{json}");
             0
         }
         Err(problem) => {
-            eprintln!("{problem}");
+            errln!("{problem}");
             EXIT_INPUT
         }
     }

@@ -98,7 +98,7 @@ pub fn finish(result: Result<(), CliError>) -> i32 {
     match result {
         Ok(()) => 0,
         Err(e) => {
-            eprintln!("{e}");
+            errln!("{e}");
             e.exit_code()
         }
     }

@@ -236,7 +236,7 @@ pub fn main(args: FiguresArgs) -> i32 {
             Err(e) => return finish(Err(e)),
         }
     }
-    println!("{total} panels in {}", args.out.display());
+    outln!("{total} panels in {}", args.out.display());
     let fig13 = [
         "desired.a=[-1.0,-0.5,0.1,0.2,0.4,0.7,1.0,2.0,3.0,5.0,7.0,9.0]".to_string(),
         "deformation.lambda_a=0.1:1.0:10".to_string(),

@@ -133,7 +133,7 @@ fn load_with(args: &GraphArgs, sets: &[String]) -> Result<Graph, LoadError> {
 /// `fpiac check`: the graph's schedule.
 fn check(graph: &GraphArgs) -> Result<(), error::CliError> {
     let sim = load(graph)?.build()?;
-    println!(
+    outln!(
         "{}: ok ({} blocks, {} cycles of {} s)",
         sim.name(),
         sim.schedule().len(),
@@ -141,9 +141,9 @@ fn check(graph: &GraphArgs) -> Result<(), error::CliError> {
         sim.dt()
     );
     let types: std::collections::HashMap<&str, &str> = sim.blocks().collect();
-    println!("schedule (outputs computed in this order each cycle):");
+    outln!("schedule (outputs computed in this order each cycle):");
     for (i, b) in sim.schedule().iter().enumerate() {
-        println!("  {:>3}. {b} ({})", i + 1, types[b]);
+        outln!("  {:>3}. {b} ({})", i + 1, types[b]);
     }
     Ok(())
 }
@@ -159,7 +159,7 @@ pub fn main() -> i32 {
         Command::Check { graph } => error::finish(check(&graph)),
         Command::Dot { graph } => error::finish(
             load(&graph)
-                .map(|g| print!("{}", g.to_dot()))
+                .map(|g| out!("{}", g.to_dot()))
                 .map_err(Into::into),
         ),
         Command::Dynamics(args) => dynamics::main(args),

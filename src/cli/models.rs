@@ -7,19 +7,19 @@ use fpiac::models::registered_models;
 
 /// Prints every registered model type.
 pub fn list() {
-    println!(
+    outln!(
         "Every model type M(q) qdd + h(q, qd) = tau, for the `model` parameter of a Plant or an \
          InverseDynamics (SpringsJerkInverse takes CoupledSprings' parameters without the tag). \
          Parameters: valid range [unit] (default): meaning. Coordinates count from 0 in graph \
          files (`actuated: [0]` is q1 of the paper)."
     );
     for info in registered_models() {
-        println!();
-        println!("{}: {}", info.name, info.summary);
-        println!("  coordinates: {}", info.coordinates);
-        println!("  gravity: {}", info.gravity);
-        println!("  domain: {}", info.domain);
+        outln!();
+        outln!("{}: {}", info.name, info.summary);
+        outln!("  coordinates: {}", info.coordinates);
+        outln!("  gravity: {}", info.gravity);
+        outln!("  domain: {}", info.domain);
         print_params(info.params);
-        println!("  example: model: {}", info.example);
+        outln!("  example: model: {}", info.example);
     }
 }

@@ -96,7 +96,7 @@ pub fn open_journal(
     }
     if exists {
         let (j, rows) = Journal::resume(path, key, header)?;
-        eprintln!(
+        errln!(
             "resuming: {} already done ({})",
             super::count(rows.len(), "run"),
             path.display()
@@ -104,7 +104,7 @@ pub fn open_journal(
         return Ok((j, rows));
     }
     if resume == Resume::On {
-        eprintln!(
+        errln!(
             "note: no journal `{}`: nothing to resume, running the whole sweep",
             path.display()
         );

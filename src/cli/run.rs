@@ -150,14 +150,14 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
     let width = sim.recorder().columns().len() + 1;
     let (outcome, status) = match result {
         Ok(()) => {
-            println!("{summary}");
+            outln!("{summary}");
             if let Some(p) = &written {
-                println!("signals: {p} ({width} columns, {rows} rows)");
+                outln!("signals: {p} ({width} columns, {rows} rows)");
             }
             (Ok(()), "ok".to_string())
         }
         Err(stop) => {
-            println!("{summary} (stopped)");
+            outln!("{summary} (stopped)");
             let note = note_written(written.as_deref(), rows, args.log_every, sim.dt());
             match stop {
                 Stop::Fault(fault) => {
@@ -183,10 +183,10 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
         }
     };
     if !manifest.overrides.is_empty() {
-        println!("overrides: {}", manifest.overrides.join(" "));
+        outln!("overrides: {}", manifest.overrides.join(" "));
     }
     if let Some(d) = drawn {
-        println!("{d}");
+        outln!("{d}");
     }
     if recording {
         manifest.done = cycles;
@@ -196,11 +196,11 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
         if let Err(e) = manifest.write(&mpath) {
             // the run's own error first; then this one
             if let Err(first) = outcome {
-                eprintln!("{first}");
+                errln!("{first}");
             }
             return Err(CliError::write(&mpath, e));
         }
-        println!("manifest: {}", mpath.display());
+        outln!("manifest: {}", mpath.display());
     }
     outcome
 }
@@ -257,7 +257,7 @@ fn warn_if_big(sim: &Simulation, every: usize) {
     let bytes = rows as f64 * width as f64 * BYTES_PER_VALUE;
     if bytes > BIG_LOG_BYTES {
         let keep = (bytes / BIG_LOG_BYTES).ceil() as usize * every;
-        eprintln!(
+        errln!(
             "warning: the log will be about {:.1} GB ({rows} rows of {width} columns, ~{BYTES_PER_VALUE} bytes a value)\n  help: keep one row in N with `--log-every {keep}` (or more), record fewer signals with the graph's `log` list, or none with `--log none`",
             bytes / 1e9
         );

@@ -281,17 +281,17 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
         .map_err(|e| CliError::write(&path, e))?;
     let _ = std::fs::remove_file(&jpath);
     let ok = table.rows.iter().filter(|r| r[status] == "ok").count();
-    println!(
+    outln!(
         "{}: {} ({ok} ok, {} stopped or invalid) in {wall:.2} s wall on {}",
         graph.name,
         count(table.rows.len(), "run"),
         table.rows.len() - ok,
         count(threads, "thread")
     );
-    println!("sweep: {}", path.display());
+    outln!("sweep: {}", path.display());
     if !job.graph.set.is_empty() || job.graph.duration.is_some() || job.graph.dt.is_some() {
         let fixed = overrides(&job.graph.set, job.graph.duration, job.graph.dt);
-        println!("overrides (every run): {}", fixed.join(" "));
+        outln!("overrides (every run): {}", fixed.join(" "));
     }
     let drawn = match &job.map {
         Some(m) => {
@@ -306,11 +306,11 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
     manifest.exit_code = Some(drawn.as_ref().map_or_else(CliError::exit_code, |_| 0));
     if let Err(e) = manifest.write(&mpath) {
         if let Err(first) = drawn {
-            eprintln!("{first}");
+            errln!("{first}");
         }
         return Err(CliError::write(&mpath, e));
     }
-    println!("manifest: {}", mpath.display());
+    outln!("manifest: {}", mpath.display());
     drawn
 }
 
@@ -395,7 +395,7 @@ fn draw_map(
     };
     let file = format!("map_{metric}");
     for f in render_map(table, &spec, dir, &file, formats)? {
-        println!("map: {}", f.display());
+        outln!("map: {}", f.display());
     }
     Ok(())
 }
@@ -412,7 +412,7 @@ fn merge(files: &[PathBuf], out: &Path, map: &MapArgs) -> Result<(), CliError> {
     let (table, missing) = SweepTable::merge(tables)?;
     if !missing.is_empty() {
         let shown: Vec<String> = missing.iter().take(10).map(usize::to_string).collect();
-        eprintln!(
+        errln!(
             "warning: {} grid indices are missing (a shard not given or not finished): {}{}",
             missing.len(),
             shown.join(", "),
@@ -421,7 +421,7 @@ fn merge(files: &[PathBuf], out: &Path, map: &MapArgs) -> Result<(), CliError> {
     }
     fpiac::engine::write_atomically(out, table.to_csv().as_bytes())
         .map_err(|e| CliError::write(out, e))?;
-    println!("merged {} rows into {}", table.rows.len(), out.display());
+    outln!("merged {} rows into {}", table.rows.len(), out.display());
     match &map.map {
         Some(text) => {
             let m = parse_map(text, &map.metric)?;
