@@ -13,6 +13,7 @@
 //! - [`models`]: mechanical models shared by plants and controller models.
 //! - [`plot`]: figure panels (PNG, SVG) from recorded signals.
 //! - [`sweep`]: parameter sweeps, their metrics, shards and stability maps.
+//! - [`codegen`]: compiled graphs, the structure of a graph as Rust code.
 #![deny(missing_docs)]
 #![cfg_attr(
     not(test),
@@ -20,6 +21,7 @@
 )]
 
 pub mod blocks;
+pub mod codegen;
 pub mod engine;
 pub mod linalg;
 pub mod models;

@@ -54,6 +54,10 @@ pub enum CliError {
     /// (the plots) tells it.
     #[error("error: {0}")]
     Output(String),
+    /// `fpiac compile` failed: a graph that does not load (the problems,
+    /// exit 2) or a project that cannot be written (exit 4).
+    #[error("{0}")]
+    Compile(fpiac::codegen::ProjectError),
     /// Stopped by a signal: the message and the exit code of the signal.
     #[error("{message}")]
     Interrupted {
@@ -71,6 +75,8 @@ impl CliError {
             CliError::Load(_) | CliError::Input(_) => EXIT_INPUT,
             CliError::Fault { .. } => EXIT_FAULT,
             CliError::Io { .. } | CliError::Output(_) => EXIT_IO,
+            CliError::Compile(fpiac::codegen::ProjectError::Graph(_)) => EXIT_INPUT,
+            CliError::Compile(fpiac::codegen::ProjectError::Io(_)) => EXIT_IO,
             CliError::Interrupted { code, .. } => *code,
         }
     }

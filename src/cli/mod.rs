@@ -1,6 +1,7 @@
 //! Command-line parsing and the subcommands.
 
 mod blocks;
+mod compile;
 mod dynamics;
 mod error;
 mod figures;
@@ -82,6 +83,9 @@ enum Command {
     Models,
     /// Print a model's M(q) and h(q, qd) at one state as JSON.
     Dynamics(dynamics::DynamicsArgs),
+    /// Write a Cargo project whose binary runs the graph compiled: its
+    /// blocks by type, called in schedule order (run's options, the same CSV).
+    Compile(compile::CompileArgs),
 }
 
 /// `n` and the noun, in the plural unless `n` is 1: `1 run`, `2 runs`.
@@ -163,6 +167,7 @@ pub fn main() -> i32 {
                 .map_err(Into::into),
         ),
         Command::Dynamics(args) => dynamics::main(args),
+        Command::Compile(args) => compile::main(&args),
         Command::Blocks => {
             blocks::list();
             0

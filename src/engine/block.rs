@@ -27,6 +27,24 @@ impl Cycle {
             dt,
         }
     }
+
+    /// The cycle a block of rate `rate` sees in this base cycle, if it runs
+    /// in it (`k % rate == 0`): its own index `k / rate`, the same time,
+    /// and its period as `dt`. Rate 1 is this cycle itself, bit for bit.
+    #[inline(always)]
+    pub fn at_rate(&self, rate: usize) -> Option<Cycle> {
+        if rate == 1 {
+            Some(*self)
+        } else if self.k % rate == 0 {
+            Some(Cycle {
+                k: self.k / rate,
+                t: self.t,
+                dt: super::compile::period(self.dt, rate),
+            })
+        } else {
+            None
+        }
+    }
 }
 
 /// A run-time fault raised by a block: a domain error, a singular system, a
@@ -159,15 +177,23 @@ impl PortProblem {
     }
 }
 
-/// Cloning of boxed blocks (sweeps and resets of a graph need copies).
+/// Cloning of boxed blocks (sweeps and resets of a graph need copies), and
+/// recovering a boxed block's concrete type (a compiled schedule holds its
+/// blocks by type, see [`Kernel`](super::Kernel)).
 pub trait BlockClone {
     /// A boxed copy of this block.
     fn clone_box(&self) -> Box<dyn Block>;
+    /// The block as [`Any`](std::any::Any), for
+    /// [`Box::downcast`](Box::downcast) to its concrete type.
+    fn into_any(self: Box<Self>) -> Box<dyn std::any::Any>;
 }
 
 impl<T: Block + Clone + 'static> BlockClone for T {
     fn clone_box(&self) -> Box<dyn Block> {
         Box::new(self.clone())
+    }
+    fn into_any(self: Box<Self>) -> Box<dyn std::any::Any> {
+        self
     }
 }
 

@@ -86,6 +86,7 @@ mod error;
 mod file;
 mod flatten;
 mod graph;
+mod kernel;
 mod log;
 mod overrides;
 mod parse;
@@ -107,6 +108,7 @@ pub use block::{
 };
 pub use error::{LoadError, Problem, closest, count};
 pub use graph::{Graph, NamedBlock, Node, Wire};
+pub use kernel::{BlockLayout, Kernel, KernelFault, Layout};
 pub use log::{Recorder, SignalLog, write_atomically, write_number};
 pub use port::{InputPort, Inputs, OutputPort, Outputs};
 pub use probe::Probe;

@@ -2,6 +2,7 @@
 //! preallocated buffers. The cycle loop does not allocate.
 
 use super::block::{Block, Cycle};
+use super::kernel::{BlockLayout, Kernel, Layout};
 use super::log::{EMPTY_LOG, Recorder, SignalLog};
 use super::port::{Inputs, Outputs};
 use super::signal::Signal;
@@ -54,22 +55,12 @@ impl BlockIo {
         }
     }
 
-    /// Whether the block runs in base cycle `k`, and the cycle it sees then:
-    /// its own index `k / rate`, the time of `k`, and its period. (A graph
-    /// whose blocks all have rate 1 never asks: every block runs.)
+    /// Whether the block runs in base cycle `k`, and the cycle it sees then
+    /// ([`Cycle::at_rate`]). (A graph whose blocks all have rate 1 never
+    /// asks: every block runs.)
     #[inline(always)]
     fn runs(&self, base: &Cycle) -> Option<Cycle> {
-        if self.rate == 1 {
-            Some(*base)
-        } else if base.k % self.rate == 0 {
-            Some(Cycle {
-                k: base.k / self.rate,
-                t: base.t,
-                dt: super::compile::period(base.dt, self.rate),
-            })
-        } else {
-            None
-        }
+        base.at_rate(self.rate)
     }
 }
 
@@ -368,16 +359,7 @@ impl Simulation {
                     .unwrap_or_else(|| self.fault(b, &base, f.message)));
             }
         }
-        // one pass over every output: NaN, infinities (the default limit)
-        // and the bound; the first block in schedule order is the culprit
-        if !all_below(&self.signals, self.limit)
-            && let Some(f) = self.first_bad_output(self.order.len(), &base)
-        {
-            return Err(f);
-        }
-        if self.recording {
-            self.log.record(base.t, &self.signals, &self.recorded);
-        }
+        self.check_and_record(&base)?;
         for &b in &self.stateful {
             let io = &self.io[b];
             let mut own = base;
@@ -391,6 +373,82 @@ impl Simulation {
         }
         self.k += 1;
         Ok(())
+    }
+
+    /// The end of the output phase: one pass over every output (NaN,
+    /// infinities, the default limit, and the bound; the first block in
+    /// schedule order is the culprit), then the record.
+    #[inline(always)]
+    fn check_and_record(&mut self, base: &Cycle) -> Result<(), RunFault> {
+        if !all_below(&self.signals, self.limit)
+            && let Some(f) = self.first_bad_output(self.order.len(), base)
+        {
+            return Err(f);
+        }
+        if self.recording {
+            self.log.record(base.t, &self.signals, &self.recorded);
+        }
+        Ok(())
+    }
+
+    /// [`Simulation::step`] with the blocks' calls made by `kernel` (a
+    /// compiled schedule of this simulation's graph, see [`Kernel`]) instead
+    /// of the simulation's own blocks: the same cycle, check, record, faults
+    /// and messages. `kernel` must have been made for this simulation's
+    /// [`Layout`] (it checks so when it is made).
+    #[inline]
+    pub fn step_kernel<K: Kernel>(&mut self, kernel: &mut K) -> Result<(), RunFault> {
+        let base = Cycle::new(self.k, self.dt);
+        if let Err(e) = kernel.outputs(&base, &mut self.signals) {
+            let upstream = match e.position {
+                Some(i) => self.first_bad_output(i, &base),
+                None => None,
+            };
+            return Err(upstream.unwrap_or_else(|| self.fault(e.block, &base, e.fault.message)));
+        }
+        self.check_and_record(&base)?;
+        if let Err(e) = kernel.updates(&base, &self.signals) {
+            return Err(self.fault(e.block, &base, e.fault.message));
+        }
+        self.k += 1;
+        Ok(())
+    }
+
+    /// [`Simulation::run`] through `kernel` ([`Simulation::step_kernel`]).
+    pub fn run_kernel<K: Kernel>(&mut self, kernel: &mut K) -> Result<(), RunFault> {
+        while self.k < self.cycles {
+            self.step_kernel(kernel)?;
+        }
+        Ok(())
+    }
+
+    /// The simulation's structure: what a compiled schedule fixes.
+    pub fn layout(&self) -> Layout {
+        Layout {
+            signal_len: self.signals.len(),
+            blocks: (0..self.blocks.len())
+                .map(|b| {
+                    let io = &self.io[b];
+                    BlockLayout {
+                        name: self.names[b].clone(),
+                        type_name: self.types[b].to_string(),
+                        inputs: io.in_ranges.clone(),
+                        out: io.out,
+                        outputs: io.out_ranges.clone(),
+                        rate: io.rate,
+                        reads_own: !io.out_buf.is_empty(),
+                    }
+                })
+                .collect(),
+            order: self.order.clone(),
+            stateful: self.stateful.clone(),
+        }
+    }
+
+    /// Block `b` (graph order, as [`Simulation::blocks`]), prepared for
+    /// this simulation and in its current state.
+    pub fn block(&self, b: usize) -> &dyn Block {
+        self.blocks[b].as_ref()
     }
 
     /// Runs the remaining cycles of the run (all of them after a reset).

@@ -1,0 +1,126 @@
+//! Compiled graph versus hand-fused loop (issue 16), in the same run:
+//! Fig. 13 and Fig. 5, logging off, the compiled modules of
+//! `examples/compiled/` (the figures' graphs as they are, tracking-error
+//! helpers included, which the fused loops do not compute) against
+//! `common/fused.rs`; the engine's graph against the same loop for
+//! reference. Medians of `FPIAC_ROUNDS` (default 21) alternating rounds.
+//!
+//! `cargo bench --bench compiled`
+
+#[rustfmt::skip]
+#[path = "../examples/compiled/fig05.rs"]
+mod fig05;
+#[rustfmt::skip]
+#[path = "../examples/compiled/fig13.rs"]
+mod fig13;
+#[path = "common/fused.rs"]
+mod fused;
+#[path = "common/timing.rs"]
+mod timing;
+
+use fpiac::engine::{Graph, Kernel, Simulation};
+use timing::{median, seconds};
+
+fn rounds() -> usize {
+    std::env::var("FPIAC_ROUNDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(21)
+}
+
+fn load(name: &str) -> Simulation {
+    let path = format!("{}/graphs/{name}.ron", env!("CARGO_MANIFEST_DIR"));
+    let mut sim = Graph::load(&path).unwrap().build().unwrap();
+    sim.set_recording(false);
+    sim
+}
+
+/// One full run from cycle 0 (s) of the compiled schedule.
+fn compiled<K: Kernel>(sim: &mut Simulation, kernel: &mut K) -> f64 {
+    seconds(|| {
+        sim.reset();
+        kernel.reset();
+        sim.run_kernel(kernel).unwrap();
+    })
+}
+
+/// `a` and `b` alternated `rounds()` times after a warm-up: medians of ns
+/// per cycle of each and of the ratio.
+fn alternate(
+    cycles: usize,
+    mut a: impl FnMut() -> f64,
+    mut b: impl FnMut() -> f64,
+) -> (f64, f64, f64) {
+    a();
+    b();
+    let (mut ta, mut tb, mut r) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..rounds() {
+        let x = a();
+        let y = b();
+        ta.push(x / cycles as f64 * 1e9);
+        tb.push(y / cycles as f64 * 1e9);
+        r.push(x / y);
+    }
+    (median(&mut ta), median(&mut tb), median(&mut r))
+}
+
+macro_rules! fused_time {
+    ($f:expr) => {
+        || {
+            seconds(|| {
+                $f.reset();
+                $f.run(|r| {
+                    std::hint::black_box(r);
+                })
+                .unwrap();
+            })
+        }
+    };
+}
+
+fn main() {
+    println!(
+        "compiled / hand-fused, logging off, medians of {} alternating rounds",
+        rounds()
+    );
+    let mut s13 = load("fig13_springs_affine");
+    let mut k13 = fig13::Compiled::new(&s13).unwrap();
+    let mut f13 = fused::Fig13::new();
+    let n13 = s13.cycles();
+    let (c, h, r) = alternate(n13, || compiled(&mut s13, &mut k13), fused_time!(f13));
+    println!("fig13: compiled {c:.1} ns/cycle, hand-fused {h:.1} ns/cycle, ratio {r:.3}");
+    let mut s05 = load("fig05_corrupted_arm");
+    let mut k05 = fig05::Compiled::new(&s05).unwrap();
+    let mut f05 = fused::Fig05::new();
+    let n05 = s05.cycles();
+    let (c, h, r) = alternate(n05, || compiled(&mut s05, &mut k05), fused_time!(f05));
+    println!("fig05: compiled {c:.1} ns/cycle, hand-fused {h:.1} ns/cycle, ratio {r:.3}");
+    for (name, fig) in [
+        ("fig13", "fig13_springs_affine"),
+        ("fig05", "fig05_corrupted_arm"),
+    ] {
+        let mut a = load(fig);
+        let mut b = load(fig);
+        let mut k: Box<dyn FnMut() -> f64> = if name == "fig13" {
+            let mut kern = fig13::Compiled::new(&b).unwrap();
+            Box::new(move || compiled(&mut b, &mut kern))
+        } else {
+            let mut kern = fig05::Compiled::new(&b).unwrap();
+            Box::new(move || compiled(&mut b, &mut kern))
+        };
+        let n = a.cycles();
+        let (g, c, r) = alternate(
+            n,
+            || {
+                seconds(|| {
+                    a.reset();
+                    a.run().unwrap();
+                })
+            },
+            &mut k,
+        );
+        println!(
+            "{name}: engine {g:.1} ns/cycle, compiled {c:.1} ns/cycle, engine / compiled {r:.3}"
+        );
+    }
+}

@@ -1,0 +1,88 @@
+//! What a compiled module checks when it starts: that the graph it loaded
+//! has the structure it was compiled for, and that each block has the type
+//! it holds.
+
+use crate::engine::{Block, Layout, Simulation};
+
+/// Checks that `actual` (the loaded graph's [`Layout`]) is the `expected`
+/// one a module was compiled for; the error names the first difference and
+/// says to regenerate. `graph` is the file, for the message.
+pub fn check_layout(expected: &Layout, actual: &Layout, graph: &str) -> Result<(), String> {
+    let differs = |what: String| {
+        Err(format!(
+            "the graph's structure differs from the one compiled from `{graph}`: {what}\n  help: parameters may change, the structure (blocks, wires, port sizes, rates) may not; regenerate with `fpiac compile`"
+        ))
+    };
+    if expected.blocks.len() != actual.blocks.len() {
+        return differs(format!(
+            "{} blocks, compiled for {}",
+            actual.blocks.len(),
+            expected.blocks.len()
+        ));
+    }
+    for (e, a) in expected.blocks.iter().zip(&actual.blocks) {
+        if e.name != a.name || e.type_name != a.type_name {
+            return differs(format!(
+                "block `{}` ({}) where the compiled graph has `{}` ({})",
+                a.name, a.type_name, e.name, e.type_name
+            ));
+        }
+        let what = if e.inputs != a.inputs {
+            Some("its inputs")
+        } else if e.out != a.out || e.outputs != a.outputs {
+            Some("its outputs (sizes)")
+        } else if e.rate != a.rate {
+            Some("its rate")
+        } else if e.reads_own != a.reads_own {
+            Some("its wiring to itself")
+        } else {
+            None
+        };
+        if let Some(what) = what {
+            return differs(format!("block `{}` ({}): {what}", a.name, a.type_name));
+        }
+    }
+    if expected.order != actual.order || expected.stateful != actual.stateful {
+        return differs("the schedule".to_string());
+    }
+    if expected.signal_len != actual.signal_len {
+        return differs(format!(
+            "{} signal values, compiled for {}",
+            actual.signal_len, expected.signal_len
+        ));
+    }
+    Ok(())
+}
+
+/// A copy of block `b` of `sim` (prepared, in its current state) as its
+/// concrete type `T`; an error if it is another type.
+pub fn take<T: Block + Clone + 'static>(sim: &Simulation, b: usize) -> Result<T, String> {
+    let (name, type_name) = sim
+        .blocks()
+        .nth(b)
+        .ok_or_else(|| format!("the graph has no block {b}"))?;
+    sim.block(b)
+        .clone_box()
+        .into_any()
+        .downcast::<T>()
+        .map(|t| *t)
+        .map_err(|_| {
+            format!(
+                "block `{name}` ({type_name}) is not a `{}`: the compiled module does not match this fpiac",
+                std::any::type_name::<T>()
+            )
+        })
+}
+
+/// The fault of a signal buffer of another length than compiled (cannot
+/// happen after [`check_layout`]; reported, not a panic).
+#[cold]
+pub fn wrong_length() -> crate::engine::KernelFault {
+    crate::engine::KernelFault {
+        block: 0,
+        position: None,
+        fault: crate::engine::Fault::new(
+            "the signal buffer's length differs from the compiled one",
+        ),
+    }
+}

@@ -1,0 +1,168 @@
+//! The command line of a compiled binary: `run`'s options, the engine's
+//! CSV through the compiled schedule.
+
+use crate::engine::{Graph, Kernel, LoadError, Problem, Simulation, StreamLog, round_time};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Exit code of invalid input (as `fpiac run`).
+const EXIT_INPUT: i32 = 2;
+/// Exit code of a run-time fault.
+const EXIT_FAULT: i32 = 3;
+/// Exit code of output that cannot be written.
+const EXIT_OUTPUT: i32 = 4;
+
+/// Options of a compiled binary: those of `fpiac run` that decide the
+/// signals.
+#[derive(clap::Parser, Debug)]
+#[command(about = "Run the compiled graph (fpiac compile): the options of `fpiac run`")]
+struct Args {
+    /// Load the parameters from this graph file instead of the one compiled
+    /// (it must have the same structure).
+    #[arg(long)]
+    graph: Option<PathBuf>,
+    /// Set a parameter: BLOCK.PARAM=RON_VALUE (repeatable).
+    #[arg(long = "set", value_name = "BLOCK.PARAM=VALUE")]
+    set: Vec<String>,
+    /// Override the simulated duration (s).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Override the cycle time (s).
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Output folder (default `out/<graph name>`).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Which signals to record (default: the graph's `log`, or all).
+    #[arg(long, value_parser = ["none", "all"])]
+    log: Option<String>,
+}
+
+/// The `main` of a compiled binary: parses the command line (`args`
+/// without the program name), runs the graph compiled into `make`'s kernel
+/// and returns the exit code (0, 2 invalid input, 3 run-time fault, 4
+/// output not writable, as `fpiac run`). `graph` is the compiled graph's
+/// file.
+pub fn main<K: Kernel>(
+    program: &str,
+    args: impl IntoIterator<Item = String>,
+    graph: &str,
+    make: fn(&Simulation) -> Result<K, String>,
+) -> i32 {
+    let parsed = match <Args as clap::Parser>::try_parse_from(
+        std::iter::once(program.to_string()).chain(args),
+    ) {
+        Ok(a) => a,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { EXIT_INPUT } else { 0 };
+        }
+    };
+    match run_compiled(&parsed, graph, make) {
+        Ok(code) => code,
+        Err((code, message)) => {
+            eprintln!("{message}");
+            code
+        }
+    }
+}
+
+/// Loads the graph, applies the overrides and builds it with the engine.
+fn load(args: &Args, file: &std::path::Path) -> Result<Simulation, LoadError> {
+    let mut g = Graph::load(file)?;
+    let mut problems = Vec::new();
+    for s in &args.set {
+        let Some((path, value)) = s.split_once('=') else {
+            problems.push(
+                Problem::new(
+                    &g.source.file,
+                    format!("--set {s}: expected BLOCK.PARAM=VALUE"),
+                )
+                .with_help("for example `--set deformation.lambda_a=0.5`"),
+            );
+            continue;
+        };
+        if let Err(e) = g.set(path.trim(), value.trim()) {
+            problems.extend(e.problems);
+        }
+    }
+    if let Some(d) = args.duration {
+        g.duration = d;
+    }
+    if let Some(dt) = args.dt {
+        g.dt = dt;
+    }
+    if !problems.is_empty() {
+        return Err(LoadError { problems });
+    }
+    if args.log.as_deref() == Some("all") {
+        g.log = None;
+    }
+    g.build()
+}
+
+/// Runs the compiled graph: the exit code, or an exit code and the message.
+fn run_compiled<K: Kernel>(
+    args: &Args,
+    graph: &str,
+    make: fn(&Simulation) -> Result<K, String>,
+) -> Result<i32, (i32, String)> {
+    let file = args.graph.clone().unwrap_or_else(|| PathBuf::from(graph));
+    let mut sim =
+        load(args, &file).map_err(|e| (EXIT_INPUT, e.to_string().trim_end().to_string()))?;
+    let mut kernel =
+        make(&sim).map_err(|e| (EXIT_INPUT, format!("error: {}: {e}", file.display())))?;
+    let recording = args.log.as_deref() != Some("none");
+    sim.set_recording(recording);
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(sim.name()));
+    let csv = dir.join("signals.csv");
+    let output = |what: &str, e: std::io::Error| {
+        (
+            EXIT_OUTPUT,
+            format!("error: cannot {what} `{}`: {e}", dir.display()),
+        )
+    };
+    if recording {
+        std::fs::create_dir_all(&dir).map_err(|e| output("create the output folder", e))?;
+        let columns = sim.recorder().columns().to_vec();
+        let stream = StreamLog::create(&csv, columns, 1).map_err(|e| output("write into", e))?;
+        drop(sim.set_recorder(Box::new(stream)));
+    }
+    let start = Instant::now();
+    let result = sim.run_kernel(&mut kernel);
+    let wall = start.elapsed().as_secs_f64();
+    if recording {
+        sim.recorder_mut()
+            .finish()
+            .map_err(|e| output("write into", e))?;
+    }
+    let cycles = sim.cycle();
+    let rate = if wall > 0.0 {
+        cycles as f64 / wall
+    } else {
+        f64::INFINITY
+    };
+    let summary = format!(
+        "{} (compiled): {cycles} cycles, {} s simulated, {wall:.3} s wall, {rate:.0} cycles/s",
+        sim.name(),
+        round_time(cycles as f64 * sim.dt()),
+    );
+    let width = sim.recorder().columns().len() + 1;
+    let rows = sim.recorder().rows();
+    match result {
+        Ok(()) => {
+            println!("{summary}");
+            if recording {
+                println!("signals: {} ({width} columns, {rows} rows)", csv.display());
+            }
+            Ok(0)
+        }
+        Err(fault) => {
+            println!("{summary} (stopped)");
+            Err((EXIT_FAULT, format!("error: {fault}")))
+        }
+    }
+}

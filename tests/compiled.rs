@@ -1,0 +1,349 @@
+//! Compiled graphs (`fpiac compile`) write the engine's CSV byte for byte:
+//! every graph under `graphs/` that runs, and every golden configuration
+//! (the paper's and the robots'), run by `fpiac run` and by one compiled
+//! binary holding all of them (one Cargo project, built once, in the
+//! target folder of this build so that fpiac's dependencies are not
+//! compiled again). Also the errors of `fpiac compile` and of a compiled
+//! binary.
+
+#[path = "paper/configs.rs"]
+#[allow(dead_code)]
+mod configs;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+/// The robots' golden configurations (`tests/robots.rs`).
+const ROBOTS: &[(&str, &[&str])] = &[
+    ("ur5_fpiac", &[]),
+    ("ur5_fpiac", &["deformation.adaptive=false"]),
+    (
+        "ur5_fpiac",
+        &[
+            "model.model.mass_scale=1.0",
+            "model.model.links={}",
+            "deformation.adaptive=false",
+        ],
+    ),
+    ("ur5_passive_wrist", &[]),
+    ("ur5_passive_wrist", &["deformation.adaptive=false"]),
+];
+
+fn fpiac() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_fpiac"))
+}
+
+/// This build's target folder (`.../target`, above `debug/fpiac`).
+fn target_dir() -> PathBuf {
+    let exe = PathBuf::from(env!("CARGO_BIN_EXE_fpiac"));
+    exe.parent()
+        .and_then(Path::parent)
+        .expect("the binary lies in <target>/<profile>/")
+        .to_path_buf()
+}
+
+/// The graphs in `folder` that build (`fpiac check` passes).
+fn runnable_in(folder: &str) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(folder)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "ron"))
+        .filter(|p| {
+            fpiac()
+                .arg("check")
+                .arg(p)
+                .output()
+                .unwrap()
+                .status
+                .success()
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// The graphs under `graphs/` that build.
+fn runnable_graphs() -> Vec<PathBuf> {
+    runnable_in("graphs")
+}
+
+/// More graphs: subsystems (nested, twice, with rates), a feedback delay,
+/// a block that reads its own output and a slow block.
+fn more_graphs() -> Vec<PathBuf> {
+    let mut v = runnable_in("tests/engine/graphs/subsystems");
+    v.extend(runnable_in("tests/engine/graphs"));
+    v.extend(runnable_in("tests/compiled"));
+    v
+}
+
+/// The compiled binary of every runnable graph, generated and built once.
+fn binary() -> &'static PathBuf {
+    static BIN: OnceLock<PathBuf> = OnceLock::new();
+    BIN.get_or_init(|| {
+        let target = target_dir();
+        let dir = target.join("compiled-graphs");
+        let mut graphs = runnable_graphs();
+        assert!(graphs.len() >= 15, "graphs found: {graphs:?}");
+        graphs.extend(more_graphs());
+        let out = fpiac()
+            .arg("compile")
+            .args(&graphs)
+            .arg("--out")
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let status = Command::new(cargo)
+            .arg("build")
+            .arg("--quiet")
+            .arg("--manifest-path")
+            .arg(dir.join("Cargo.toml"))
+            .env("CARGO_TARGET_DIR", &target)
+            .status()
+            .unwrap();
+        assert!(status.success(), "the generated project does not build");
+        let profile = PathBuf::from(env!("CARGO_BIN_EXE_fpiac"));
+        profile.parent().unwrap().join("compiled-graphs")
+    })
+}
+
+fn module(file: &Path) -> String {
+    file.file_stem()
+        .unwrap()
+        .to_string_lossy()
+        .replace(['-', '.'], "_")
+}
+
+/// Runs `graphs/<graph>.ron` with `set` both ways; panics unless the CSVs
+/// are equal.
+fn same_csv(graph: &str, set: &[&str], extra: &[&str]) {
+    same_csv_of(&PathBuf::from(format!("graphs/{graph}.ron")), set, extra);
+}
+
+/// Runs `file` with `set` both ways; panics unless the CSVs are equal.
+fn same_csv_of(file: &Path, set: &[&str], extra: &[&str]) {
+    let graph = module(file);
+    let base = std::env::temp_dir().join(format!(
+        "fpiac-compiled-{}-{graph}-{}",
+        std::process::id(),
+        set.join(",")
+            .replace(['/', '{', '}', '[', ']', '=', ','], "_")
+    ));
+    let (e, c) = (base.join("engine"), base.join("compiled"));
+    let sets: Vec<String> = set
+        .iter()
+        .flat_map(|s| ["--set".to_string(), s.to_string()])
+        .collect();
+    let engine = fpiac()
+        .arg("run")
+        .arg(file)
+        .args(&sets)
+        .args(extra)
+        .arg("--out")
+        .arg(&e)
+        .output()
+        .unwrap();
+    let compiled = Command::new(binary())
+        .arg(&graph)
+        .args(&sets)
+        .args(extra)
+        .arg("--out")
+        .arg(&c)
+        .output()
+        .unwrap();
+    assert_eq!(
+        engine.status.code(),
+        compiled.status.code(),
+        "{graph} {set:?}: exit codes; engine: {}; compiled: {}",
+        String::from_utf8_lossy(&engine.stderr),
+        String::from_utf8_lossy(&compiled.stderr)
+    );
+    if !engine.status.success() {
+        // the same fault, in the same words
+        let first = |o: &std::process::Output| {
+            String::from_utf8_lossy(&o.stderr)
+                .lines()
+                .next()
+                .unwrap_or("")
+                .to_string()
+        };
+        assert_eq!(first(&engine), first(&compiled), "{graph} {set:?}");
+    }
+    let a = std::fs::read(e.join("signals.csv")).unwrap();
+    let b = std::fs::read(c.join("signals.csv")).unwrap();
+    assert!(a.len() > 100, "{graph}: {} bytes", a.len());
+    assert!(
+        a == b,
+        "{graph} {set:?}: the compiled CSV differs from the engine's"
+    );
+    std::fs::remove_dir_all(&base).unwrap();
+}
+
+#[test]
+fn every_graph_compiled_writes_the_engines_csv() {
+    for g in runnable_graphs() {
+        same_csv_of(&g, &[], &[]);
+    }
+}
+
+#[test]
+fn subsystems_rates_and_self_reading_blocks_compiled_write_the_engines_csv() {
+    let more = more_graphs();
+    assert!(more.len() >= 7, "{more:?}");
+    for g in more {
+        same_csv_of(&g, &[], &[]);
+    }
+}
+
+#[test]
+fn every_golden_configuration_compiled_writes_the_engines_csv() {
+    for c in configs::CONFIGS {
+        same_csv(c.graph, c.set, &[]);
+    }
+    for (graph, set) in ROBOTS {
+        same_csv(graph, set, &[]);
+    }
+}
+
+#[test]
+fn run_options_work_compiled() {
+    // --dt and --duration change the cycles, --log all every column
+    same_csv(
+        "fig13_springs_affine",
+        &["desired.a=5.0"],
+        &["--dt", "0.002", "--duration", "3"],
+    );
+    same_csv(
+        "fig05_corrupted_arm",
+        &[],
+        &["--log", "all", "--duration", "2"],
+    );
+    // a run-time fault: exit 3, the same message, the rows before it
+    same_csv("fig13_springs_affine", &["desired.a=-1.0"], &[]);
+}
+
+fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn a_graph_of_another_structure_is_refused_by_the_compiled_binary() {
+    let out = Command::new(binary())
+        .args([
+            "fig13_springs_affine",
+            "--graph",
+            "graphs/fig26_springs_complex.ron",
+            "--log",
+            "none",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let e = stderr(&out);
+    assert!(
+        e.starts_with("error: graphs/fig26_springs_complex.ron: the graph's structure differs from the one compiled from `"),
+        "{e}"
+    );
+    assert!(e.contains("regenerate with `fpiac compile`"), "{e}");
+    // a rate is structure too
+    let out = Command::new(binary())
+        .args([
+            "fig13_springs_affine",
+            "--set",
+            "rates.filter=2",
+            "--log",
+            "none",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("compiled from `")
+            && stderr(&out).contains(": block `filter` (ChainFilter): its rate\n"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn an_unknown_graph_name_is_refused_by_the_compiled_binary() {
+    let out = Command::new(binary()).arg("fig99").output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let e = stderr(&out);
+    assert!(
+        e.starts_with("error: unknown graph `fig99`; the compiled graphs are: "),
+        "{e}"
+    );
+    assert!(e.contains("fig13_springs_affine"), "{e}");
+}
+
+#[test]
+fn compile_refuses_an_invalid_graph_and_writes_nothing() {
+    let dir = std::env::temp_dir().join(format!("fpiac-compile-bad-{}", std::process::id()));
+    let bad = dir.join("bad.ron");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        &bad,
+        r#"(name: "bad", dt: 0.001, duration: 1.0, blocks: {"g": {"Gain": (k: 2.0)}}, wires: [])"#,
+    )
+    .unwrap();
+    let out = fpiac()
+        .arg("compile")
+        .arg(&bad)
+        .arg("--out")
+        .arg(dir.join("p"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let e = stderr(&out);
+    assert!(e.contains("bad.ron"), "{e}");
+    assert!(e.contains("input `g.u` is not connected"), "{e}");
+    assert!(!dir.join("p").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn compile_refuses_two_graphs_of_one_module_name() {
+    let dir = std::env::temp_dir().join(format!("fpiac-compile-twice-{}", std::process::id()));
+    let out = fpiac()
+        .args([
+            "compile",
+            "graphs/fig13_springs_affine.ron",
+            "graphs/fig13_springs_affine.ron",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).starts_with("error: two graphs compile to the module `fig13_springs_affine` (`graphs/fig13_springs_affine.ron`): give them other file names"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!dir.exists());
+}
+
+#[test]
+fn compile_into_a_folder_that_cannot_be_made_exits_4() {
+    let dir = std::env::temp_dir().join(format!("fpiac-compile-file-{}", std::process::id()));
+    std::fs::write(&dir, "a file, not a folder").unwrap();
+    let out = fpiac()
+        .args(["compile", "graphs/fig13_springs_affine.ron", "--out"])
+        .arg(dir.join("p"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(4));
+    assert!(
+        stderr(&out).starts_with("error: cannot create the output folder `"),
+        "{}",
+        stderr(&out)
+    );
+    std::fs::remove_file(&dir).unwrap();
+}
