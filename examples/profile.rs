@@ -8,11 +8,18 @@
 //! ```
 //!
 //! Arguments: `fig13`, `fig05` or a graph file (`graph` only), `graph`,
+//! `compiled` (the modules of `examples/compiled/`, fig13 or fig05),
 //! `fused` or `ideal` (`fig13` or `fig05`: the fused loop's stages as blocks
 //! in the engine, `benches/common/ideal_fig*.rs`), the number of rounds
 //! (default 1; each round is one full run).
 //! Prints the time per cycle.
 
+#[rustfmt::skip]
+#[path = "compiled/fig05.rs"]
+mod compiled_fig05;
+#[rustfmt::skip]
+#[path = "compiled/fig13.rs"]
+mod compiled_fig13;
 #[path = "../benches/common/fused.rs"]
 mod fused;
 #[path = "../benches/common/ideal_fig05.rs"]
@@ -55,6 +62,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let per = t.elapsed().as_secs_f64() / (rounds * sim.cycles()).max(1) as f64;
             println!("{:.1} ns/cycle", per * 1e9);
         }
+        "compiled" => {
+            let mut sim = Graph::load(file)?.build()?;
+            sim.set_recording(false);
+            let t = std::time::Instant::now();
+            if figure == "fig13" {
+                let mut k = compiled_fig13::Compiled::new(&sim)?;
+                for _ in 0..rounds {
+                    sim.reset();
+                    fpiac::engine::Kernel::reset(&mut k);
+                    sim.run_kernel(&mut k)?;
+                }
+            } else if figure == "fig05" {
+                let mut k = compiled_fig05::Compiled::new(&sim)?;
+                for _ in 0..rounds {
+                    sim.reset();
+                    fpiac::engine::Kernel::reset(&mut k);
+                    sim.run_kernel(&mut k)?;
+                }
+            } else {
+                return Err("`compiled`: fig13 or fig05 (examples/compiled/)".into());
+            }
+            let per = t.elapsed().as_secs_f64() / (rounds * sim.cycles()).max(1) as f64;
+            println!("{:.1} ns/cycle", per * 1e9);
+        }
         "fused" => {
             for _ in 0..rounds {
                 if figure == "fig13" {
@@ -70,7 +101,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
             }
         }
-        other => return Err(format!("unknown workload `{other}` (graph, fused or ideal)").into()),
+        other => {
+            return Err(
+                format!("unknown workload `{other}` (graph, compiled, fused or ideal)").into(),
+            );
+        }
     }
     Ok(())
 }

@@ -305,7 +305,6 @@ impl Block for AbstractRotation {
     fn has_state(&self) -> bool {
         false
     }
-    #[inline]
     fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         if common::pass_through(c, self.adaptive, self.warmup, u, y) {
             return Ok(());

@@ -366,7 +366,6 @@ impl Block for InverseDynamics {
     fn has_state(&self) -> bool {
         false
     }
-    #[inline]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let (q, qd, qdd_p) = (u.get(0), u.get(1), u.get(2));
         if !(all_finite(q) & all_finite(qd) & all_finite(qdd_p)) {

@@ -88,7 +88,6 @@ impl Block for SpringsJerkInverse {
     fn has_state(&self) -> bool {
         false
     }
-    #[inline]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let q1 = self
             .force(u.get(0), u.get(1), u.get(2)[0], u.get(3)[0])

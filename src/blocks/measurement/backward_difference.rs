@@ -50,7 +50,6 @@ impl Block for BackwardDifference {
         self.previous.fill(0.0);
         self.started = false;
     }
-    #[inline]
     fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let y = y.get_mut(0);
         if !self.started {
@@ -62,7 +61,6 @@ impl Block for BackwardDifference {
         }
         Ok(())
     }
-    #[inline]
     fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         copy_values(&mut self.previous, u.get(0));
         self.started = true;

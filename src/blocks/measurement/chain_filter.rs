@@ -210,7 +210,6 @@ impl Block for ChainFilter {
         }
         self.next_valid = false;
     }
-    #[inline]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let n = self.order;
         let u = u.get(0);
@@ -227,7 +226,6 @@ impl Block for ChainFilter {
         }
         Ok(())
     }
-    #[inline]
     fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         let u = u.get(0);
         // the outputs of this cycle already computed z+ (for this input)

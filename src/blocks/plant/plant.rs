@@ -243,7 +243,6 @@ impl Block for Plant {
         self.qdd.fill(0.0);
     }
 
-    #[inline]
     fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         copy_values(y.get_mut(0), &self.q);
         copy_values(y.get_mut(1), &self.qd);
@@ -251,7 +250,6 @@ impl Block for Plant {
         Ok(())
     }
 
-    #[inline]
     fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         let u = if self.actuated.is_empty() {
             &[][..]

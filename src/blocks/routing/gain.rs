@@ -46,7 +46,6 @@ impl Block for Gain {
     fn has_state(&self) -> bool {
         false
     }
-    #[inline]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         for (y, u) in y.get_mut(0).iter_mut().zip(u.get(0)) {
             *y = self.k * u;

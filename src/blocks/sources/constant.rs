@@ -53,7 +53,6 @@ impl Block for Constant {
     fn has_state(&self) -> bool {
         false
     }
-    #[inline]
     fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         for (i, v) in self.value.iter().enumerate() {
             write_jet(y, i, [*v, 0.0, 0.0, 0.0]);

@@ -89,7 +89,6 @@ impl Block for Sine {
     fn has_state(&self) -> bool {
         false
     }
-    #[inline]
     fn output(&mut self, c: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         for i in 0..self.amplitude.len() {
             let (a, w) = (self.amplitude[i], self.omega[i]);
