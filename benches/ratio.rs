@@ -8,13 +8,15 @@
 //! Graph and baseline runs alternate, `ROUNDS` times; medians are printed
 //! (the machine is shared, so single runs are noisy).
 //!
-//! It also times Fig. 13 against the same blocks without the engine
-//! (`common/static_fig13.rs`), the hand-fused loop cut into ideal blocks
+//! It also times Fig. 13 against its compiled form (the same blocks without
+//! the engine, `examples/compiled/fig13.rs`, `fpiac compile`; the compiled
+//! forms against the fused loops are `benches/compiled.rs`), the hand-fused
+//! loop cut into ideal blocks
 //! run by the engine (`common/ideal_fig13.rs`, `common/ideal_fig05.rs`)
 //! against the fused loop, and each block's marginal cost in the graph.
 //!
 //! `cargo bench --bench ratio` (`FPIAC_PERF_DOCS=1` writes docs/perf/ratio.csv:
-//! rows Fig. 13, Fig. 5, then Fig. 13 graph / static dispatch, Fig. 13
+//! rows Fig. 13, Fig. 5, then Fig. 13 graph / compiled, Fig. 13
 //! ideal blocks in the engine, called statically and inlined, and the same
 //! three for Fig. 5, each against the hand-fused loop, in the same three
 //! columns;
@@ -26,8 +28,9 @@ mod fused;
 mod ideal_fig05;
 #[path = "common/ideal_fig13.rs"]
 mod ideal_fig13;
-#[path = "common/static_fig13.rs"]
-mod static_fig13;
+#[rustfmt::skip]
+#[path = "../examples/compiled/fig13.rs"]
+mod compiled_fig13;
 #[path = "common/static_step.rs"]
 mod static_step;
 #[path = "common/timing.rs"]
@@ -95,7 +98,19 @@ macro_rules! sink_workload {
 
 sink_workload!(for fused::Fig13);
 sink_workload!(for fused::Fig05);
-sink_workload!(for static_fig13::StaticFig13);
+/// The compiled Fig. 13: its simulation and its kernel.
+struct Compiled13(Simulation, compiled_fig13::Compiled);
+
+impl Workload for Compiled13 {
+    fn cycles(&self) -> usize {
+        self.0.cycles()
+    }
+    fn run_once(&mut self) {
+        self.0.reset();
+        fpiac::engine::Kernel::reset(&mut self.1);
+        self.0.run_kernel(&mut self.1).unwrap();
+    }
+}
 sink_workload!(impl<C: static_step::Call> for ideal_fig13::StaticIdeal<C>);
 sink_workload!(impl<C: static_step::Call> for ideal_fig05::StaticIdeal05<C>);
 
@@ -208,14 +223,16 @@ fn main() {
             t[0], t[1], t[2]
         );
     }
-    // where the ratio goes: the same blocks without the engine, alternated
-    // with the graph itself
+    // where the ratio goes: the same blocks without the engine (compiled),
+    // alternated with the graph itself
+    let sim = figure("fig13_springs_affine");
+    let kernel = compiled_fig13::Compiled::new(&sim).unwrap();
     let t = against(
         &mut figure("fig13_springs_affine"),
-        &mut static_fig13::StaticFig13::new(),
+        &mut Compiled13(sim, kernel),
     );
     println!(
-        "fig13 graph {:7.1} ns/cycle, static dispatch (the same blocks, no engine) {:7.1} ns/cycle: graph / static {:.3}",
+        "fig13 graph {:7.1} ns/cycle, compiled (the same blocks, no engine) {:7.1} ns/cycle: graph / compiled {:.3}",
         t[0], t[1], t[2]
     );
     rows.push(t);

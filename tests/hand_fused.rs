@@ -3,9 +3,7 @@
 //! for, over the full run: every recorded column, every cycle, within
 //! `|fused - graph| <= 1e-12 * max(1, |graph|)` (relative above 1, absolute
 //! below). In practice they agree to the bit: the baselines perform the
-//! same floating-point operations in the same order. So does the
-//! static-dispatch version of Fig. 13 (`benches/common/static_fig13.rs`: the
-//! graph's own blocks without the engine), and the fused loop cut into
+//! same floating-point operations in the same order. So does the fused loop cut into
 //! ideal blocks and run by the engine (`benches/common/ideal_fig13.rs`,
 //! `benches/common/ideal_fig05.rs`).
 
@@ -15,8 +13,6 @@ mod fused;
 mod ideal_fig05;
 #[path = "../benches/common/ideal_fig13.rs"]
 mod ideal_fig13;
-#[path = "../benches/common/static_fig13.rs"]
-mod static_fig13;
 #[path = "../benches/common/static_step.rs"]
 mod static_step;
 
@@ -72,22 +68,6 @@ fn fig05_hand_fused_matches_the_graph() {
         &fused::FIG05_COLUMNS,
         &rows,
     );
-}
-
-#[test]
-fn fig13_static_dispatch_matches_the_graph() {
-    let mut s = static_fig13::StaticFig13::new();
-    let mut rows = Vec::new();
-    s.run(|r| rows.push(*r)).unwrap();
-    compare(
-        "graphs/fig13_springs_affine.ron",
-        &static_fig13::STATIC_FIG13_COLUMNS,
-        &rows,
-    );
-    s.reset();
-    let mut again = Vec::new();
-    s.run(|r| again.push(*r)).unwrap();
-    assert_eq!(rows, again);
 }
 
 #[test]

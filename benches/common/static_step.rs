@@ -1,8 +1,9 @@
 //! A graph's step written out by hand, without the engine: each block
 //! called in a schedule order by static dispatch over constant port ranges
 //! into one fixed-size signal array `sig` (what a code generator would
-//! emit). Shared by `static_fig13.rs`, `ideal_fig13.rs` and
-//! `ideal_fig05.rs`; the caller says how each block method is called.
+//! emit; `fpiac compile` generates this form for any graph,
+//! `src/codegen/`). Shared by `ideal_fig13.rs` and `ideal_fig05.rs`; the
+//! caller says how each block method is called.
 
 #![allow(dead_code)]
 
