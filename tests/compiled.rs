@@ -347,3 +347,61 @@ fn compile_into_a_folder_that_cannot_be_made_exits_4() {
     );
     std::fs::remove_file(&dir).unwrap();
 }
+
+#[test]
+fn compile_refuses_a_missing_graph_file() {
+    let out = fpiac()
+        .args(["compile", "graphs/no_such_graph.ron", "--out", "/tmp/never"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        stderr(&out),
+        "error: cannot read `graphs/no_such_graph.ron`: No such file or directory (os error 2)\n"
+    );
+}
+
+#[test]
+fn the_compiled_binary_reports_bad_options_and_outputs() {
+    // --set without `=`: the message of `fpiac run`
+    let out = Command::new(binary())
+        .args([
+            "fig13_springs_affine",
+            "--set",
+            "desired.a",
+            "--log",
+            "none",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("--set desired.a: expected BLOCK.PARAM=VALUE"),
+        "{}",
+        stderr(&out)
+    );
+    // an output folder under a file: exit 4
+    let file = std::env::temp_dir().join(format!("fpiac-compiled-file-{}", std::process::id()));
+    std::fs::write(&file, "a file").unwrap();
+    let out = Command::new(binary())
+        .args(["fig13_springs_affine", "--duration", "0.01", "--out"])
+        .arg(file.join("out"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(4));
+    assert!(
+        stderr(&out).starts_with(&format!(
+            "error: cannot create the output folder `{}`: ",
+            file.join("out").display()
+        )),
+        "{}",
+        stderr(&out)
+    );
+    std::fs::remove_file(&file).unwrap();
+    // --log takes none or all
+    let out = Command::new(binary())
+        .args(["fig13_springs_affine", "--log", "some"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -109,3 +109,102 @@ fn a_module_refuses_a_simulation_of_another_graph() {
         "{e}"
     );
 }
+
+/// `check_layout` on Fig. 13's layout changed by `change`: its message.
+fn differs(change: impl FnOnce(&mut fpiac::engine::Layout)) -> String {
+    let expected = fig13::layout();
+    let mut actual = expected.clone();
+    change(&mut actual);
+    fpiac::codegen::check_layout(&expected, &actual, "g.ron").unwrap_err()
+}
+
+#[test]
+fn every_difference_of_structure_is_named() {
+    let lead = "the graph's structure differs from the one compiled from `g.ron`: ";
+    let help = "\n  help: parameters may change, the structure (blocks, wires, port sizes, rates) may not; regenerate with `fpiac compile`";
+    let cases: Vec<(String, &str)> = vec![
+        (
+            differs(|l| drop(l.blocks.pop())),
+            "9 blocks, compiled for 10",
+        ),
+        (
+            differs(|l| l.blocks[3].type_name = "Sum".into()),
+            "block `filter` (Sum) where the compiled graph has `filter` (ChainFilter)",
+        ),
+        (
+            differs(|l| l.blocks[3].name = "smoother".into()),
+            "block `smoother` (ChainFilter) where the compiled graph has `filter` (ChainFilter)",
+        ),
+        (
+            differs(|l| l.blocks[2].inputs[0] = (4, 5)),
+            "block `noise` (GaussianNoise): its inputs",
+        ),
+        (
+            differs(|l| l.blocks[2].outputs[0] = (0, 1)),
+            "block `noise` (GaussianNoise): its outputs (sizes)",
+        ),
+        (
+            differs(|l| l.blocks[8].rate = 3),
+            "block `delay` (Delay): its rate",
+        ),
+        (
+            differs(|l| l.blocks[8].reads_own = true),
+            "block `delay` (Delay): its wiring to itself",
+        ),
+        (differs(|l| l.order.swap(0, 1)), "the schedule"),
+        (
+            differs(|l| l.signal_len += 1),
+            "29 signal values, compiled for 28",
+        ),
+    ];
+    for (message, what) in cases {
+        assert_eq!(message, format!("{lead}{what}{help}"));
+    }
+}
+
+#[test]
+fn a_block_of_another_type_is_not_taken() {
+    let sim = Graph::load(fig13::GRAPH).unwrap().build().unwrap();
+    let e = fpiac::codegen::take::<fpiac::blocks::Gain>(&sim, 0).unwrap_err();
+    assert_eq!(
+        e,
+        "block `nominal` (TanhSine) is not a `fpiac::blocks::routing::gain::Gain`: the compiled module does not match this fpiac"
+    );
+    let e = fpiac::codegen::take::<fpiac::blocks::Gain>(&sim, 99).unwrap_err();
+    assert_eq!(e, "the graph has no block 99");
+}
+
+#[test]
+fn a_signal_buffer_of_another_length_is_a_fault_not_a_panic() {
+    let sim = Graph::load(fig13::GRAPH).unwrap().build().unwrap();
+    let mut k = fig13::Compiled::new(&sim).unwrap();
+    let c = fpiac::engine::Cycle::new(0, 0.001);
+    let e = k.outputs(&c, &mut [0.0; 3]).unwrap_err();
+    assert_eq!(
+        e.fault.message,
+        "the signal buffer's length differs from the compiled one"
+    );
+    assert!(k.updates(&c, &[0.0; 3]).is_err());
+}
+
+#[test]
+fn write_project_refuses_no_graph_and_a_missing_fpiac() {
+    use fpiac::codegen::{ProjectError, ProjectOptions, write_project};
+    let dir = std::env::temp_dir().join(format!("fpiac-project-{}", std::process::id()));
+    let e = write_project(&[], &dir, &ProjectOptions::default()).unwrap_err();
+    assert_eq!(e, ProjectError::Graph("error: no graph to compile".into()));
+    let options = ProjectOptions {
+        fpiac: "/no/such/fpiac".into(),
+        name: None,
+    };
+    let graphs = ["graphs/fig13_springs_affine.ron".into()];
+    let e = write_project(&graphs, &dir, &options).unwrap_err();
+    assert_eq!(
+        e,
+        ProjectError::Io(
+            "error: cannot find the fpiac crate `/no/such/fpiac`: No such file or directory (os error 2)"
+                .into()
+        )
+    );
+    assert!(!dir.exists());
+}

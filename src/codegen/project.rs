@@ -58,7 +58,15 @@ fn module_name(file: &Path) -> String {
             }
         })
         .collect();
-    if !m.starts_with(|c: char| c.is_ascii_alphabetic()) {
+    // not a keyword, and not `main` (the file `src/main.rs` is the binary's)
+    const TAKEN: &[&str] = &[
+        "main", "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else",
+        "enum", "extern", "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match",
+        "mod", "move", "mut", "pub", "ref", "return", "self", "static", "struct", "super", "trait",
+        "true", "try", "type", "unsafe", "use", "where", "while", "abstract", "become", "box",
+        "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield",
+    ];
+    if !m.starts_with(|c: char| c.is_ascii_alphabetic()) || TAKEN.contains(&m.as_str()) {
         m.insert_str(0, "g_");
     }
     m
@@ -95,7 +103,9 @@ fn package_name(dir: &Path) -> String {
 /// another parameter file of the same structure); with several, the
 /// graph's module name comes first (`BIN fig13_springs_affine --out
 /// DIR`). Its dev and release profiles are fpiac's, so with fpiac's
-/// target folder (`CARGO_TARGET_DIR`) fpiac is not compiled again.
+/// target folder (`CARGO_TARGET_DIR`) its dependencies are not compiled
+/// again (fpiac itself is, once: cargo builds a path dependency outside
+/// its workspace as another unit).
 /// Returns the module names. Every graph is loaded and checked first: an
 /// invalid graph is an error naming its file, and nothing is written.
 pub fn write_project(
@@ -178,6 +188,13 @@ opt-level = 2
 
 [profile.dev.package.fpiac]
 opt-level = 1
+
+# Uncomment for a faster binary (the blocks inlined across crates; Fig. 13
+# about 1.15x faster, Fig. 5 the same, docs/PERFORMANCE.md) at the price of
+# a release build of every dependency of its own:
+# [profile.release]
+# lto = "fat"
+# codegen-units = 1
 "#,
         fpiac.display().to_string()
     )
@@ -223,4 +240,18 @@ fn main_rs(modules: &[(String, String)]) -> String {
     }
     s.push_str("}\n");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::module_name;
+    use std::path::Path;
+
+    #[test]
+    fn module_names_are_identifiers_and_not_main() {
+        assert_eq!(module_name(Path::new("graphs/fig13-x.ron")), "fig13_x");
+        assert_eq!(module_name(Path::new("13.ron")), "g_13");
+        assert_eq!(module_name(Path::new("main.ron")), "g_main");
+        assert_eq!(module_name(Path::new("type.ron")), "g_type");
+    }
 }
