@@ -405,3 +405,42 @@ fn the_compiled_binary_reports_bad_options_and_outputs() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// The `build.rs` route: `examples/build_rs/` (a crate with fpiac as a
+/// build dependency) builds and runs, and its compiled Fig. 13 ends where
+/// the engine's does. Ignored by default: the build dependency compiles
+/// fpiac and its dependencies once more for the build script (about 3.5
+/// minutes on 2 cores). `cargo test --test compiled -- --ignored build_rs`.
+#[test]
+#[ignore]
+fn build_rs_example_builds_and_runs() {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let manifest = "examples/build_rs/Cargo.toml";
+    let lock = "examples/build_rs/Cargo.lock";
+    if !Path::new(lock).exists() {
+        // fpiac's versions, so that the dependencies are shared
+        std::fs::copy("Cargo.lock", lock).unwrap();
+    }
+    let out = Command::new(cargo)
+        .args([
+            "run",
+            "--quiet",
+            "--manifest-path",
+            manifest,
+            "--",
+            "desired.a=5.0",
+        ])
+        .env("CARGO_TARGET_DIR", target_dir())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    let mut g = fpiac::engine::Graph::load("graphs/fig13_springs_affine.ron").unwrap();
+    g.set("desired.a", "5.0").unwrap();
+    let mut sim = g.build().unwrap();
+    sim.run().unwrap();
+    let expected = format!(
+        "10000 cycles compiled, plant.q = {:?}\n",
+        sim.output("plant", "q").unwrap()
+    );
+    assert_eq!(String::from_utf8_lossy(&out.stdout), expected);
+}

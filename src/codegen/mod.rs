@@ -46,8 +46,10 @@
 //! and in the crate, `mod fig13 { include!(concat!(env!("OUT_DIR"), "/fig13.rs")); }`,
 //! then `fig13::Compiled::new(&sim)` on the simulation built from the
 //! graph, and `sim.run_kernel(&mut kernel)` (or `step_kernel` once per
-//! control cycle). `examples/compiled.rs` runs exactly this on a module
-//! generated the same way (checked in, and checked to be up to date).
+//! control cycle). `examples/build_rs/` is such a crate (built and run by
+//! `cargo test --test compiled -- --ignored build_rs`); `examples/compiled.rs`
+//! does the same on a module generated the same way and checked in
+//! (`tests/compiled_modules.rs` checks it is up to date).
 
 mod generate;
 mod layout;
