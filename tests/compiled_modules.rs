@@ -1,0 +1,210 @@
+//! The compiled modules checked in under `examples/compiled/` (used by
+//! `examples/compiled.rs` and `benches/compiled.rs`) are what
+//! `fpiac::codegen::module_source` writes today, they compute the engine's
+//! signals bit for bit in memory, and a compiled cycle allocates nothing.
+//! `UPDATE_COMPILED=1 cargo test --test compiled_modules` rewrites them.
+
+#[path = "common/counting.rs"]
+mod counting;
+#[rustfmt::skip]
+#[path = "../examples/compiled/fig05.rs"]
+mod fig05;
+#[rustfmt::skip]
+#[path = "../examples/compiled/fig13.rs"]
+mod fig13;
+
+use counting::{allocations, count_this_thread};
+use fpiac::engine::{Graph, Kernel, Simulation};
+
+const MODULES: &[(&str, &str)] = &[
+    (
+        "examples/compiled/fig13.rs",
+        "graphs/fig13_springs_affine.ron",
+    ),
+    (
+        "examples/compiled/fig05.rs",
+        "graphs/fig05_corrupted_arm.ron",
+    ),
+];
+
+#[test]
+fn the_checked_in_modules_are_up_to_date() {
+    for (module, graph) in MODULES {
+        let code = fpiac::codegen::module_source(graph.as_ref()).unwrap();
+        if std::env::var("UPDATE_COMPILED").is_ok_and(|v| v == "1") {
+            std::fs::write(module, &code).unwrap();
+            continue;
+        }
+        let have = std::fs::read_to_string(module).unwrap();
+        assert!(
+            have == code,
+            "{module} is not what fpiac::codegen::module_source({graph}) writes: UPDATE_COMPILED=1 cargo test --test compiled_modules"
+        );
+    }
+}
+
+fn same_signals<K: Kernel>(graph: &str, make: fn(&Simulation) -> Result<K, String>) {
+    let mut engine = Graph::load(graph).unwrap().build().unwrap();
+    let mut compiled = engine.clone();
+    let mut kernel = make(&compiled).unwrap();
+    engine.run().unwrap();
+    compiled.run_kernel(&mut kernel).unwrap();
+    assert!(engine.log().rows() > 1000);
+    assert_eq!(engine.log().to_csv(), compiled.log().to_csv(), "{graph}");
+    // after a reset of both, the same run again
+    compiled.reset();
+    kernel.reset();
+    compiled.run_kernel(&mut kernel).unwrap();
+    assert_eq!(
+        engine.log().to_csv(),
+        compiled.log().to_csv(),
+        "{graph}, reset"
+    );
+}
+
+#[test]
+fn compiled_modules_compute_the_engines_signals() {
+    same_signals(fig13::GRAPH, fig13::Compiled::new);
+    same_signals(fig05::GRAPH, fig05::Compiled::new);
+}
+
+fn allocations_while_running<K: Kernel>(
+    graph: &str,
+    make: fn(&Simulation) -> Result<K, String>,
+    recording: bool,
+) -> usize {
+    let mut sim = Graph::load(graph).unwrap().build().unwrap();
+    sim.set_recording(recording);
+    let mut kernel = make(&sim).unwrap();
+    sim.step_kernel(&mut kernel).unwrap();
+    count_this_thread();
+    let before = allocations();
+    sim.run_kernel(&mut kernel).unwrap();
+    allocations() - before
+}
+
+#[test]
+fn a_compiled_cycle_does_not_allocate() {
+    for recording in [false, true] {
+        assert_eq!(
+            allocations_while_running(fig13::GRAPH, fig13::Compiled::new, recording),
+            0
+        );
+        assert_eq!(
+            allocations_while_running(fig05::GRAPH, fig05::Compiled::new, recording),
+            0
+        );
+    }
+}
+
+#[test]
+fn a_module_refuses_a_simulation_of_another_graph() {
+    let sim = Graph::load("graphs/fig05_corrupted_arm.ron")
+        .unwrap()
+        .build()
+        .unwrap();
+    let e = fig13::Compiled::new(&sim).unwrap_err();
+    assert!(
+        e.starts_with("the graph's structure differs from the one compiled from `graphs/fig13_springs_affine.ron`: "),
+        "{e}"
+    );
+}
+
+/// `check_layout` on Fig. 13's layout changed by `change`: its message.
+fn differs(change: impl FnOnce(&mut fpiac::engine::Layout)) -> String {
+    let expected = fig13::layout();
+    let mut actual = expected.clone();
+    change(&mut actual);
+    fpiac::codegen::check_layout(&expected, &actual, "g.ron").unwrap_err()
+}
+
+#[test]
+fn every_difference_of_structure_is_named() {
+    let lead = "the graph's structure differs from the one compiled from `g.ron`: ";
+    let help = "\n  help: parameters may change, the structure (blocks, wires, port sizes, rates) may not; regenerate with `fpiac compile`";
+    let cases: Vec<(String, &str)> = vec![
+        (
+            differs(|l| drop(l.blocks.pop())),
+            "9 blocks, compiled for 10",
+        ),
+        (
+            differs(|l| l.blocks[3].type_name = "Sum".into()),
+            "block `filter` (Sum) where the compiled graph has `filter` (ChainFilter)",
+        ),
+        (
+            differs(|l| l.blocks[3].name = "smoother".into()),
+            "block `smoother` (ChainFilter) where the compiled graph has `filter` (ChainFilter)",
+        ),
+        (
+            differs(|l| l.blocks[2].inputs[0] = (4, 5)),
+            "block `noise` (GaussianNoise): its inputs",
+        ),
+        (
+            differs(|l| l.blocks[2].outputs[0] = (0, 1)),
+            "block `noise` (GaussianNoise): its outputs (sizes)",
+        ),
+        (
+            differs(|l| l.blocks[8].rate = 3),
+            "block `delay` (Delay): its rate",
+        ),
+        (
+            differs(|l| l.blocks[8].reads_own = true),
+            "block `delay` (Delay): its wiring to itself",
+        ),
+        (differs(|l| l.order.swap(0, 1)), "the schedule"),
+        (
+            differs(|l| l.signal_len += 1),
+            "29 signal values, compiled for 28",
+        ),
+    ];
+    for (message, what) in cases {
+        assert_eq!(message, format!("{lead}{what}{help}"));
+    }
+}
+
+#[test]
+fn a_block_of_another_type_is_not_taken() {
+    let sim = Graph::load(fig13::GRAPH).unwrap().build().unwrap();
+    let e = fpiac::codegen::take::<fpiac::blocks::Gain>(&sim, 0).unwrap_err();
+    assert_eq!(
+        e,
+        "block `nominal` (TanhSine) is not a `fpiac::blocks::routing::gain::Gain`: the compiled module does not match this fpiac"
+    );
+    let e = fpiac::codegen::take::<fpiac::blocks::Gain>(&sim, 99).unwrap_err();
+    assert_eq!(e, "the graph has no block 99");
+}
+
+#[test]
+fn a_signal_buffer_of_another_length_is_a_fault_not_a_panic() {
+    let sim = Graph::load(fig13::GRAPH).unwrap().build().unwrap();
+    let mut k = fig13::Compiled::new(&sim).unwrap();
+    let c = fpiac::engine::Cycle::new(0, 0.001);
+    let e = k.outputs(&c, &mut [0.0; 3]).unwrap_err();
+    assert_eq!(
+        e.fault.message,
+        "the signal buffer's length differs from the compiled one"
+    );
+    assert!(k.updates(&c, &[0.0; 3]).is_err());
+}
+
+#[test]
+fn write_project_refuses_no_graph_and_a_missing_fpiac() {
+    use fpiac::codegen::{ProjectError, ProjectOptions, write_project};
+    let dir = std::env::temp_dir().join(format!("fpiac-project-{}", std::process::id()));
+    let e = write_project(&[], &dir, &ProjectOptions::default()).unwrap_err();
+    assert_eq!(e, ProjectError::Graph("error: no graph to compile".into()));
+    let options = ProjectOptions {
+        fpiac: "/no/such/fpiac".into(),
+        name: None,
+    };
+    let graphs = ["graphs/fig13_springs_affine.ron".into()];
+    let e = write_project(&graphs, &dir, &options).unwrap_err();
+    assert_eq!(
+        e,
+        ProjectError::Io(
+            "error: cannot find the fpiac crate `/no/such/fpiac`: No such file or directory (os error 2)"
+                .into()
+        )
+    );
+    assert!(!dir.exists());
+}
