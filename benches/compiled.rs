@@ -18,19 +18,12 @@ mod fused;
 #[path = "common/timing.rs"]
 mod timing;
 
-use fpiac::engine::{Graph, Kernel, Simulation};
-use timing::{median, seconds};
+use fpiac::engine::{Kernel, Simulation};
+use timing::{alternate, rounds, seconds};
 
-fn rounds() -> usize {
-    std::env::var("FPIAC_ROUNDS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(21)
-}
-
+/// A figure's graph with logging off.
 fn load(name: &str) -> Simulation {
-    let path = format!("{}/graphs/{name}.ron", env!("CARGO_MANIFEST_DIR"));
-    let mut sim = Graph::load(&path).unwrap().build().unwrap();
+    let mut sim = timing::load(name);
     sim.set_recording(false);
     sim
 }
@@ -42,26 +35,6 @@ fn compiled<K: Kernel>(sim: &mut Simulation, kernel: &mut K) -> f64 {
         kernel.reset();
         sim.run_kernel(kernel).unwrap();
     })
-}
-
-/// `a` and `b` alternated `rounds()` times after a warm-up: medians of ns
-/// per cycle of each and of the ratio.
-fn alternate(
-    cycles: usize,
-    mut a: impl FnMut() -> f64,
-    mut b: impl FnMut() -> f64,
-) -> (f64, f64, f64) {
-    a();
-    b();
-    let (mut ta, mut tb, mut r) = (Vec::new(), Vec::new(), Vec::new());
-    for _ in 0..rounds() {
-        let x = a();
-        let y = b();
-        ta.push(x / cycles as f64 * 1e9);
-        tb.push(y / cycles as f64 * 1e9);
-        r.push(x / y);
-    }
-    (median(&mut ta), median(&mut tb), median(&mut r))
 }
 
 macro_rules! fused_time {
@@ -81,19 +54,29 @@ macro_rules! fused_time {
 fn main() {
     println!(
         "compiled / hand-fused, logging off, medians of {} alternating rounds",
-        rounds()
+        rounds(21)
     );
     let mut s13 = load("fig13_springs_affine");
     let mut k13 = fig13::Compiled::new(&s13).unwrap();
     let mut f13 = fused::Fig13::new();
-    let n13 = s13.cycles();
-    let (c, h, r) = alternate(n13, || compiled(&mut s13, &mut k13), fused_time!(f13));
+    let n13 = s13.cycles() as f64;
+    let (c, h, r) = alternate(
+        rounds(21),
+        n13,
+        || compiled(&mut s13, &mut k13),
+        fused_time!(f13),
+    );
     println!("fig13: compiled {c:.1} ns/cycle, hand-fused {h:.1} ns/cycle, ratio {r:.3}");
     let mut s05 = load("fig05_corrupted_arm");
     let mut k05 = fig05::Compiled::new(&s05).unwrap();
     let mut f05 = fused::Fig05::new();
-    let n05 = s05.cycles();
-    let (c, h, r) = alternate(n05, || compiled(&mut s05, &mut k05), fused_time!(f05));
+    let n05 = s05.cycles() as f64;
+    let (c, h, r) = alternate(
+        rounds(21),
+        n05,
+        || compiled(&mut s05, &mut k05),
+        fused_time!(f05),
+    );
     println!("fig05: compiled {c:.1} ns/cycle, hand-fused {h:.1} ns/cycle, ratio {r:.3}");
     for (name, fig) in [
         ("fig13", "fig13_springs_affine"),
@@ -108,8 +91,9 @@ fn main() {
             let mut kern = fig05::Compiled::new(&b).unwrap();
             Box::new(move || compiled(&mut b, &mut kern))
         };
-        let n = a.cycles();
+        let n = a.cycles() as f64;
         let (g, c, r) = alternate(
+            rounds(21),
             n,
             || {
                 seconds(|| {

@@ -37,20 +37,7 @@ mod static_step;
 mod timing;
 
 use fpiac::engine::{Graph, Simulation};
-use timing::{median, seconds};
-
-/// Alternating rounds (`FPIAC_ROUNDS` overrides, e.g. 1 under callgrind).
-fn rounds() -> usize {
-    std::env::var("FPIAC_ROUNDS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(31)
-}
-
-fn load(name: &str) -> Simulation {
-    let path = format!("{}/graphs/{name}.ron", env!("CARGO_MANIFEST_DIR"));
-    Graph::load(&path).unwrap().build().unwrap()
-}
+use timing::{alternate, load, rounds, seconds};
 
 /// A figure's graph with logging off.
 fn figure(name: &str) -> Simulation {
@@ -123,28 +110,8 @@ fn time(w: &mut impl Workload) -> f64 {
 /// ns per cycle and of the ratio.
 fn against(a: &mut impl Workload, b: &mut impl Workload) -> Vec<f64> {
     let cycles = a.cycles() as f64;
-    let (x, y, r) = alternate(cycles, || time(a), || time(b));
+    let (x, y, r) = alternate(rounds(31), cycles, || time(a), || time(b));
     vec![x, y, r]
-}
-
-/// Runs `a` and `b` alternately `rounds()` times (after one warm-up each):
-/// median times per cycle (ns) of each and the median ratio `a / b`.
-fn alternate(
-    cycles: f64,
-    mut a: impl FnMut() -> f64,
-    mut b: impl FnMut() -> f64,
-) -> (f64, f64, f64) {
-    a();
-    b();
-    let (mut ta, mut tb, mut r) = (Vec::new(), Vec::new(), Vec::new());
-    for _ in 0..rounds() {
-        let x = a();
-        let y = b();
-        ta.push(x / cycles * 1e9);
-        tb.push(y / cycles * 1e9);
-        r.push(x / y);
-    }
-    (median(&mut ta), median(&mut tb), median(&mut r))
 }
 
 /// Each block's marginal cost in `base` (ns per cycle): the graph with a
@@ -188,7 +155,7 @@ fn verdict(ok: bool) -> &'static str {
 fn main() {
     println!(
         "graph / hand-fused, logging off, medians of {} alternating runs",
-        rounds()
+        rounds(31)
     );
     let mut rows = Vec::new();
     let mut f13 = fused::Fig13::new();
@@ -317,7 +284,10 @@ fn main() {
         verdict(rate >= 1e6)
     );
 
-    println!("logging on / off, medians of {} alternating runs", rounds());
+    println!(
+        "logging on / off, medians of {} alternating runs",
+        rounds(31)
+    );
     let mut log_rows = Vec::new();
     for name in [
         "fig01_fpiac_arm",

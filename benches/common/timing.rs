@@ -48,3 +48,40 @@ pub fn write_csv(name: &str, header: &str, rows: &[Vec<f64>]) -> PathBuf {
     std::fs::write(&path, s).unwrap();
     path
 }
+
+/// Alternating rounds: `FPIAC_ROUNDS` (e.g. 1 under callgrind), else
+/// `default`.
+pub fn rounds(default: usize) -> usize {
+    std::env::var("FPIAC_ROUNDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+/// A bundled graph (`graphs/<name>.ron`), built.
+pub fn load(name: &str) -> fpiac::engine::Simulation {
+    let path = format!("{}/graphs/{name}.ron", env!("CARGO_MANIFEST_DIR"));
+    fpiac::engine::Graph::load(&path).unwrap().build().unwrap()
+}
+
+/// Runs `a` and `b` alternately `rounds` times (after one warm-up each),
+/// each a run of `cycles` cycles timed in seconds: the median times per
+/// cycle (ns) of each and the median ratio `a / b`.
+pub fn alternate(
+    rounds: usize,
+    cycles: f64,
+    mut a: impl FnMut() -> f64,
+    mut b: impl FnMut() -> f64,
+) -> (f64, f64, f64) {
+    a();
+    b();
+    let (mut ta, mut tb, mut r) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..rounds {
+        let x = a();
+        let y = b();
+        ta.push(x / cycles * 1e9);
+        tb.push(y / cycles * 1e9);
+        r.push(x / y);
+    }
+    (median(&mut ta), median(&mut tb), median(&mut r))
+}

@@ -105,33 +105,14 @@ fn load(args: &GraphArgs) -> Result<Graph, LoadError> {
 /// [`load`] with the given `--set` list instead of the arguments' own.
 fn load_with(args: &GraphArgs, sets: &[String]) -> Result<Graph, LoadError> {
     let mut g = Graph::load(&args.graph)?;
-    let mut problems = Vec::new();
-    for s in sets {
-        let Some((path, value)) = s.split_once('=') else {
-            problems.push(
-                fpiac::engine::Problem::new(
-                    &g.source.file,
-                    format!("--set {s}: expected BLOCK.PARAM=VALUE"),
-                )
-                .with_help("for example `--set deformation.lambda_a=0.5`"),
-            );
-            continue;
-        };
-        if let Err(e) = g.set(path.trim(), value.trim()) {
-            problems.extend(e.problems);
-        }
-    }
+    let set = g.set_all(sets);
     if let Some(d) = args.duration {
         g.duration = d;
     }
     if let Some(dt) = args.dt {
         g.dt = dt;
     }
-    if problems.is_empty() {
-        Ok(g)
-    } else {
-        Err(LoadError { problems })
-    }
+    set.map(|()| g)
 }
 
 /// `fpiac check`: the graph's schedule.

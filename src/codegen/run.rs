@@ -1,7 +1,7 @@
 //! The command line of a compiled binary: `run`'s options, the engine's
 //! CSV through the compiled schedule.
 
-use crate::engine::{Graph, Kernel, LoadError, Problem, Simulation, StreamLog, round_time};
+use crate::engine::{Graph, Kernel, LoadError, Simulation, StreamLog, round_time};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -70,31 +70,14 @@ pub fn main<K: Kernel>(
 /// Loads the graph, applies the overrides and builds it with the engine.
 fn load(args: &Args, file: &std::path::Path) -> Result<Simulation, LoadError> {
     let mut g = Graph::load(file)?;
-    let mut problems = Vec::new();
-    for s in &args.set {
-        let Some((path, value)) = s.split_once('=') else {
-            problems.push(
-                Problem::new(
-                    &g.source.file,
-                    format!("--set {s}: expected BLOCK.PARAM=VALUE"),
-                )
-                .with_help("for example `--set deformation.lambda_a=0.5`"),
-            );
-            continue;
-        };
-        if let Err(e) = g.set(path.trim(), value.trim()) {
-            problems.extend(e.problems);
-        }
-    }
+    let set = g.set_all(&args.set);
     if let Some(d) = args.duration {
         g.duration = d;
     }
     if let Some(dt) = args.dt {
         g.dt = dt;
     }
-    if !problems.is_empty() {
-        return Err(LoadError { problems });
-    }
+    set?;
     if args.log.as_deref() == Some("all") {
         g.log = None;
     }

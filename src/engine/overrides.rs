@@ -35,6 +35,32 @@ impl Graph {
         self.set_within(path, "", path, value, &file)
     }
 
+    /// [`Graph::set`] for each `PATH=VALUE` of `sets` (as `--set` gives
+    /// them), reporting every bad one, not only the first.
+    pub fn set_all(&mut self, sets: &[String]) -> Result<(), LoadError> {
+        let mut problems = Vec::new();
+        for s in sets {
+            let Some((path, value)) = s.split_once('=') else {
+                problems.push(
+                    Problem::new(
+                        &self.source.file,
+                        format!("--set {s}: expected BLOCK.PARAM=VALUE"),
+                    )
+                    .with_help("for example `--set deformation.lambda_a=0.5`"),
+                );
+                continue;
+            };
+            if let Err(e) = self.set(path.trim(), value.trim()) {
+                problems.extend(e.problems);
+            }
+        }
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(LoadError { problems })
+        }
+    }
+
     /// [`Graph::set`] of `path` (what is left of `full` below `prefix`).
     fn set_within(
         &mut self,
