@@ -14,21 +14,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-/// The robots' golden configurations (`tests/robots.rs`).
-const ROBOTS: &[(&str, &[&str])] = &[
-    ("ur5_fpiac", &[]),
-    ("ur5_fpiac", &["deformation.adaptive=false"]),
-    (
-        "ur5_fpiac",
-        &[
-            "model.model.mass_scale=1.0",
-            "model.model.links={}",
-            "deformation.adaptive=false",
-        ],
-    ),
-    ("ur5_passive_wrist", &[]),
-    ("ur5_passive_wrist", &["deformation.adaptive=false"]),
-];
+#[path = "robots/configs.rs"]
+mod robot_configs;
 
 fn fpiac() -> Command {
     Command::new(env!("CARGO_BIN_EXE_fpiac"))
@@ -206,8 +193,8 @@ fn every_golden_configuration_compiled_writes_the_engines_csv() {
     for c in configs::CONFIGS {
         same_csv(c.graph, c.set, &[]);
     }
-    for (graph, set) in ROBOTS {
-        same_csv(graph, set, &[]);
+    for c in robot_configs::CONFIGS {
+        same_csv(c.graph, c.set, &[]);
     }
 }
 

@@ -18,48 +18,10 @@ use golden_table::{Table, from_csv, to_csv};
 
 use fpiac::engine::{Graph, SignalLog};
 
-struct Config {
-    name: &'static str,
-    graph: &'static str,
-    set: &'static [&'static str],
-    /// What the table calls it.
-    label: &'static str,
-}
+#[path = "robots/configs.rs"]
+mod configs;
 
-const OFF: &str = "deformation.adaptive=false";
-
-const CONFIGS: &[Config] = &[
-    Config {
-        name: "robots_ur5_fpiac",
-        graph: "ur5_fpiac",
-        set: &[],
-        label: "UR5, fully actuated, FPIAC (adaptive)",
-    },
-    Config {
-        name: "robots_ur5_fpiac_nonadaptive",
-        graph: "ur5_fpiac",
-        set: &[OFF],
-        label: "UR5, fully actuated, wrong model alone (adaptive=false)",
-    },
-    Config {
-        name: "robots_ur5_fpiac_exact_model",
-        graph: "ur5_fpiac",
-        set: &["model.model.mass_scale=1.0", "model.model.links={}", OFF],
-        label: "UR5, fully actuated, exact model (adaptive=false)",
-    },
-    Config {
-        name: "robots_ur5_passive_wrist",
-        graph: "ur5_passive_wrist",
-        set: &[],
-        label: "UR5, wrist_1 passive, FPI (adaptive)",
-    },
-    Config {
-        name: "robots_ur5_passive_wrist_nonadaptive",
-        graph: "ur5_passive_wrist",
-        set: &[OFF],
-        label: "UR5, wrist_1 passive, wrong model alone (adaptive=false)",
-    },
-];
+use configs::{CONFIGS, Config};
 
 const SIGNALS: &[&str] = &[
     "nominal.q",
