@@ -20,6 +20,8 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+mod print;
+
 pub mod blocks;
 pub mod codegen;
 pub mod engine;

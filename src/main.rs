@@ -2,32 +2,10 @@
 
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-/// `println!` that does not panic when standard output is closed
-/// (`fpiac blocks | head -1`): the reader has gone, nothing is left to say.
-macro_rules! outln {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stdout(), $($t)*);
-    }};
-}
-
-/// `print!` that does not panic when standard output is closed.
-macro_rules! out {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        let _ = write!(std::io::stdout(), $($t)*);
-    }};
-}
-
-/// `eprintln!` that does not panic when standard error is closed
-/// (`fpiac run ... 2>&1 | head -1`): the run's files are written all the
-/// same.
-macro_rules! errln {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stderr(), $($t)*);
-    }};
-}
+// `outln!`, `out!` and `errln!` (printing that a closed pipe does not
+// turn into a panic) for every module of the command line
+#[macro_use]
+extern crate fpiac;
 
 mod cli;
 

@@ -104,15 +104,7 @@ fn load(args: &GraphArgs) -> Result<Graph, LoadError> {
 
 /// [`load`] with the given `--set` list instead of the arguments' own.
 fn load_with(args: &GraphArgs, sets: &[String]) -> Result<Graph, LoadError> {
-    let mut g = Graph::load(&args.graph)?;
-    let set = g.set_all(sets);
-    if let Some(d) = args.duration {
-        g.duration = d;
-    }
-    if let Some(dt) = args.dt {
-        g.dt = dt;
-    }
-    set.map(|()| g)
+    Graph::load_with(&args.graph, sets, args.duration, args.dt)
 }
 
 /// `fpiac check`: the graph's schedule.

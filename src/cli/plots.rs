@@ -20,9 +20,8 @@ fn plot_line(graph: &Graph, name: &str, nth: usize) -> Option<usize> {
         .filter_map(|p| p.string.as_ref())
         .filter(|(s, _)| s == name)
         .nth(nth)?
-        .1?;
-    let text = graph.source.text.as_deref()?;
-    Some(text[..at].matches('\n').count() + 1)
+        .1;
+    graph.source.line_at(at)
 }
 
 /// Checks the `plots` section against every signal the graph has, adds

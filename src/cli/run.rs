@@ -13,7 +13,7 @@ use super::interrupt::{self, Stop};
 use super::manifest::{Manifest, guard, manifest_path, overrides};
 use super::progress::RunProgress;
 use super::{GraphArgs, LogChoice, load};
-use fpiac::engine::{Simulation, StreamLog, round_time};
+use fpiac::engine::{Simulation, StreamLog, round_time, run_summary};
 use fpiac::sweep::fingerprint;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -136,16 +136,7 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
                 .map_err(|e| CliError::Output(format!("{}: {e}", graph.source.file)))?;
         drawn = Some(format!("plots: {} files in {}", files.len(), dir.display()));
     }
-    let rate = if wall > 0.0 {
-        cycles as f64 / wall
-    } else {
-        f64::INFINITY
-    };
-    let summary = format!(
-        "{}: {cycles} cycles, {} s simulated, {wall:.3} s wall, {rate:.0} cycles/s",
-        sim.name(),
-        round_time(cycles as f64 * sim.dt()),
-    );
+    let summary = format!("{}: {}", sim.name(), run_summary(cycles, sim.dt(), wall));
     let rows = sim.recorder().rows();
     let width = sim.recorder().columns().len() + 1;
     let (outcome, status) = match result {

@@ -1,7 +1,7 @@
 //! The command line of a compiled binary: `run`'s options, the engine's
 //! CSV through the compiled schedule.
 
-use crate::engine::{Graph, Kernel, LoadError, Simulation, StreamLog, round_time};
+use crate::engine::{Graph, Kernel, LoadError, Simulation, StreamLog, run_summary};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -61,7 +61,7 @@ pub fn main<K: Kernel>(
     match run_compiled(&parsed, graph, make) {
         Ok(code) => code,
         Err((code, message)) => {
-            eprintln!("{message}");
+            crate::errln!("{message}");
             code
         }
     }
@@ -69,15 +69,7 @@ pub fn main<K: Kernel>(
 
 /// Loads the graph, applies the overrides and builds it with the engine.
 fn load(args: &Args, file: &std::path::Path) -> Result<Simulation, LoadError> {
-    let mut g = Graph::load(file)?;
-    let set = g.set_all(&args.set);
-    if let Some(d) = args.duration {
-        g.duration = d;
-    }
-    if let Some(dt) = args.dt {
-        g.dt = dt;
-    }
-    set?;
+    let mut g = Graph::load_with(file, &args.set, args.duration, args.dt)?;
     if args.log.as_deref() == Some("all") {
         g.log = None;
     }
@@ -123,28 +115,23 @@ fn run_compiled<K: Kernel>(
             .map_err(|e| output("write into", e))?;
     }
     let cycles = sim.cycle();
-    let rate = if wall > 0.0 {
-        cycles as f64 / wall
-    } else {
-        f64::INFINITY
-    };
     let summary = format!(
-        "{} (compiled): {cycles} cycles, {} s simulated, {wall:.3} s wall, {rate:.0} cycles/s",
+        "{} (compiled): {}",
         sim.name(),
-        round_time(cycles as f64 * sim.dt()),
+        run_summary(cycles, sim.dt(), wall)
     );
     let width = sim.recorder().columns().len() + 1;
     let rows = sim.recorder().rows();
     match result {
         Ok(()) => {
-            println!("{summary}");
+            crate::outln!("{summary}");
             if recording {
-                println!("signals: {} ({width} columns, {rows} rows)", csv.display());
+                crate::outln!("signals: {} ({width} columns, {rows} rows)", csv.display());
             }
             Ok(0)
         }
         Err(fault) => {
-            println!("{summary} (stopped)");
+            crate::outln!("{summary} (stopped)");
             Err((EXIT_FAULT, format!("error: {fault}")))
         }
     }

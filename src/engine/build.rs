@@ -235,10 +235,11 @@ fn check_top_level(c: &mut Checker<'_>) {
             );
         }
         for (i, b) in lg.blocks.iter().enumerate() {
-            let line = lg.source.block_line(&b.name);
+            // looked up only for a problem
+            let line = || lg.source.block_line(&b.name);
             if lg.blocks[..i].iter().any(|o| o.name == b.name) {
                 c.problems.push(level.at_line(
-                    line,
+                    line(),
                     format!(
                         "duplicate block name `{}{}`: every block needs its own name",
                         level.prefix, b.name
@@ -247,7 +248,7 @@ fn check_top_level(c: &mut Checker<'_>) {
             }
             if b.name.is_empty() || b.name.contains(['.', '[', ']', '"']) {
                 c.problems.push(level.at_line(
-                    line,
+                    line(),
                     format!(
                         "block name `{}` is not usable in wires: use letters, digits and `_`",
                         b.name

@@ -202,7 +202,6 @@ impl<'g> Flat<'g> {
     /// The valid rates of level `lv`; the invalid ones become problems.
     fn rates(&mut self, lv: usize) -> Vec<(&'g str, usize)> {
         let graph = self.levels[lv].graph;
-        let line = graph.source.field_line("rates");
         let mut ok = Vec::new();
         for (name, every) in &graph.rates {
             let known = graph.blocks.iter().any(|b| b.name == *name);
@@ -232,6 +231,7 @@ impl<'g> Flat<'g> {
             };
             match problem {
                 Some((m, help)) => {
+                    let line = graph.source.field_line("rates");
                     let mut p = self.levels[lv].at_line(line, m);
                     p.help = help;
                     self.problems.push(p);

@@ -61,6 +61,26 @@ impl Graph {
         }
     }
 
+    /// Loads the graph file `path` with the command line's overrides:
+    /// every `PATH=VALUE` of `sets` ([`Graph::set_all`]) and the simulated
+    /// `duration` and cycle time `dt` when given.
+    pub fn load_with(
+        path: impl AsRef<std::path::Path>,
+        sets: &[String],
+        duration: Option<f64>,
+        dt: Option<f64>,
+    ) -> Result<Graph, LoadError> {
+        let mut g = Graph::load(path)?;
+        g.set_all(sets)?;
+        if let Some(d) = duration {
+            g.duration = d;
+        }
+        if let Some(dt) = dt {
+            g.dt = dt;
+        }
+        Ok(g)
+    }
+
     /// [`Graph::set`] of `path` (what is left of `full` below `prefix`).
     fn set_within(
         &mut self,

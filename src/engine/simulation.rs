@@ -126,6 +126,20 @@ pub fn round_time(t: f64) -> f64 {
     (t * 1e9).round() / 1e9
 }
 
+/// The summary of a run of `cycles` cycles of `dt` that took `wall`
+/// seconds: `10000 cycles, 10 s simulated, 0.075 s wall, 133882 cycles/s`.
+pub fn run_summary(cycles: usize, dt: f64, wall: f64) -> String {
+    let rate = if wall > 0.0 {
+        cycles as f64 / wall
+    } else {
+        f64::INFINITY
+    };
+    format!(
+        "{cycles} cycles, {} s simulated, {wall:.3} s wall, {rate:.0} cycles/s",
+        round_time(cycles as f64 * dt)
+    )
+}
+
 /// What the compiler hands to [`Simulation::new`].
 pub(crate) struct Parts {
     pub name: String,

@@ -70,10 +70,22 @@ impl Source {
             .clone()
     }
 
-    /// The line of byte `offset`.
-    fn line_at(&self, offset: Option<usize>) -> Option<usize> {
+    /// The line (1-based) of byte `offset` of the text.
+    pub fn line_at(&self, offset: Option<usize>) -> Option<usize> {
         let text = self.text.as_deref()?;
-        Some(line_of(text, offset?.min(text.len())))
+        let offset = offset?.min(text.len());
+        Some(text[..offset].matches('\n').count() + 1)
+    }
+
+    /// The byte offset of `line:column` (both 1-based) in the text.
+    fn offset_of(&self, line: usize, column: usize) -> Option<usize> {
+        let text = self.text.as_deref()?;
+        let start: usize = text
+            .split_inclusive('\n')
+            .take(line.saturating_sub(1))
+            .map(str::len)
+            .sum();
+        Some(start + column.saturating_sub(1))
     }
 
     /// The line of the top-level field `field:` (`dt`, `duration`, ...).
@@ -122,8 +134,8 @@ impl Source {
     /// whole line counts, so that an error on a block's type name
     /// (`"b": {"Gainn": ...}`) names block `b`.
     pub fn block_before(&self, line: usize) -> Option<(String, String)> {
-        let text = self.text.as_deref()?;
-        let end: usize = text.split_inclusive('\n').take(line).map(str::len).sum();
+        // the start of the next line
+        let end = self.offset_of(line + 1, 1)?;
         let s = self.spans();
         let blocks = s.child(0, "blocks")?;
         // the section after `blocks` starts where it is no longer inside
@@ -151,13 +163,7 @@ impl Source {
     /// whose value holds `line:column`: the innermost entry of a block
     /// that starts before that position.
     pub fn param_at(&self, line: usize, column: usize) -> Option<String> {
-        let text = self.text.as_deref()?;
-        let before: usize = text
-            .split_inclusive('\n')
-            .take(line - 1)
-            .map(str::len)
-            .sum();
-        let offset = before + column.saturating_sub(1);
+        let offset = self.offset_of(line, column)?;
         let s = self.spans();
         let blocks = s.child(0, "blocks")?;
         let inside = s.descendants(blocks);
@@ -186,8 +192,4 @@ impl Source {
             .find(|&e| s.part(e).string.as_ref().is_some_and(|x| x.0 == signal))?;
         self.line_at(s.part(entry).at)
     }
-}
-
-fn line_of(text: &str, offset: usize) -> usize {
-    text[..offset].matches('\n').count() + 1
 }
