@@ -24,6 +24,7 @@ mod print;
 
 pub mod blocks;
 pub mod codegen;
+pub mod dims;
 pub mod engine;
 pub mod linalg;
 pub mod models;

@@ -51,7 +51,7 @@ impl Codegen {
         );
         let _ = writeln!(
             w,
-            "\nuse fpiac::engine::{{Block, BlockLayout, Cycle, Inputs, Kernel, KernelFault, Layout, Outputs, Simulation}};"
+            "\n#[allow(unused_imports)]\nuse fpiac::engine::{{Block, BlockLayout, Cycle, FromPrepared, Inputs, Kernel, KernelFault, Layout, Outputs, Simulation}};"
         );
         let _ = writeln!(
             w,
@@ -71,9 +71,10 @@ impl Codegen {
         for (b, bl) in layout.blocks.iter().enumerate() {
             let _ = writeln!(
                 w,
-                "    /// `{}`\n    b{b}: {},",
+                "    /// `{}`\n    b{b}: {}{},",
                 bl.name,
-                self.path_of(&bl.type_name)
+                self.path_of(&bl.type_name),
+                bl.type_args.as_deref().unwrap_or("")
             );
             if bl.reads_own {
                 let _ = writeln!(w, "    own{b}: [f64; {}],", bl.out.1 - bl.out.0);
@@ -85,7 +86,18 @@ impl Codegen {
             "\nimpl Compiled {{\n    /// The compiled schedule of `sim`, built from the graph: its structure is checked,\n    /// its prepared blocks taken over.\n    pub fn new(sim: &Simulation) -> Result<Self, String> {{\n        fpiac::codegen::check_layout(&layout(), &sim.layout(), GRAPH)?;\n        Ok(Compiled {{"
         );
         for (b, bl) in layout.blocks.iter().enumerate() {
-            let _ = writeln!(w, "            b{b}: fpiac::codegen::take(sim, {b})?,");
+            let path = self.path_of(&bl.type_name);
+            match &bl.type_args {
+                None => {
+                    let _ = writeln!(w, "            b{b}: fpiac::codegen::take(sim, {b})?,");
+                }
+                Some(args) => {
+                    let _ = writeln!(
+                        w,
+                        "            b{b}: <{path}{args} as FromPrepared<{path}>>::from_prepared(fpiac::codegen::take(sim, {b})?)?,"
+                    );
+                }
+            }
             if bl.reads_own {
                 let _ = writeln!(w, "            own{b}: [0.0; {}],", bl.out.1 - bl.out.0);
             }
@@ -113,7 +125,7 @@ impl Codegen {
         let _ = writeln!(w, "        Ok(())\n    }}");
         let _ = writeln!(w, "\n    fn reset(&mut self) {{");
         for (b, bl) in layout.blocks.iter().enumerate() {
-            let _ = writeln!(w, "        Block::reset(&mut self.b{b});");
+            let _ = writeln!(w, "        self.b{b}.reset();");
             if bl.reads_own {
                 let _ = writeln!(w, "        self.own{b}.fill(0.0);");
             }
@@ -130,14 +142,18 @@ impl Codegen {
         for bl in &layout.blocks {
             let _ = writeln!(
                 w,
-                "            BlockLayout {{\n                name: {:?}.into(),\n                type_name: {:?}.into(),\n                inputs: vec!{},\n                out: {:?},\n                outputs: vec!{},\n                rate: {},\n                reads_own: {},\n            }},",
+                "            BlockLayout {{\n                name: {:?}.into(),\n                type_name: {:?}.into(),\n                inputs: vec!{},\n                out: {:?},\n                outputs: vec!{},\n                rate: {},\n                reads_own: {},\n                type_args: {},\n            }},",
                 bl.name,
                 bl.type_name,
                 ranges(&bl.inputs),
                 bl.out,
                 ranges(&bl.outputs),
                 bl.rate,
-                bl.reads_own
+                bl.reads_own,
+                match &bl.type_args {
+                    None => "None".to_string(),
+                    Some(a) => format!("Some({a:?}.into())"),
+                }
             );
         }
         let _ = writeln!(
@@ -174,14 +190,14 @@ fn output_call(w: &mut String, i: usize, b: usize, bl: &BlockLayout) {
     if bl.reads_own {
         let _ = writeln!(
             w,
-            "            let u = Inputs::new(&s[..], &{});\n            let mut y = Outputs::new(&mut self.own{b}, &{});\n            let r = Block::output(&mut self.b{b}, c, &u, &mut y);\n            s[{o0}..{o1}].copy_from_slice(&self.own{b});\n            if let Err(fault) = r {{",
+            "            let u = Inputs::new(&s[..], &{});\n            let mut y = Outputs::new(&mut self.own{b}, &{});\n            let r = self.b{b}.output(c, &u, &mut y);\n            s[{o0}..{o1}].copy_from_slice(&self.own{b});\n            if let Err(fault) = r {{",
             ranges(&bl.inputs),
             ranges(&bl.outputs)
         );
     } else {
         let _ = writeln!(
             w,
-            "            let (lo, rest) = s.split_at_mut({o0});\n            let (out, hi) = rest.split_at_mut({});\n            let u = Inputs::split(lo, hi, {o1}, &{});\n            let mut y = Outputs::new(out, &{});\n            if let Err(fault) = Block::output(&mut self.b{b}, c, &u, &mut y) {{",
+            "            let (lo, rest) = s.split_at_mut({o0});\n            let (out, hi) = rest.split_at_mut({});\n            let u = Inputs::split(lo, hi, {o1}, &{});\n            let mut y = Outputs::new(out, &{});\n            if let Err(fault) = self.b{b}.output(c, &u, &mut y) {{",
             o1 - o0,
             ranges(&bl.inputs),
             ranges(&bl.outputs)
@@ -198,7 +214,7 @@ fn update_call(w: &mut String, b: usize, bl: &BlockLayout) {
     cycle_open(w, bl.rate);
     let _ = writeln!(
         w,
-        "            let u = Inputs::new(&s[..], &{});\n            if let Err(fault) = Block::update(&mut self.b{b}, c, &u) {{\n                return Err(KernelFault {{ block: {b}, position: None, fault }});\n            }}\n        }}",
+        "            let u = Inputs::new(&s[..], &{});\n            if let Err(fault) = self.b{b}.update(c, &u) {{\n                return Err(KernelFault {{ block: {b}, position: None, fault }});\n            }}\n        }}",
         ranges(&bl.inputs)
     );
 }

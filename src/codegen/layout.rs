@@ -35,6 +35,8 @@ pub fn check_layout(expected: &Layout, actual: &Layout, graph: &str) -> Result<(
             Some("its rate")
         } else if e.reads_own != a.reads_own {
             Some("its wiring to itself")
+        } else if e.type_args != a.type_args {
+            Some("its sizes or model")
         } else {
             None
         };

@@ -156,6 +156,17 @@ pub trait Block: BlockClone + fmt::Debug + Send + Sync {
     fn has_state(&self) -> bool {
         true
     }
+
+    /// The generic arguments that fix this prepared block's sizes (and its
+    /// model) at compile time, as Rust, for a compiled graph
+    /// (`fpiac::codegen`): `"<nalgebra::Const<2>, nalgebra::Const<4>>"`.
+    /// A compiled graph then holds the block as `Type<args>`, made from
+    /// this one by [`FromPrepared`](super::FromPrepared). `None`, the
+    /// default, for a type that is not generic (it is held as it is).
+    /// Asked once, when a graph is compiled.
+    fn type_args(&self) -> Option<String> {
+        None
+    }
 }
 
 /// A problem with the type of one of a block's input ports.

@@ -73,4 +73,16 @@ pub struct BlockLayout {
     /// Whether it reads its own outputs (then it writes them into a buffer
     /// of its own, copied into the signal buffer after the call).
     pub reads_own: bool,
+    /// The generic arguments of its type in a compiled graph
+    /// ([`Block::type_args`](super::Block::type_args)).
+    pub type_args: Option<String>,
+}
+
+/// A block type with its sizes (and model) fixed at compile time, made from
+/// the prepared run-time block `B` the engine holds (the same block type
+/// with run-time sizes): the same parameters, state and workspace, checked
+/// to have the sizes of `Self`. A compiled graph makes its blocks so.
+pub trait FromPrepared<B>: Sized {
+    /// `block` with its sizes fixed; an error names the size that differs.
+    fn from_prepared(block: B) -> Result<Self, String>;
 }

@@ -451,6 +451,7 @@ impl Simulation {
                         outputs: io.out_ranges.clone(),
                         rate: io.rate,
                         reads_own: !io.out_buf.is_empty(),
+                        type_args: self.blocks[b].type_args(),
                     }
                 })
                 .collect(),
