@@ -5,7 +5,7 @@
 //! The engine holds such blocks with `Dyn` sizes; a compiled graph with the
 //! sizes of its ports ([`Block::type_args`](crate::engine::Block::type_args)).
 
-use nalgebra::Dim;
+pub use nalgebra::{Const, Dim, Dyn};
 
 /// The size of dimension `D`: its constant for a fixed `D`, else `runtime`.
 #[inline(always)]
@@ -28,13 +28,46 @@ pub fn check<D: Dim>(what: &str, runtime: usize) -> Result<(), String> {
 /// The Rust type of a fixed dimension `n`, for
 /// [`Block::type_args`](crate::engine::Block::type_args).
 pub fn fixed(n: usize) -> String {
-    format!("nalgebra::Const<{n}>")
+    format!("fpiac::dims::Const<{n}>")
+}
+
+/// `by_size!(n, |N| expr)`: `expr` with the type `N` standing for
+/// `Const<n>` when `n` is 1 to 4, for `Dyn` otherwise. The one place where a
+/// run-time size picks compiled code: a block or solver calls it once, when
+/// it is prepared, to choose the kernel (a function pointer) its cycle then
+/// calls; `expr` must have the same type in every case (cast to the
+/// function pointer type).
+#[macro_export]
+macro_rules! by_size {
+    ($n:expr, |$d:ident| $e:expr) => {
+        match $n {
+            1 => {
+                type $d = $crate::dims::Const<1>;
+                $e
+            }
+            2 => {
+                type $d = $crate::dims::Const<2>;
+                $e
+            }
+            3 => {
+                type $d = $crate::dims::Const<3>;
+                $e
+            }
+            4 => {
+                type $d = $crate::dims::Const<4>;
+                $e
+            }
+            _ => {
+                type $d = $crate::dims::Dyn;
+                $e
+            }
+        }
+    };
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Const, Dyn};
 
     #[test]
     fn a_fixed_size_is_its_constant_and_a_dynamic_one_the_run_time_value() {
@@ -44,5 +77,16 @@ mod tests {
         assert!(check::<Dyn>("the dimension", 5).is_ok());
         let e = check::<Const<3>>("the dimension", 2).unwrap_err();
         assert!(e.contains("the dimension is 2 but the compiled form has 3"), "{e}");
+    }
+
+    #[test]
+    fn by_size_picks_the_constant_up_to_4_and_dyn_beyond() {
+        fn value<D: Dim>() -> Option<usize> {
+            D::try_to_usize()
+        }
+        for n in 0..8 {
+            let got = crate::by_size!(n, |N| value::<N>());
+            assert_eq!(got, (1..=4).contains(&n).then_some(n), "n = {n}");
+        }
     }
 }

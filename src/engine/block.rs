@@ -159,7 +159,8 @@ pub trait Block: BlockClone + fmt::Debug + Send + Sync {
 
     /// The generic arguments that fix this prepared block's sizes (and its
     /// model) at compile time, as Rust, for a compiled graph
-    /// (`fpiac::codegen`): `"<nalgebra::Const<2>, nalgebra::Const<4>>"`.
+    /// (`fpiac::codegen`): `"<fpiac::dims::Const<2>, fpiac::dims::Const<4>>"`
+    /// ([`dims::fixed`](crate::dims::fixed)).
     /// A compiled graph then holds the block as `Type<args>`, made from
     /// this one by [`FromPrepared`](super::FromPrepared). `None`, the
     /// default, for a type that is not generic (it is held as it is).

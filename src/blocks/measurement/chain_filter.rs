@@ -1,11 +1,14 @@
 //! `ChainFilter`: the chain low-pass filter of Eqs. 10 and 17.
 
 use crate::blocks::{check_finite, check_vector, copy_values, derivative_signal};
+use crate::dims::{self, size};
 use crate::engine::{
-    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Setup,
-    Signal,
+    Block, Cycle, Fault, FromPrepared, InputPort, Inputs, OutputPort, Outputs, ParamProblem,
+    PortProblem, Setup, Signal,
 };
+use nalgebra::{Dim, Dyn};
 use serde::{Deserialize, Serialize};
+use std::marker::PhantomData;
 
 /// Chain low-pass filter (Eq. 10 with `order = 3`, Eq. 17 with `order = 4`;
 /// SPEC §4.2): `(lambda + d/dt)^n q_s = lambda^n q_o`, discretised with
@@ -29,9 +32,13 @@ use serde::{Deserialize, Serialize};
 /// - Outputs: `q`, `qd`, `qdd`, `qddd`, then `q4`, `q5`, ... (`n` in all;
 ///   kinds shifted from the input's), all feedthrough.
 /// - State: `z` (`n` values per component).
+///
+/// `D` (the dimension) and `O` (the order) are `Dyn` in the engine; a
+/// compiled graph fixes them (`ChainFilter<Const<2>, Const<4>>`, made by
+/// [`FromPrepared`]), so that its loops have constant lengths.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ChainFilter {
+pub struct ChainFilter<D: Dim = Dyn, O: Dim = Dyn> {
     /// Order `n` of the chain.
     pub order: usize,
     /// Cut-off `lambda` (1/s).
@@ -56,6 +63,32 @@ pub struct ChainFilter {
     /// Whether `next` holds `z+` of the current state (for `next_for`).
     #[serde(skip)]
     next_valid: bool,
+    /// The run-time form's kernel, chosen for the order in `prepare`.
+    #[serde(skip)]
+    kernel: Kernel,
+    /// The dimension `D` and the order `O`, fixed or `Dyn`.
+    #[serde(skip)]
+    sizes: PhantomData<(D, O)>,
+}
+
+/// The kernel of a filter: `z+` of every component for input `u`, into
+/// `next` (arguments `z, coeff, gain, dt, u, next`).
+type StepsFn = fn(&[f64], &[f64], f64, f64, &[f64], &mut [f64]);
+
+/// The kernel of the run-time form: [`steps`] compiled for its order.
+#[derive(Clone, Copy)]
+struct Kernel(StepsFn);
+
+impl Default for Kernel {
+    fn default() -> Self {
+        Kernel(steps::<Dyn, Dyn>)
+    }
+}
+
+impl std::fmt::Debug for Kernel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Kernel")
+    }
 }
 
 /// The highest order of a chain filter (its coefficients grow as
@@ -91,48 +124,108 @@ impl ChainFilter {
             next: Vec::new(),
             next_for: Vec::new(),
             next_valid: false,
+            kernel: Kernel::default(),
+            sizes: PhantomData,
         }
     }
+}
 
-    /// `z+` of every component for input `u`, into `next`: compiled for the
-    /// order for orders 1 to 4 (the paper's 3 and 4 among them), generic
-    /// beyond; the same operations either way.
-    #[inline]
+impl<D: Dim, O: Dim> ChainFilter<D, O> {
+    /// The dimension and the order: constants for fixed `D` and `O`.
+    #[inline(always)]
+    fn sizes(&self) -> (usize, usize) {
+        (size::<D>(self.initial.len()), size::<O>(self.order))
+    }
+
+    /// `z+` of every component for input `u`, into `next`: [`steps`] for
+    /// the block's sizes (compiled for the order, chosen in `prepare`, when
+    /// the order is a run-time value).
+    #[inline(always)]
     fn step_into(&mut self, u: &[f64]) {
-        match self.order {
-            1 => self.step_fixed::<1>(u),
-            2 => self.step_fixed::<2>(u),
-            3 => self.step_fixed::<3>(u),
-            4 => self.step_fixed::<4>(u),
-            n => {
-                for ((z, next), &ui) in self
-                    .z
-                    .chunks_exact(n)
-                    .zip(self.next.chunks_exact_mut(n))
-                    .zip(u)
-                {
-                    step(z, &self.coeff, self.gain, self.dt, ui, next);
-                }
-            }
-        }
+        let kernel = if O::try_to_usize().is_some() {
+            steps::<D, O>
+        } else {
+            self.kernel.0
+        };
+        kernel(&self.z, &self.coeff, self.gain, self.dt, u, &mut self.next);
     }
 
+    /// Restores the initial state: `z = [q(0), 0, ..]` per component.
     #[inline]
-    fn step_fixed<const N: usize>(&mut self, u: &[f64]) {
-        let coeff: &[f64; N] = match self.coeff.as_slice().try_into() {
-            Ok(c) => c,
-            Err(_) => return,
-        };
-        for ((z, next), &ui) in self
-            .z
-            .chunks_exact(N)
-            .zip(self.next.chunks_exact_mut(N))
-            .zip(u)
-        {
-            if let (Ok(z), Ok(next)) = (<&[f64; N]>::try_from(z), <&mut [f64; N]>::try_from(next)) {
-                step(z, coeff, self.gain, self.dt, ui, next);
+    pub fn reset(&mut self) {
+        let n = self.order;
+        self.z.fill(0.0);
+        for (i, q0) in self.initial.iter().enumerate() {
+            self.z[i * n] = *q0;
+        }
+        self.next_valid = false;
+    }
+
+    /// The outputs `z+` for the input of this cycle (the block is
+    /// feedthrough), port-major.
+    #[inline]
+    pub fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        let (dim, n) = self.sizes();
+        let u = &u.get(0)[..dim];
+        self.step_into(u);
+        copy_values(&mut self.next_for[..dim], u);
+        self.next_valid = true;
+        // the outputs are port-major (derivative j of component i at
+        // j*dim + i), the state component-major
+        let (out, next) = (&mut y.all_mut()[..n * dim], &self.next[..n * dim]);
+        for i in 0..dim {
+            for j in 0..n {
+                out[j * dim + i] = next[i * n + j];
             }
         }
+        Ok(())
+    }
+
+    /// Stores `z+` (computed by `output` for the same input, else again).
+    #[inline]
+    pub fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        let (dim, _) = self.sizes();
+        let u = &u.get(0)[..dim];
+        // the outputs of this cycle already computed z+ (for this input)
+        if !(self.next_valid && self.next_for[..dim] == *u) {
+            self.step_into(u);
+        }
+        std::mem::swap(&mut self.z, &mut self.next);
+        self.next_valid = false;
+        Ok(())
+    }
+}
+
+impl<D: Dim, O: Dim> FromPrepared<ChainFilter> for ChainFilter<D, O> {
+    fn from_prepared(f: ChainFilter) -> Result<Self, String> {
+        dims::check::<D>("the dimension", f.initial.len())?;
+        dims::check::<O>("the order", f.order)?;
+        Ok(ChainFilter {
+            order: f.order,
+            lambda: f.lambda,
+            initial: f.initial,
+            z: f.z,
+            coeff: f.coeff,
+            gain: f.gain,
+            dt: f.dt,
+            next: f.next,
+            next_for: f.next_for,
+            next_valid: f.next_valid,
+            kernel: f.kernel,
+            sizes: PhantomData,
+        })
+    }
+}
+
+/// `z+` of every component (dimension `D`, order `O`, constants when
+/// fixed) for input `u`, into `next`.
+#[inline(always)]
+fn steps<D: Dim, O: Dim>(z: &[f64], coeff: &[f64], gain: f64, dt: f64, u: &[f64], next: &mut [f64]) {
+    let (dim, n) = (size::<D>(u.len()), size::<O>(coeff.len()));
+    let (z, next, coeff) = (&z[..n * dim], &mut next[..n * dim], &coeff[..n]);
+    for (i, &ui) in u[..dim].iter().enumerate() {
+        let r = i * n..(i + 1) * n;
+        step(&z[r.clone()], coeff, gain, dt, ui, &mut next[r]);
     }
 }
 
@@ -199,43 +292,15 @@ impl Block for ChainFilter {
         self.z = vec![0.0; n * self.initial.len()];
         self.next = self.z.clone();
         self.next_for = vec![0.0; self.initial.len()];
+        self.kernel = crate::by_size!(n, |O| Kernel(steps::<Dyn, O>));
         self.reset();
         Ok(())
     }
-    fn reset(&mut self) {
-        let n = self.order;
-        self.z.fill(0.0);
-        for (i, q0) in self.initial.iter().enumerate() {
-            self.z[i * n] = *q0;
-        }
-        self.next_valid = false;
+    fn type_args(&self) -> Option<String> {
+        let (dim, n) = (self.initial.len(), self.order);
+        Some(format!("<{}, {}>", dims::fixed(dim), dims::fixed(n)))
     }
-    fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        let n = self.order;
-        let u = u.get(0);
-        self.step_into(u);
-        copy_values(&mut self.next_for, u);
-        self.next_valid = true;
-        // the outputs are port-major (derivative j of component i at
-        // j*dim + i), the state component-major
-        let (out, dim) = (y.all_mut(), u.len());
-        for (i, next) in self.next.chunks_exact(n).enumerate() {
-            for (j, v) in next.iter().enumerate() {
-                out[j * dim + i] = *v;
-            }
-        }
-        Ok(())
-    }
-    fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        let u = u.get(0);
-        // the outputs of this cycle already computed z+ (for this input)
-        if !(self.next_valid && self.next_for == u) {
-            self.step_into(u);
-        }
-        std::mem::swap(&mut self.z, &mut self.next);
-        self.next_valid = false;
-        Ok(())
-    }
+    crate::blocks::cycle_methods!();
 }
 
 crate::register_block!(
