@@ -76,7 +76,10 @@ mod tests {
         assert!(check::<Const<3>>("the dimension", 3).is_ok());
         assert!(check::<Dyn>("the dimension", 5).is_ok());
         let e = check::<Const<3>>("the dimension", 2).unwrap_err();
-        assert!(e.contains("the dimension is 2 but the compiled form has 3"), "{e}");
+        assert!(
+            e.contains("the dimension is 2 but the compiled form has 3"),
+            "{e}"
+        );
     }
 
     #[test]

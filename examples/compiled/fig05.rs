@@ -123,7 +123,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 2), (2, 3)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::dims::Const<2>>".into()),
             },
             BlockLayout {
                 name: "delay".into(),
@@ -185,7 +185,7 @@ pub struct Compiled {
     /// `response`
     b9: fpiac::blocks::InverseDynamics,
     /// `deformation`
-    b10: fpiac::blocks::AbstractRotation,
+    b10: fpiac::blocks::AbstractRotation<fpiac::dims::Const<2>>,
     /// `delay`
     b11: fpiac::blocks::Delay,
     /// `tracking_error_qd1`
@@ -210,7 +210,7 @@ impl Compiled {
             b7: fpiac::codegen::take(sim, 7)?,
             b8: fpiac::codegen::take(sim, 8)?,
             b9: fpiac::codegen::take(sim, 9)?,
-            b10: fpiac::codegen::take(sim, 10)?,
+            b10: <fpiac::blocks::AbstractRotation<fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::AbstractRotation>>::from_prepared(fpiac::codegen::take(sim, 10)?)?,
             b11: fpiac::codegen::take(sim, 11)?,
             b12: fpiac::codegen::take(sim, 12)?,
             b13: fpiac::codegen::take(sim, 13)?,

@@ -93,7 +93,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 1), (1, 2)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::dims::Const<1>>".into()),
             },
             BlockLayout {
                 name: "delay".into(),
@@ -139,7 +139,7 @@ pub struct Compiled {
     /// `response`
     b6: fpiac::blocks::InverseDynamics,
     /// `deformation`
-    b7: fpiac::blocks::AbstractRotation,
+    b7: fpiac::blocks::AbstractRotation<fpiac::dims::Const<1>>,
     /// `delay`
     b8: fpiac::blocks::Delay,
     /// `tracking_error`
@@ -159,7 +159,7 @@ impl Compiled {
             b4: fpiac::codegen::take(sim, 4)?,
             b5: fpiac::codegen::take(sim, 5)?,
             b6: fpiac::codegen::take(sim, 6)?,
-            b7: fpiac::codegen::take(sim, 7)?,
+            b7: <fpiac::blocks::AbstractRotation<fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::AbstractRotation>>::from_prepared(fpiac::codegen::take(sim, 7)?)?,
             b8: fpiac::codegen::take(sim, 8)?,
             b9: fpiac::codegen::take(sim, 9)?,
         })

@@ -82,33 +82,6 @@ fn default_position() -> Kind {
     Kind::Position
 }
 
-/// The per-cycle methods of a `Block` impl for a block type generic over
-/// its sizes: `reset`, `output` and `update` call the type's own (inherent,
-/// generic) methods of the same names, which a compiled graph calls on the
-/// type with fixed sizes. Used inside `impl Block for Type`.
-macro_rules! cycle_methods {
-    () => {
-        fn reset(&mut self) {
-            Self::reset(self)
-        }
-        fn output(
-            &mut self,
-            c: &$crate::engine::Cycle,
-            u: &$crate::engine::Inputs<'_>,
-            y: &mut $crate::engine::Outputs<'_>,
-        ) -> Result<(), $crate::engine::Fault> {
-            Self::output(self, c, u, y)
-        }
-        fn update(
-            &mut self,
-            c: &$crate::engine::Cycle,
-            u: &$crate::engine::Inputs<'_>,
-        ) -> Result<(), $crate::engine::Fault> {
-            Self::update(self, c, u)
-        }
-    };
-}
-pub(crate) use cycle_methods;
 
 #[cfg(test)]
 mod tests {

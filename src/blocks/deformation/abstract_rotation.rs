@@ -1,12 +1,15 @@
 //! `AbstractRotation`: the paper's adaptive deformation (Figure 2).
 
 use super::common::{self, ANGLE, DEFORMED, DESIRED, PREVIOUS, RESPONSE};
-use crate::blocks::check_finite;
+use crate::blocks::{check_finite, copy_values};
+use crate::dims::{self, size};
 use crate::engine::{
-    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Setup,
-    Signal,
+    Block, Cycle, Fault, FromPrepared, InputPort, Inputs, OutputPort, Outputs, ParamProblem,
+    PortProblem, Setup, Signal,
 };
+use nalgebra::{Dim, Dyn};
 use serde::{Deserialize, Serialize};
+use std::marker::PhantomData;
 
 /// Abstract rotation (the paper's method, Figure 2; SPEC §4.7), parameters
 /// `R_a > 0` and `lambda_a in [0, 1]`.
@@ -81,7 +84,7 @@ use serde::{Deserialize, Serialize};
 /// - State: none (scratch space only).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct AbstractRotation {
+pub struct AbstractRotation<D: Dim = Dyn> {
     /// `R_a`, the radius of the augmentation (units of the signal).
     pub r_a: f64,
     /// `lambda_a`, the fraction of the angle `phi` rotated per cycle.
@@ -98,6 +101,35 @@ pub struct AbstractRotation {
     w: Vec<f64>,
     #[serde(skip)]
     c: Vec<f64>,
+    /// The dimension `n` of the inputs.
+    #[serde(skip)]
+    dim: usize,
+    /// The run-time form's kernel, chosen for `n` in `prepare`.
+    #[serde(skip)]
+    kernel: Kernel,
+    #[serde(skip)]
+    sizes: PhantomData<D>,
+}
+
+/// The outputs of the run-time form for one dimension:
+/// [`AbstractRotation::output`] compiled for it.
+type OutputFn =
+    fn(&mut AbstractRotation, &Cycle, &Inputs<'_>, &mut Outputs<'_>) -> Result<(), Fault>;
+
+/// The kernel of the run-time form, chosen for its dimension in `prepare`.
+#[derive(Clone, Copy)]
+struct Kernel(OutputFn);
+
+impl Default for Kernel {
+    fn default() -> Self {
+        Kernel(AbstractRotation::output_for::<Dyn>)
+    }
+}
+
+impl std::fmt::Debug for Kernel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Kernel")
+    }
 }
 
 impl AbstractRotation {
@@ -112,6 +144,9 @@ impl AbstractRotation {
             a: Vec::new(),
             w: Vec::new(),
             c: Vec::new(),
+            dim: 0,
+            kernel: Kernel::default(),
+            sizes: PhantomData,
         }
     }
 
@@ -167,32 +202,33 @@ fn norm_fault(name: &str, nv: f64, r_a: f64) -> Fault {
     ))
 }
 
-/// [`rotate_into`] for `n = N` (`N1 = N + 1`) on stack arrays, writing
-/// the first `N` components of `c'` into `deformed`: the same operations,
-/// compiled for the size (the loops unrolled, no bounds checks).
-#[inline]
+/// [`rotate_into`] for dimension `D` (`n`, a constant when fixed) on the
+/// first `n` components of the inputs and `n + 1` of the scratch `a`, `w`
+/// and `c` (which receives `c'`): the loops have constant lengths for a
+/// fixed `D`.
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn rotate_fixed<const N: usize, const N1: usize>(
+fn rotate<D: Dim>(
     r_a: f64,
     lambda_a: f64,
     x: &[f64],
     p: &[f64],
     r: &[f64],
-    deformed: &mut [f64],
+    a: &mut [f64],
+    w: &mut [f64],
+    c: &mut [f64],
 ) -> Result<f64, Fault> {
-    let (mut a, mut w, mut c) = ([0.0; N1], [0.0; N1], [0.0; N1]);
-    let phi = rotate_into(
+    let n = size::<D>(x.len());
+    rotate_into(
         r_a,
         lambda_a,
-        &x[..N],
-        &p[..N],
-        &r[..N],
-        &mut a,
-        &mut w,
-        &mut c,
-    )?;
-    deformed[..N].copy_from_slice(&c[..N]);
-    Ok(phi)
+        &x[..n],
+        &p[..n],
+        &r[..n],
+        &mut a[..n + 1],
+        &mut w[..n + 1],
+        &mut c[..n + 1],
+    )
 }
 
 /// `sqrt(R^2 - |v|^2)` without cancellation, for `|v| < R`.
@@ -299,31 +335,85 @@ impl Block for AbstractRotation {
         self.a = vec![0.0; n + 1];
         self.w = vec![0.0; n + 1];
         self.c = vec![0.0; n + 1];
+        self.dim = n;
+        self.kernel = crate::by_size!(n, |N| Kernel(Self::output_for::<N>));
         Ok(())
     }
-    fn reset(&mut self) {}
     fn has_state(&self) -> bool {
         false
     }
+    fn type_args(&self) -> Option<String> {
+        Some(format!("<{}>", dims::fixed(self.dim)))
+    }
+    fn reset(&mut self) {}
     fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        (self.kernel.0)(self, c, u, y)
+    }
+}
+
+impl<D: Dim> AbstractRotation<D> {
+    /// No state: nothing to restore.
+    #[inline]
+    pub fn reset(&mut self) {}
+
+    /// No state: nothing to advance.
+    #[inline]
+    pub fn update(&mut self, _: &Cycle, _: &Inputs<'_>) -> Result<(), Fault> {
+        Ok(())
+    }
+
+    /// `deformed` and `angle` of this cycle (the rotation, or the
+    /// pass-through when off or warming up).
+    #[inline]
+    pub fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        self.output_for::<D>(c, u, y)
+    }
+
+    /// [`AbstractRotation::output`] for dimension `N` (`D`, or the
+    /// dimension of the run-time form).
+    #[inline(always)]
+    fn output_for<N: Dim>(
+        &mut self,
+        c: &Cycle,
+        u: &Inputs<'_>,
+        y: &mut Outputs<'_>,
+    ) -> Result<(), Fault> {
         if common::pass_through(c, self.adaptive, self.warmup, u, y) {
             return Ok(());
         }
         let (x, p, r) = (u.get(DESIRED), u.get(PREVIOUS), u.get(RESPONSE));
-        let (r_a, l_a) = (self.r_a, self.lambda_a);
-        let deformed = y.get_mut(DEFORMED);
-        let phi = match x.len() {
-            1 => rotate_fixed::<1, 2>(r_a, l_a, x, p, r, deformed)?,
-            2 => rotate_fixed::<2, 3>(r_a, l_a, x, p, r, deformed)?,
-            3 => rotate_fixed::<3, 4>(r_a, l_a, x, p, r, deformed)?,
-            n => {
-                let phi = rotate_into(r_a, l_a, x, p, r, &mut self.a, &mut self.w, &mut self.c)?;
-                deformed.copy_from_slice(&self.c[..n]);
-                phi
-            }
-        };
+        let phi = rotate::<N>(
+            self.r_a,
+            self.lambda_a,
+            x,
+            p,
+            r,
+            &mut self.a,
+            &mut self.w,
+            &mut self.c,
+        )?;
+        let n = size::<N>(self.dim);
+        copy_values(&mut y.get_mut(DEFORMED)[..n], &self.c[..n]);
         y.get_mut(ANGLE)[0] = phi;
         Ok(())
+    }
+}
+
+impl<D: Dim> FromPrepared<AbstractRotation> for AbstractRotation<D> {
+    fn from_prepared(b: AbstractRotation) -> Result<Self, String> {
+        dims::check::<D>("the dimension", b.dim)?;
+        Ok(AbstractRotation {
+            r_a: b.r_a,
+            lambda_a: b.lambda_a,
+            adaptive: b.adaptive,
+            warmup: b.warmup,
+            a: b.a,
+            w: b.w,
+            c: b.c,
+            dim: b.dim,
+            kernel: b.kernel,
+            sizes: PhantomData,
+        })
     }
 }
 

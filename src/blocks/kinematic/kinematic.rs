@@ -285,6 +285,7 @@ impl Block for Kinematic {
     fn reset(&mut self) {
         self.e_int.fill(0.0);
     }
+    #[inline]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         // per component: acc = nominal^(r), then += c_i e^(b+i) in order of i
         let y = y.get_mut(0);
@@ -313,6 +314,7 @@ impl Block for Kinematic {
         }
         Ok(())
     }
+    #[inline]
     fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         if self.base == Base::Integral {
             // j0 = 0: input 0 is nominal_q, input nominal_count() is q

@@ -71,17 +71,23 @@ pub struct ChainFilter<D: Dim = Dyn, O: Dim = Dyn> {
     sizes: PhantomData<(D, O)>,
 }
 
-/// The kernel of a filter: `z+` of every component for input `u`, into
-/// `next` (arguments `z, coeff, gain, dt, u, next`).
-type StepsFn = fn(&[f64], &[f64], f64, f64, &[f64], &mut [f64]);
+/// The outputs of the run-time form for one order:
+/// [`ChainFilter::output`] compiled for it.
+type OutputFn = fn(&mut ChainFilter, &Cycle, &Inputs<'_>, &mut Outputs<'_>) -> Result<(), Fault>;
 
-/// The kernel of the run-time form: [`steps`] compiled for its order.
+/// The update of the run-time form for one order.
+type UpdateFn = fn(&mut ChainFilter, &Cycle, &Inputs<'_>) -> Result<(), Fault>;
+
+/// The kernels of the run-time form, chosen for its order in `prepare`.
 #[derive(Clone, Copy)]
-struct Kernel(StepsFn);
+struct Kernel(OutputFn, UpdateFn);
 
 impl Default for Kernel {
     fn default() -> Self {
-        Kernel(steps::<Dyn, Dyn>)
+        Kernel(
+            ChainFilter::output_for::<Dyn, Dyn>,
+            ChainFilter::update_for::<Dyn, Dyn>,
+        )
     }
 }
 
@@ -131,25 +137,6 @@ impl ChainFilter {
 }
 
 impl<D: Dim, O: Dim> ChainFilter<D, O> {
-    /// The dimension and the order: constants for fixed `D` and `O`.
-    #[inline(always)]
-    fn sizes(&self) -> (usize, usize) {
-        (size::<D>(self.initial.len()), size::<O>(self.order))
-    }
-
-    /// `z+` of every component for input `u`, into `next`: [`steps`] for
-    /// the block's sizes (compiled for the order, chosen in `prepare`, when
-    /// the order is a run-time value).
-    #[inline(always)]
-    fn step_into(&mut self, u: &[f64]) {
-        let kernel = if O::try_to_usize().is_some() {
-            steps::<D, O>
-        } else {
-            self.kernel.0
-        };
-        kernel(&self.z, &self.coeff, self.gain, self.dt, u, &mut self.next);
-    }
-
     /// Restores the initial state: `z = [q(0), 0, ..]` per component.
     #[inline]
     pub fn reset(&mut self) {
@@ -164,10 +151,28 @@ impl<D: Dim, O: Dim> ChainFilter<D, O> {
     /// The outputs `z+` for the input of this cycle (the block is
     /// feedthrough), port-major.
     #[inline]
-    pub fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        let (dim, n) = self.sizes();
+    pub fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        self.output_for::<D, O>(c, u, y)
+    }
+
+    /// Stores `z+` (computed by `output` for the same input, else again).
+    #[inline]
+    pub fn update(&mut self, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        self.update_for::<D, O>(c, u)
+    }
+
+    /// [`ChainFilter::output`] for dimension `D2` and order `O2` (the
+    /// block's, or the run-time form's compiled for its order).
+    #[inline(always)]
+    fn output_for<D2: Dim, O2: Dim>(
+        &mut self,
+        _: &Cycle,
+        u: &Inputs<'_>,
+        y: &mut Outputs<'_>,
+    ) -> Result<(), Fault> {
+        let (dim, n) = (size::<D2>(self.initial.len()), size::<O2>(self.order));
         let u = &u.get(0)[..dim];
-        self.step_into(u);
+        steps::<D2, O2>(&self.z, &self.coeff, self.gain, self.dt, u, &mut self.next);
         copy_values(&mut self.next_for[..dim], u);
         self.next_valid = true;
         // the outputs are port-major (derivative j of component i at
@@ -181,14 +186,14 @@ impl<D: Dim, O: Dim> ChainFilter<D, O> {
         Ok(())
     }
 
-    /// Stores `z+` (computed by `output` for the same input, else again).
-    #[inline]
-    pub fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        let (dim, _) = self.sizes();
+    /// [`ChainFilter::update`] for dimension `D2` and order `O2`.
+    #[inline(always)]
+    fn update_for<D2: Dim, O2: Dim>(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        let dim = size::<D2>(self.initial.len());
         let u = &u.get(0)[..dim];
         // the outputs of this cycle already computed z+ (for this input)
         if !(self.next_valid && self.next_for[..dim] == *u) {
-            self.step_into(u);
+            steps::<D2, O2>(&self.z, &self.coeff, self.gain, self.dt, u, &mut self.next);
         }
         std::mem::swap(&mut self.z, &mut self.next);
         self.next_valid = false;
@@ -220,7 +225,14 @@ impl<D: Dim, O: Dim> FromPrepared<ChainFilter> for ChainFilter<D, O> {
 /// `z+` of every component (dimension `D`, order `O`, constants when
 /// fixed) for input `u`, into `next`.
 #[inline(always)]
-fn steps<D: Dim, O: Dim>(z: &[f64], coeff: &[f64], gain: f64, dt: f64, u: &[f64], next: &mut [f64]) {
+fn steps<D: Dim, O: Dim>(
+    z: &[f64],
+    coeff: &[f64],
+    gain: f64,
+    dt: f64,
+    u: &[f64],
+    next: &mut [f64],
+) {
     let (dim, n) = (size::<D>(u.len()), size::<O>(coeff.len()));
     let (z, next, coeff) = (&z[..n * dim], &mut next[..n * dim], &coeff[..n]);
     for (i, &ui) in u[..dim].iter().enumerate() {
@@ -292,7 +304,10 @@ impl Block for ChainFilter {
         self.z = vec![0.0; n * self.initial.len()];
         self.next = self.z.clone();
         self.next_for = vec![0.0; self.initial.len()];
-        self.kernel = crate::by_size!(n, |O| Kernel(steps::<Dyn, O>));
+        self.kernel = crate::by_size!(n, |O| Kernel(
+            Self::output_for::<Dyn, O>,
+            Self::update_for::<Dyn, O>
+        ));
         self.reset();
         Ok(())
     }
@@ -300,7 +315,15 @@ impl Block for ChainFilter {
         let (dim, n) = (self.initial.len(), self.order);
         Some(format!("<{}, {}>", dims::fixed(dim), dims::fixed(n)))
     }
-    crate::blocks::cycle_methods!();
+    fn reset(&mut self) {
+        Self::reset(self)
+    }
+    fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        (self.kernel.0)(self, c, u, y)
+    }
+    fn update(&mut self, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        (self.kernel.1)(self, c, u)
+    }
 }
 
 crate::register_block!(

@@ -91,6 +91,7 @@ impl Block for GaussianNoise {
         self.rng = GaussianRng::new(self.seed);
         self.draw();
     }
+    #[inline]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let y = y.get_mut(0);
         for ((y, u), z) in y.iter_mut().zip(u.get(0)).zip(&self.current) {
@@ -102,6 +103,7 @@ impl Block for GaussianNoise {
         }
         Ok(())
     }
+    #[inline]
     fn update(&mut self, _: &Cycle, _: &Inputs<'_>) -> Result<(), Fault> {
         self.draw();
         Ok(())

@@ -79,10 +79,12 @@ impl Block for Delay {
         self.state.clear();
         self.state.extend_from_slice(&self.initial);
     }
+    #[inline]
     fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         copy_values(y.get_mut(0), &self.state);
         Ok(())
     }
+    #[inline]
     fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         copy_values(&mut self.state, u.get(0));
         Ok(())

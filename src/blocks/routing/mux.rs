@@ -72,6 +72,7 @@ impl Block for Mux {
     fn has_state(&self) -> bool {
         false
     }
+    #[inline]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let y = y.get_mut(0);
         let mut at = 0;

@@ -65,6 +65,7 @@ impl Block for Select {
     fn has_state(&self) -> bool {
         false
     }
+    #[inline]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let u = u.get(0);
         for (y, &i) in y.get_mut(0).iter_mut().zip(&self.indices) {

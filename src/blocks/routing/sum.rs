@@ -70,6 +70,7 @@ impl Block for Sum {
     fn has_state(&self) -> bool {
         false
     }
+    #[inline]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let y = y.get_mut(0);
         if let [y] = y {

@@ -75,6 +75,7 @@ impl Block for Ramp {
     fn has_state(&self) -> bool {
         false
     }
+    #[inline]
     fn output(&mut self, c: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         for (i, r) in self.rate.iter().enumerate() {
             write_jet(y, i, [self.offset(i) + r * c.t, *r, 0.0, 0.0]);

@@ -162,6 +162,7 @@ impl Block for TanhSine {
     fn has_state(&self) -> bool {
         false
     }
+    #[inline]
     fn output(&mut self, c: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         write_jet(y, 0, self.jet_with(&self.derived, c.t));
         Ok(())
