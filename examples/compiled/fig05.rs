@@ -43,7 +43,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 3)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::dims::Const<3>>".into()),
             },
             BlockLayout {
                 name: "filter".into(),
@@ -63,7 +63,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 1)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::dims::Const<1>, fpiac::dims::Const<1>>".into()),
             },
             BlockLayout {
                 name: "kinematic_q3".into(),
@@ -73,7 +73,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 1)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::dims::Const<1>, fpiac::dims::Const<2>>".into()),
             },
             BlockLayout {
                 name: "prescribed".into(),
@@ -143,7 +143,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 1)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::dims::Const<2>, fpiac::dims::Const<1>>".into()),
             },
             BlockLayout {
                 name: "tracking_error_q3".into(),
@@ -153,7 +153,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 1)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::dims::Const<2>, fpiac::dims::Const<1>>".into()),
             },
         ],
         order: vec![0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 10, 12, 13],
@@ -169,13 +169,13 @@ pub struct Compiled {
     /// `plant`
     b1: fpiac::blocks::Plant,
     /// `noise`
-    b2: fpiac::blocks::GaussianNoise,
+    b2: fpiac::blocks::GaussianNoise<fpiac::dims::Const<3>>,
     /// `filter`
     b3: fpiac::blocks::ChainFilter<fpiac::dims::Const<3>, fpiac::dims::Const<3>>,
     /// `kinematic_q1`
-    b4: fpiac::blocks::Kinematic,
+    b4: fpiac::blocks::Kinematic<fpiac::dims::Const<1>, fpiac::dims::Const<1>>,
     /// `kinematic_q3`
-    b5: fpiac::blocks::Kinematic,
+    b5: fpiac::blocks::Kinematic<fpiac::dims::Const<1>, fpiac::dims::Const<2>>,
     /// `prescribed`
     b6: fpiac::blocks::Mux,
     /// `desired`
@@ -189,9 +189,9 @@ pub struct Compiled {
     /// `delay`
     b11: fpiac::blocks::Delay,
     /// `tracking_error_qd1`
-    b12: fpiac::blocks::Sum,
+    b12: fpiac::blocks::Sum<fpiac::dims::Const<2>, fpiac::dims::Const<1>>,
     /// `tracking_error_q3`
-    b13: fpiac::blocks::Sum,
+    b13: fpiac::blocks::Sum<fpiac::dims::Const<2>, fpiac::dims::Const<1>>,
 }
 
 impl Compiled {
@@ -202,18 +202,18 @@ impl Compiled {
         Ok(Compiled {
             b0: fpiac::codegen::take(sim, 0)?,
             b1: fpiac::codegen::take(sim, 1)?,
-            b2: fpiac::codegen::take(sim, 2)?,
+            b2: <fpiac::blocks::GaussianNoise<fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::GaussianNoise>>::from_prepared(fpiac::codegen::take(sim, 2)?)?,
             b3: <fpiac::blocks::ChainFilter<fpiac::dims::Const<3>, fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::ChainFilter>>::from_prepared(fpiac::codegen::take(sim, 3)?)?,
-            b4: fpiac::codegen::take(sim, 4)?,
-            b5: fpiac::codegen::take(sim, 5)?,
+            b4: <fpiac::blocks::Kinematic<fpiac::dims::Const<1>, fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::Kinematic>>::from_prepared(fpiac::codegen::take(sim, 4)?)?,
+            b5: <fpiac::blocks::Kinematic<fpiac::dims::Const<1>, fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::Kinematic>>::from_prepared(fpiac::codegen::take(sim, 5)?)?,
             b6: fpiac::codegen::take(sim, 6)?,
             b7: fpiac::codegen::take(sim, 7)?,
             b8: fpiac::codegen::take(sim, 8)?,
             b9: fpiac::codegen::take(sim, 9)?,
             b10: <fpiac::blocks::AbstractRotation<fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::AbstractRotation>>::from_prepared(fpiac::codegen::take(sim, 10)?)?,
             b11: fpiac::codegen::take(sim, 11)?,
-            b12: fpiac::codegen::take(sim, 12)?,
-            b13: fpiac::codegen::take(sim, 13)?,
+            b12: <fpiac::blocks::Sum<fpiac::dims::Const<2>, fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::Sum>>::from_prepared(fpiac::codegen::take(sim, 12)?)?,
+            b13: <fpiac::blocks::Sum<fpiac::dims::Const<2>, fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::Sum>>::from_prepared(fpiac::codegen::take(sim, 13)?)?,
         })
     }
 }

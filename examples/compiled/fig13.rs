@@ -43,7 +43,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 2)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::dims::Const<2>>".into()),
             },
             BlockLayout {
                 name: "filter".into(),
@@ -63,7 +63,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 1)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::dims::Const<1>, fpiac::dims::Const<3>>".into()),
             },
             BlockLayout {
                 name: "desired".into(),
@@ -113,7 +113,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 1)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::dims::Const<2>, fpiac::dims::Const<1>>".into()),
             },
         ],
         order: vec![0, 1, 2, 3, 4, 5, 6, 8, 7, 9],
@@ -129,11 +129,11 @@ pub struct Compiled {
     /// `plant`
     b1: fpiac::blocks::Plant,
     /// `noise`
-    b2: fpiac::blocks::GaussianNoise,
+    b2: fpiac::blocks::GaussianNoise<fpiac::dims::Const<2>>,
     /// `filter`
     b3: fpiac::blocks::ChainFilter<fpiac::dims::Const<2>, fpiac::dims::Const<4>>,
     /// `kinematic`
-    b4: fpiac::blocks::Kinematic,
+    b4: fpiac::blocks::Kinematic<fpiac::dims::Const<1>, fpiac::dims::Const<3>>,
     /// `desired`
     b5: fpiac::blocks::AffineModel,
     /// `response`
@@ -143,7 +143,7 @@ pub struct Compiled {
     /// `delay`
     b8: fpiac::blocks::Delay,
     /// `tracking_error`
-    b9: fpiac::blocks::Sum,
+    b9: fpiac::blocks::Sum<fpiac::dims::Const<2>, fpiac::dims::Const<1>>,
 }
 
 impl Compiled {
@@ -154,14 +154,14 @@ impl Compiled {
         Ok(Compiled {
             b0: fpiac::codegen::take(sim, 0)?,
             b1: fpiac::codegen::take(sim, 1)?,
-            b2: fpiac::codegen::take(sim, 2)?,
+            b2: <fpiac::blocks::GaussianNoise<fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::GaussianNoise>>::from_prepared(fpiac::codegen::take(sim, 2)?)?,
             b3: <fpiac::blocks::ChainFilter<fpiac::dims::Const<2>, fpiac::dims::Const<4>> as FromPrepared<fpiac::blocks::ChainFilter>>::from_prepared(fpiac::codegen::take(sim, 3)?)?,
-            b4: fpiac::codegen::take(sim, 4)?,
+            b4: <fpiac::blocks::Kinematic<fpiac::dims::Const<1>, fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::Kinematic>>::from_prepared(fpiac::codegen::take(sim, 4)?)?,
             b5: fpiac::codegen::take(sim, 5)?,
             b6: fpiac::codegen::take(sim, 6)?,
             b7: <fpiac::blocks::AbstractRotation<fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::AbstractRotation>>::from_prepared(fpiac::codegen::take(sim, 7)?)?,
             b8: fpiac::codegen::take(sim, 8)?,
-            b9: fpiac::codegen::take(sim, 9)?,
+            b9: <fpiac::blocks::Sum<fpiac::dims::Const<2>, fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::Sum>>::from_prepared(fpiac::codegen::take(sim, 9)?)?,
         })
     }
 }

@@ -82,7 +82,6 @@ fn default_position() -> Kind {
     Kind::Position
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::copy_values;

@@ -98,6 +98,7 @@ pub struct Inputs<'a> {
 
 impl<'a> Inputs<'a> {
     /// A view of `buf` split at `ranges` (`(start, end)` per port).
+    #[inline]
     pub fn new(buf: &'a [f64], ranges: &'a [(usize, usize)]) -> Self {
         Inputs {
             lo: buf,
@@ -113,6 +114,7 @@ impl<'a> Inputs<'a> {
     /// block writes its outputs into the gap between the pieces. Every range
     /// must lie in one piece: [`Inputs::get`] panics on a range that
     /// straddles the gap or runs past a piece.
+    #[inline]
     pub fn split(
         lo: &'a [f64],
         hi: &'a [f64],
@@ -159,6 +161,7 @@ pub struct Outputs<'a> {
 
 impl<'a> Outputs<'a> {
     /// A view of `buf` split at `ranges` (`(start, end)` per port).
+    #[inline]
     pub fn new(buf: &'a mut [f64], ranges: &'a [(usize, usize)]) -> Self {
         Outputs { buf, ranges }
     }

@@ -2,11 +2,14 @@
 //! derivative (Eqs. 9a, 9b, 16).
 
 use crate::blocks::copy_values;
+use crate::dims::{self, size};
 use crate::engine::{
-    Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
-    Setup, Signal,
+    Block, Cycle, Fault, FromPrepared, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem,
+    PortProblem, Setup, Signal,
 };
+use nalgebra::{Dim, Dyn};
 use serde::{Deserialize, Serialize};
+use std::marker::PhantomData;
 
 /// The signal that the prescribed error dynamics act on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -69,9 +72,13 @@ impl Base {
 ///   dimension `n`), feedthrough.
 /// - State: `e_int` (one per component; only for base `Integral`), updated
 ///   after the output.
+///
+/// `D` (the dimension `n`) and `T` (the number of error terms) are `Dyn` in
+/// the engine; a compiled graph fixes them
+/// (`Kinematic<Const<1>, Const<3>>`, made by [`FromPrepared`]).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Kinematic {
+pub struct Kinematic<D: Dim = Dyn, T: Dim = Dyn> {
     /// The poles `lambda_i` (1/s).
     pub poles: Vec<f64>,
     /// The base signal of the prescribed dynamics.
@@ -93,6 +100,11 @@ pub struct Kinematic {
     top: usize,
     #[serde(skip)]
     dt: f64,
+    /// The dimension `n` of the signals.
+    #[serde(skip)]
+    dim: usize,
+    #[serde(skip)]
+    sizes: PhantomData<(D, T)>,
 }
 
 /// Name of derivative `j` of a signal, with `prefix` (`""` or `"nominal_"`).
@@ -117,6 +129,8 @@ impl Kinematic {
             terms: Vec::new(),
             top: 0,
             dt: 0.0,
+            dim: 0,
+            sizes: PhantomData,
         }
     }
 
@@ -138,7 +152,9 @@ impl Kinematic {
             Base::Integral,
         )
     }
+}
 
+impl<D: Dim, T: Dim> Kinematic<D, T> {
     /// The order `r = b + m` of the prescribed derivative (may be out of the
     /// valid range 1..=3 for invalid parameters).
     pub fn order(&self) -> i32 {
@@ -262,6 +278,7 @@ impl Block for Kinematic {
         }
         let n = setup.inputs.first().map_or(0, |s| s.dim);
         self.dt = setup.dt;
+        self.dim = n;
         let coeff = self.coefficients();
         let (b, j0, nc) = (self.base.order(), self.lowest(), self.nominal_count());
         self.top = nc - 1;
@@ -282,20 +299,44 @@ impl Block for Kinematic {
         self.reset();
         Ok(())
     }
+    fn type_args(&self) -> Option<String> {
+        let (n, t) = (self.dim, self.terms.len());
+        Some(format!("<{}, {}>", dims::fixed(n), dims::fixed(t)))
+    }
     fn reset(&mut self) {
-        self.e_int.fill(0.0);
+        Self::reset(self)
     }
     #[inline]
-    fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+    fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        Self::output(self, c, u, y)
+    }
+    #[inline]
+    fn update(&mut self, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        Self::update(self, c, u)
+    }
+}
+
+impl<D: Dim, T: Dim> Kinematic<D, T> {
+    /// Restores the initial state: `e_int = 0`.
+    #[inline]
+    pub fn reset(&mut self) {
+        self.e_int.fill(0.0);
+    }
+
+    /// `desired` of this cycle (Eq. 9a, 9b or 16 by the block's base and
+    /// poles).
+    #[inline]
+    pub fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         // per component: acc = nominal^(r), then += c_i e^(b+i) in order of i
-        let y = y.get_mut(0);
+        let terms = &self.terms[..size::<T>(self.terms.len())];
+        let y = &mut y.get_mut(0)[..size::<D>(self.dim)];
         if let [d] = y {
             // one component (the paper's instances): one accumulator
             let mut acc = u.get(self.top)[0];
             if let Some(c) = self.integral {
                 acc += c * self.e_int[0];
             }
-            for &(c, n, m) in &self.terms {
+            for &(c, n, m) in terms {
                 acc += c * (u.get(n)[0] - u.get(m)[0]);
             }
             *d = acc;
@@ -307,23 +348,44 @@ impl Block for Kinematic {
                 *d += c * e;
             }
         }
-        for &(c, n, m) in &self.terms {
+        for &(c, n, m) in terms {
             for (d, (qn, q)) in y.iter_mut().zip(u.get(n).iter().zip(u.get(m))) {
                 *d += c * (qn - q);
             }
         }
         Ok(())
     }
+
+    /// Integrates the error (base `Integral`): `e_int += dt (q_N - q)`.
     #[inline]
-    fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+    pub fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         if self.base == Base::Integral {
             // j0 = 0: input 0 is nominal_q, input nominal_count() is q
-            let (qn, q) = (u.get(0), u.get(self.nominal_count()));
-            for (k, e) in self.e_int.iter_mut().enumerate() {
+            let n = size::<D>(self.dim);
+            let (qn, q) = (&u.get(0)[..n], &u.get(self.nominal_count())[..n]);
+            for (k, e) in self.e_int[..n].iter_mut().enumerate() {
                 *e += self.dt * (qn[k] - q[k]);
             }
         }
         Ok(())
+    }
+}
+
+impl<D: Dim, T: Dim> FromPrepared<Kinematic> for Kinematic<D, T> {
+    fn from_prepared(b: Kinematic) -> Result<Self, String> {
+        dims::check::<D>("the dimension", b.dim)?;
+        dims::check::<T>("the number of error terms", b.terms.len())?;
+        Ok(Kinematic {
+            poles: b.poles,
+            base: b.base,
+            e_int: b.e_int,
+            integral: b.integral,
+            terms: b.terms,
+            top: b.top,
+            dt: b.dt,
+            dim: b.dim,
+            sizes: PhantomData,
+        })
     }
 }
 

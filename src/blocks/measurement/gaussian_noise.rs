@@ -1,12 +1,15 @@
 //! `GaussianNoise`: additive measurement noise.
 
 use crate::blocks::check_finite;
+use crate::dims::{self, size};
 use crate::engine::{
-    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Setup,
-    Signal,
+    Block, Cycle, Fault, FromPrepared, InputPort, Inputs, OutputPort, Outputs, ParamProblem,
+    PortProblem, Setup, Signal,
 };
 use crate::rng::GaussianRng;
+use nalgebra::{Dim, Dyn};
 use serde::{Deserialize, Serialize};
+use std::marker::PhantomData;
 
 /// Additive Gaussian noise (SPEC §4.2): `y = u + N(0, sigma^2)`, one
 /// independent deviate per component per cycle, drawn component by
@@ -18,9 +21,12 @@ use serde::{Deserialize, Serialize};
 /// - State: the generator and the deviates of the current cycle, drawn in
 ///   the previous update (so that `output` leaves the state alone);
 ///   reseeded on reset.
+///
+/// `D` (the dimension of `u`) is `Dyn` in the engine; a compiled graph
+/// fixes it (`GaussianNoise<Const<2>>`, made by [`FromPrepared`]).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct GaussianNoise {
+pub struct GaussianNoise<D: Dim = Dyn> {
     /// Standard deviation.
     pub sigma: f64,
     /// Seed of the generator.
@@ -30,6 +36,8 @@ pub struct GaussianNoise {
     rng: GaussianRng,
     #[serde(skip)]
     current: Vec<f64>,
+    #[serde(skip)]
+    sizes: PhantomData<D>,
 }
 
 fn default_seed() -> u64 {
@@ -48,13 +56,17 @@ impl GaussianNoise {
             seed,
             rng: GaussianRng::new(seed),
             current: Vec::new(),
+            sizes: PhantomData,
         }
     }
 }
 
-impl GaussianNoise {
+impl<D: Dim> GaussianNoise<D> {
+    /// The deviates of the next cycle, component by component.
+    #[inline]
     fn draw(&mut self) {
-        for z in &mut self.current {
+        let n = size::<D>(self.current.len());
+        for z in &mut self.current[..n] {
             *z = self.rng.normal();
         }
     }
@@ -87,14 +99,36 @@ impl Block for GaussianNoise {
         self.reset();
         Ok(())
     }
+    fn type_args(&self) -> Option<String> {
+        Some(format!("<{}>", dims::fixed(self.current.len())))
+    }
     fn reset(&mut self) {
+        Self::reset(self)
+    }
+    #[inline]
+    fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        Self::output(self, c, u, y)
+    }
+    #[inline]
+    fn update(&mut self, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        Self::update(self, c, u)
+    }
+}
+
+impl<D: Dim> GaussianNoise<D> {
+    /// Reseeds the generator and draws the deviates of cycle 0.
+    #[inline]
+    pub fn reset(&mut self) {
         self.rng = GaussianRng::new(self.seed);
         self.draw();
     }
+
+    /// `y = u + sigma z` with this cycle's deviates `z`.
     #[inline]
-    fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        let y = y.get_mut(0);
-        for ((y, u), z) in y.iter_mut().zip(u.get(0)).zip(&self.current) {
+    pub fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        let n = size::<D>(self.current.len());
+        let y = &mut y.get_mut(0)[..n];
+        for ((y, u), z) in y.iter_mut().zip(&u.get(0)[..n]).zip(&self.current[..n]) {
             *y = if self.sigma == 0.0 {
                 *u
             } else {
@@ -103,10 +137,25 @@ impl Block for GaussianNoise {
         }
         Ok(())
     }
+
+    /// Draws the deviates of the next cycle.
     #[inline]
-    fn update(&mut self, _: &Cycle, _: &Inputs<'_>) -> Result<(), Fault> {
+    pub fn update(&mut self, _: &Cycle, _: &Inputs<'_>) -> Result<(), Fault> {
         self.draw();
         Ok(())
+    }
+}
+
+impl<D: Dim> FromPrepared<GaussianNoise> for GaussianNoise<D> {
+    fn from_prepared(b: GaussianNoise) -> Result<Self, String> {
+        dims::check::<D>("the dimension", b.current.len())?;
+        Ok(GaussianNoise {
+            sigma: b.sigma,
+            seed: b.seed,
+            rng: b.rng,
+            current: b.current,
+            sizes: PhantomData,
+        })
     }
 }
 

@@ -1,10 +1,13 @@
 //! `Sum`: signed sum of several inputs.
 
+use crate::dims::{self, size};
 use crate::engine::{
-    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Setup,
-    Signal,
+    Block, Cycle, Fault, FromPrepared, InputPort, Inputs, OutputPort, Outputs, ParamProblem,
+    PortProblem, Setup, Signal,
 };
+use nalgebra::{Dim, Dyn};
 use serde::{Deserialize, Serialize};
+use std::marker::PhantomData;
 
 /// Sum (SPEC §4.8): `y = sum_i signs[i] * u_i`. The inputs must share one
 /// dimension and one kind.
@@ -12,17 +15,30 @@ use serde::{Deserialize, Serialize};
 /// - Parameters: `signs` (one factor per input, usually `1.0` or `-1.0`).
 /// - Inputs: `u0`, `u1`, ... Outputs: `y` (type of the inputs, feedthrough).
 /// - State: none.
+///
+/// `N` (the number of inputs) and `D` (their dimension) are `Dyn` in the
+/// engine; a compiled graph fixes them (`Sum<Const<2>, Const<1>>`, made by
+/// [`FromPrepared`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Sum {
+pub struct Sum<N: Dim = Dyn, D: Dim = Dyn> {
     /// Factor of each input.
     pub signs: Vec<f64>,
+    /// The dimension of the inputs.
+    #[serde(skip)]
+    dim: usize,
+    #[serde(skip)]
+    sizes: PhantomData<(N, D)>,
 }
 
 impl Sum {
     /// A sum with the given factors.
     pub fn new(signs: Vec<f64>) -> Self {
-        Sum { signs }
+        Sum {
+            signs,
+            dim: 0,
+            sizes: PhantomData,
+        }
     }
 }
 
@@ -63,32 +79,68 @@ impl Block for Sum {
         }
         p
     }
-    fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
+    fn prepare(&mut self, setup: &Setup<'_>) -> Result<(), String> {
+        self.dim = setup.inputs.first().map_or(0, |s| s.dim);
         Ok(())
     }
-    fn reset(&mut self) {}
     fn has_state(&self) -> bool {
         false
     }
+    fn type_args(&self) -> Option<String> {
+        let n = self.signs.len();
+        Some(format!("<{}, {}>", dims::fixed(n), dims::fixed(self.dim)))
+    }
+    fn reset(&mut self) {}
     #[inline]
-    fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        let y = y.get_mut(0);
+    fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        Self::output(self, c, u, y)
+    }
+}
+
+impl<N: Dim, D: Dim> Sum<N, D> {
+    /// No state: nothing to restore.
+    #[inline]
+    pub fn reset(&mut self) {}
+
+    /// No state: nothing to advance.
+    #[inline]
+    pub fn update(&mut self, _: &Cycle, _: &Inputs<'_>) -> Result<(), Fault> {
+        Ok(())
+    }
+
+    /// `y = sum_i signs[i] u_i`.
+    #[inline]
+    pub fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        let signs = &self.signs[..size::<N>(self.signs.len())];
+        let y = &mut y.get_mut(0)[..size::<D>(self.dim)];
         if let [y] = y {
             // scalar signals (the common case): one accumulator
             let mut acc = 0.0;
-            for (i, s) in self.signs.iter().enumerate() {
+            for (i, s) in signs.iter().enumerate() {
                 acc += s * u.get(i)[0];
             }
             *y = acc;
             return Ok(());
         }
         y.fill(0.0);
-        for (i, s) in self.signs.iter().enumerate() {
+        for (i, s) in signs.iter().enumerate() {
             for (y, u) in y.iter_mut().zip(u.get(i)) {
                 *y += s * u;
             }
         }
         Ok(())
+    }
+}
+
+impl<N: Dim, D: Dim> FromPrepared<Sum> for Sum<N, D> {
+    fn from_prepared(b: Sum) -> Result<Self, String> {
+        dims::check::<N>("the number of inputs", b.signs.len())?;
+        dims::check::<D>("the dimension", b.dim)?;
+        Ok(Sum {
+            signs: b.signs,
+            dim: b.dim,
+            sizes: PhantomData,
+        })
     }
 }
 
