@@ -10,29 +10,18 @@
 //!
 //! It also times Fig. 13 against its compiled form (the same blocks without
 //! the engine, `examples/compiled/fig13.rs`, `fpiac compile`; the compiled
-//! forms against the fused loops are `benches/compiled.rs`), the hand-fused
-//! loop cut into ideal blocks
-//! run by the engine (`common/ideal_fig13.rs`, `common/ideal_fig05.rs`)
-//! against the fused loop, and each block's marginal cost in the graph.
+//! forms against the fused loops are `benches/compiled.rs`), and each
+//! block's marginal cost in the graph.
 //!
 //! `cargo bench --bench ratio` (`FPIAC_PERF_DOCS=1` writes docs/perf/ratio.csv:
-//! rows Fig. 13, Fig. 5, then Fig. 13 graph / compiled, Fig. 13
-//! ideal blocks in the engine, called statically and inlined, and the same
-//! three for Fig. 5, each against the hand-fused loop, in the same three
-//! columns;
-//! marginal.csv: one row per Fig. 13 block in graph order)
+//! rows Fig. 13, Fig. 5, then Fig. 13 graph / compiled, in the same three
+//! columns; marginal.csv: one row per Fig. 13 block in graph order)
 
 #[path = "common/fused.rs"]
 mod fused;
-#[path = "common/ideal_fig05.rs"]
-mod ideal_fig05;
-#[path = "common/ideal_fig13.rs"]
-mod ideal_fig13;
 #[rustfmt::skip]
 #[path = "../examples/compiled/fig13.rs"]
 mod compiled_fig13;
-#[path = "common/static_step.rs"]
-mod static_step;
 #[path = "common/timing.rs"]
 mod timing;
 
@@ -98,8 +87,6 @@ impl Workload for Compiled13 {
         self.0.run_kernel(&mut self.1).unwrap();
     }
 }
-sink_workload!(impl<C: static_step::Call> for ideal_fig13::StaticIdeal<C>);
-sink_workload!(impl<C: static_step::Call> for ideal_fig05::StaticIdeal05<C>);
 
 /// One run of `w` (s).
 fn time(w: &mut impl Workload) -> f64 {
@@ -203,80 +190,19 @@ fn main() {
         t[0], t[1], t[2]
     );
     rows.push(t);
-    // the floor of a graph of dynamically dispatched blocks: the fused
-    // loops' own stages as blocks, run by the engine, called statically
-    // and inlined, each against its fused loop
-    let mut floor = |label: &str, t: Vec<f64>| {
-        println!(
-            "{label:36} {:7.1} ns/cycle, hand-fused {:7.1} ns/cycle: {:.3}",
-            t[0], t[1], t[2]
-        );
-        rows.push(t);
-    };
-    let mut ideal13 = ideal_fig13::ideal_fig13().build().unwrap();
-    ideal13.set_recording(false);
-    floor(
-        "fig13 ideal blocks in the engine",
-        against(&mut ideal13, &mut f13),
-    );
-    floor(
-        "fig13 ideal blocks called statically",
-        against(
-            &mut ideal_fig13::StaticIdeal::<static_step::Called>::new(),
-            &mut f13,
-        ),
-    );
-    floor(
-        "fig13 ideal blocks inlined",
-        against(
-            &mut ideal_fig13::StaticIdeal::<static_step::Inlined>::new(),
-            &mut f13,
-        ),
-    );
-    let mut ideal05 = ideal_fig05::ideal_fig05().build().unwrap();
-    ideal05.set_recording(false);
-    floor(
-        "fig05 ideal blocks in the engine",
-        against(&mut ideal05, &mut f05),
-    );
-    floor(
-        "fig05 ideal blocks called statically",
-        against(
-            &mut ideal_fig05::StaticIdeal05::<static_step::Called>::new(),
-            &mut f05,
-        ),
-    );
-    floor(
-        "fig05 ideal blocks inlined",
-        against(
-            &mut ideal_fig05::StaticIdeal05::<static_step::Inlined>::new(),
-            &mut f05,
-        ),
-    );
     // each block's cost in context: the graph with a second copy of the
-    // block (same inputs, outputs unused) minus the graph, for the figure's
-    // graph and for the ideal blocks
-    println!("fig13, marginal cost of each block (a copy added; logging off), graph / ideal:");
+    // block (same inputs, outputs unused) minus the graph
+    println!("fig13, marginal cost of each block (a copy added; logging off):");
     let path = format!(
         "{}/graphs/fig13_springs_affine.ron",
         env!("CARGO_MANIFEST_DIR")
     );
-    let real = marginal_costs(&Graph::load(&path).unwrap());
-    let ideal = marginal_costs(&ideal_fig13::ideal_fig13());
     let mut marginal = Vec::new();
-    for (name, ns) in &real {
-        let i = ideal
-            .iter()
-            .find(|(n, _)| n == name)
-            .map_or(f64::NAN, |(_, v)| *v);
-        println!("  {name:15} {ns:6.1} / {i:6.1} ns/cycle");
-        marginal.push(vec![*ns, i]);
+    for (name, ns) in marginal_costs(&Graph::load(&path).unwrap()) {
+        println!("  {name:15} {ns:6.1} ns/cycle");
+        marginal.push(vec![ns]);
     }
-    timing::write_csv(
-        "marginal.csv",
-        "fig13_block_ns_per_cycle,ideal_block_ns_per_cycle",
-        &marginal,
-    );
+    timing::write_csv("marginal.csv", "fig13_block_ns_per_cycle", &marginal);
     let rate = 1e9 / g13;
     println!(
         "fig13 logging off: {:.3} M cycles/s (target >= 1 M: {})",

@@ -8,9 +8,8 @@
 //! ```
 //!
 //! Arguments: `fig13`, `fig05` or a graph file (`graph` only), `graph`,
-//! `compiled` (the modules of `examples/compiled/`, fig13 or fig05),
-//! `fused` or `ideal` (`fig13` or `fig05`: the fused loop's stages as blocks
-//! in the engine, `benches/common/ideal_fig*.rs`), the number of rounds
+//! `compiled` (the modules of `examples/compiled/`, fig13 or fig05) or
+//! `fused` (`fig13` or `fig05`), the number of rounds
 //! (default 1; each round is one full run).
 //! Prints the time per cycle.
 
@@ -22,12 +21,6 @@ mod compiled_fig05;
 mod compiled_fig13;
 #[path = "../benches/common/fused.rs"]
 mod fused;
-#[path = "../benches/common/ideal_fig05.rs"]
-mod ideal_fig05;
-#[path = "../benches/common/ideal_fig13.rs"]
-mod ideal_fig13;
-#[path = "../benches/common/static_step.rs"]
-mod static_step;
 
 use fpiac::engine::Graph;
 
@@ -45,14 +38,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     };
     match what {
-        "graph" | "ideal" => {
-            let mut sim = if what == "ideal" && figure == "fig05" {
-                ideal_fig05::ideal_fig05().build()?
-            } else if what == "ideal" {
-                ideal_fig13::ideal_fig13().build()?
-            } else {
-                Graph::load(file)?.build()?
-            };
+        "graph" => {
+            let mut sim = Graph::load(file)?.build()?;
             sim.set_recording(false);
             let t = std::time::Instant::now();
             for _ in 0..rounds {
@@ -103,7 +90,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         other => {
             return Err(
-                format!("unknown workload `{other}` (graph, compiled, fused or ideal)").into(),
+                format!("unknown workload `{other}` (graph, compiled or fused)").into(),
             );
         }
     }

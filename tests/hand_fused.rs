@@ -3,18 +3,10 @@
 //! for, over the full run: every recorded column, every cycle, within
 //! `|fused - graph| <= 1e-12 * max(1, |graph|)` (relative above 1, absolute
 //! below). In practice they agree to the bit: the baselines perform the
-//! same floating-point operations in the same order. So does the fused loop cut into
-//! ideal blocks and run by the engine (`benches/common/ideal_fig13.rs`,
-//! `benches/common/ideal_fig05.rs`).
+//! same floating-point operations in the same order.
 
 #[path = "../benches/common/fused.rs"]
 mod fused;
-#[path = "../benches/common/ideal_fig05.rs"]
-mod ideal_fig05;
-#[path = "../benches/common/ideal_fig13.rs"]
-mod ideal_fig13;
-#[path = "../benches/common/static_step.rs"]
-mod static_step;
 
 use fpiac::engine::Graph;
 
@@ -68,68 +60,4 @@ fn fig05_hand_fused_matches_the_graph() {
         &fused::FIG05_COLUMNS,
         &rows,
     );
-}
-
-#[test]
-fn fig13_ideal_blocks_in_the_engine_match_the_hand_fused_loop() {
-    let mut f = fused::Fig13::new();
-    let mut rows = Vec::new();
-    f.run(|r| rows.push(*r)).unwrap();
-    compare_with(
-        "ideal_fig13",
-        ideal_fig13::ideal_fig13(),
-        &fused::FIG13_COLUMNS,
-        &rows,
-    );
-}
-
-#[test]
-fn fig13_ideal_blocks_without_the_engine_match_the_engine() {
-    fn check<C: static_step::Call>() {
-        let mut s = ideal_fig13::StaticIdeal::<C>::new();
-        let mut rows = Vec::new();
-        s.run(|r| rows.push(*r)).unwrap();
-        compare_with(
-            "ideal_fig13",
-            ideal_fig13::ideal_fig13(),
-            &ideal_fig13::IDEAL_COLUMNS,
-            &rows,
-        );
-        s.reset();
-        let mut again = Vec::new();
-        s.run(|r| again.push(*r)).unwrap();
-        assert_eq!(rows, again);
-    }
-    check::<static_step::Inlined>();
-    check::<static_step::Called>();
-}
-
-#[test]
-fn fig05_ideal_blocks_in_the_engine_match_the_hand_fused_loop() {
-    let mut f = fused::Fig05::new();
-    let mut rows = Vec::new();
-    f.run(|r| rows.push(*r)).unwrap();
-    compare_with(
-        "ideal_fig05",
-        ideal_fig05::ideal_fig05(),
-        &fused::FIG05_COLUMNS,
-        &rows,
-    );
-}
-
-#[test]
-fn fig05_ideal_blocks_without_the_engine_match_the_engine() {
-    fn check<C: static_step::Call>() {
-        let mut s = ideal_fig05::StaticIdeal05::<C>::new();
-        let mut rows = Vec::new();
-        s.run(|r| rows.push(*r)).unwrap();
-        compare_with(
-            "ideal_fig05",
-            ideal_fig05::ideal_fig05(),
-            &ideal_fig05::IDEAL05_COLUMNS,
-            &rows,
-        );
-    }
-    check::<static_step::Inlined>();
-    check::<static_step::Called>();
 }
