@@ -357,14 +357,14 @@ impl<D: Dim> AbstractRotation<D> {
     pub fn reset(&mut self) {}
 
     /// No state: nothing to advance.
-    #[inline]
+    #[inline(always)]
     pub fn update(&mut self, _: &Cycle, _: &Inputs<'_>) -> Result<(), Fault> {
         Ok(())
     }
 
     /// `deformed` and `angle` of this cycle (the rotation, or the
     /// pass-through when off or warming up).
-    #[inline]
+    #[inline(always)]
     pub fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         self.output_for::<D>(c, u, y)
     }

@@ -325,7 +325,7 @@ impl<D: Dim, T: Dim> Kinematic<D, T> {
 
     /// `desired` of this cycle (Eq. 9a, 9b or 16 by the block's base and
     /// poles).
-    #[inline]
+    #[inline(always)]
     pub fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         // per component: acc = nominal^(r), then += c_i e^(b+i) in order of i
         let terms = &self.terms[..size::<T>(self.terms.len())];
@@ -357,7 +357,7 @@ impl<D: Dim, T: Dim> Kinematic<D, T> {
     }
 
     /// Integrates the error (base `Integral`): `e_int += dt (q_N - q)`.
-    #[inline]
+    #[inline(always)]
     pub fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         if self.base == Base::Integral {
             // j0 = 0: input 0 is nominal_q, input nominal_count() is q

@@ -150,13 +150,13 @@ impl<D: Dim, O: Dim> ChainFilter<D, O> {
 
     /// The outputs `z+` for the input of this cycle (the block is
     /// feedthrough), port-major.
-    #[inline]
+    #[inline(always)]
     pub fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         self.output_for::<D, O>(c, u, y)
     }
 
     /// Stores `z+` (computed by `output` for the same input, else again).
-    #[inline]
+    #[inline(always)]
     pub fn update(&mut self, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         self.update_for::<D, O>(c, u)
     }

@@ -124,7 +124,7 @@ impl<D: Dim> GaussianNoise<D> {
     }
 
     /// `y = u + sigma z` with this cycle's deviates `z`.
-    #[inline]
+    #[inline(always)]
     pub fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let n = size::<D>(self.current.len());
         let y = &mut y.get_mut(0)[..n];
@@ -139,7 +139,7 @@ impl<D: Dim> GaussianNoise<D> {
     }
 
     /// Draws the deviates of the next cycle.
-    #[inline]
+    #[inline(always)]
     pub fn update(&mut self, _: &Cycle, _: &Inputs<'_>) -> Result<(), Fault> {
         self.draw();
         Ok(())

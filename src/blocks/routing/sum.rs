@@ -103,13 +103,13 @@ impl<N: Dim, D: Dim> Sum<N, D> {
     pub fn reset(&mut self) {}
 
     /// No state: nothing to advance.
-    #[inline]
+    #[inline(always)]
     pub fn update(&mut self, _: &Cycle, _: &Inputs<'_>) -> Result<(), Fault> {
         Ok(())
     }
 
     /// `y = sum_i signs[i] u_i`.
-    #[inline]
+    #[inline(always)]
     pub fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let signs = &self.signs[..size::<N>(self.signs.len())];
         let y = &mut y.get_mut(0)[..size::<D>(self.dim)];
