@@ -89,9 +89,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
         other => {
-            return Err(
-                format!("unknown workload `{other}` (graph, compiled or fused)").into(),
-            );
+            return Err(format!("unknown workload `{other}` (graph, compiled or fused)").into());
         }
     }
     Ok(())

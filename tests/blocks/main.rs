@@ -3,6 +3,7 @@
 mod deformation;
 mod dynamics;
 mod fast_paths;
+mod fixed_sizes;
 mod kinematic;
 mod measurement;
 mod plant;

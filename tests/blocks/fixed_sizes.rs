@@ -1,0 +1,168 @@
+//! The blocks generic over their sizes: the form a compiled graph holds
+//! (sizes fixed, made by `FromPrepared` from the prepared run-time block)
+//! gives the run-time form's outputs and next states bit for bit, and a
+//! prepared block of other sizes is refused with the size named.
+
+use fpiac::blocks::{AbstractRotation, ChainFilter, GaussianNoise, Kinematic, Sum};
+use fpiac::dims::{Const, Dyn};
+use fpiac::engine::{Block, Cycle, FromPrepared, Inputs, Kind, Outputs, Probe, Signal};
+
+const DT: f64 = 1e-3;
+
+/// Runs the run-time form `$engine` (in a [`Probe`], inputs of types
+/// `$types`) and its fixed form `$fixed` side by side for 40 cycles with the
+/// inputs `$input(k)` (one vector per port), comparing every output's bits
+/// in every cycle.
+macro_rules! fixed_matches {
+    ($engine:expr, $fixed:ty, $types:expr, $input:expr) => {{
+        let types: &[Signal] = $types;
+        let mut p = Probe::new($engine, types, DT).unwrap();
+        let mut f = <$fixed as FromPrepared<_>>::from_prepared(p.block.clone()).unwrap();
+        let mut in_ranges = Vec::new();
+        let mut at = 0;
+        for s in types {
+            in_ranges.push((at, at + s.dim));
+            at += s.dim;
+        }
+        let mut out_ranges = Vec::new();
+        let mut at = 0;
+        for o in p.ports() {
+            let d = o.signal.unwrap().dim;
+            out_ranges.push((at, at + d));
+            at += d;
+        }
+        let mut out = vec![0.0; at];
+        let input = $input;
+        for k in 0..40usize {
+            let u: Vec<Vec<f64>> = input(k);
+            let refs: Vec<&[f64]> = u.iter().map(Vec::as_slice).collect();
+            let flat = u.concat();
+            let c = Cycle::new(k, DT);
+            let want = p.output(&refs).unwrap().concat();
+            f.output(
+                &c,
+                &Inputs::new(&flat, &in_ranges),
+                &mut Outputs::new(&mut out, &out_ranges),
+            )
+            .unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&out), bits(&want), "cycle {k}: {out:?} vs {want:?}");
+            p.update(&refs).unwrap();
+            f.update(&c, &Inputs::new(&flat, &in_ranges)).unwrap();
+        }
+    }};
+}
+
+fn wave(k: usize, i: usize) -> f64 {
+    (0.37 * k as f64 + 1.3 * i as f64).sin() * (1.0 + i as f64)
+}
+
+#[test]
+fn a_fixed_chain_filter_is_the_run_time_one() {
+    fixed_matches!(
+        ChainFilter::new(4, 1000.0, vec![1.0, 2.5]),
+        ChainFilter<Const<2>, Const<4>>,
+        &[Signal::new(2, Kind::Position)],
+        |k| vec![vec![wave(k, 0), wave(k, 1)]]
+    );
+    // a fixed order with a run-time dimension is a form too
+    fixed_matches!(
+        ChainFilter::new(3, 500.0, vec![0.5, -1.0, 2.0]),
+        ChainFilter<Dyn, Const<3>>,
+        &[Signal::new(3, Kind::Position)],
+        |k| vec![vec![wave(k, 0), wave(k, 1), wave(k, 2)]]
+    );
+}
+
+#[test]
+fn a_fixed_rotation_is_the_run_time_one() {
+    let three = Signal::new(2, Kind::Force);
+    fixed_matches!(
+        AbstractRotation::new(1e4, 0.9),
+        AbstractRotation<Const<2>>,
+        &[three, three, three],
+        |k| vec![
+            vec![wave(k, 0), wave(k, 1)],
+            vec![wave(k + 1, 0), wave(k + 1, 1)],
+            vec![wave(k, 2), wave(k, 3)],
+        ]
+    );
+}
+
+#[test]
+fn a_fixed_kinematic_block_is_the_run_time_one() {
+    let s = |kind| Signal::new(1, kind);
+    let types = [
+        s(Kind::Position),
+        s(Kind::Velocity),
+        s(Kind::Acceleration),
+        s(Kind::Jerk),
+        s(Kind::Position),
+        s(Kind::Velocity),
+        s(Kind::Acceleration),
+    ];
+    fixed_matches!(
+        Kinematic::eq16(8.0, 2.0),
+        Kinematic<Const<1>, Const<3>>,
+        &types,
+        |k| (0..7).map(|i| vec![wave(k, i)]).collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn a_fixed_sum_and_noise_are_the_run_time_ones() {
+    let v = Signal::new(2, Kind::Position);
+    fixed_matches!(
+        Sum::new(vec![1.0, -1.0, 0.5]),
+        Sum<Const<3>, Const<2>>,
+        &[v, v, v],
+        |k| (0..3)
+            .map(|i| vec![wave(k, i), wave(k, i + 3)])
+            .collect::<Vec<_>>()
+    );
+    fixed_matches!(
+        GaussianNoise::new(1e-3, 7),
+        GaussianNoise<Const<2>>,
+        &[v],
+        |k| vec![vec![wave(k, 0), wave(k, 1)]]
+    );
+}
+
+#[test]
+fn a_block_of_other_sizes_is_refused_naming_the_size() {
+    let p = Probe::new(
+        ChainFilter::new(4, 1000.0, vec![1.0, 2.5]),
+        &[Signal::new(2, Kind::Position)],
+        DT,
+    )
+    .unwrap();
+    let e = ChainFilter::<Const<2>, Const<3>>::from_prepared(p.block.clone()).unwrap_err();
+    assert!(
+        e.contains("the order is 4 but the compiled form has 3") && e.contains("fpiac compile"),
+        "{e}"
+    );
+    let e = ChainFilter::<Const<3>, Const<4>>::from_prepared(p.block).unwrap_err();
+    assert!(e.contains("the dimension is 2"), "{e}");
+    let sum = Probe::new(
+        Sum::new(vec![1.0, -1.0]),
+        &[Signal::new(1, Kind::Scalar), Signal::new(1, Kind::Scalar)],
+        DT,
+    )
+    .unwrap();
+    let e = Sum::<Const<3>, Const<1>>::from_prepared(sum.block).unwrap_err();
+    assert!(e.contains("the number of inputs is 2"), "{e}");
+}
+
+#[test]
+fn a_prepared_block_names_the_sizes_it_compiles_to() {
+    let p = Probe::new(
+        ChainFilter::new(4, 1000.0, vec![1.0, 2.5]),
+        &[Signal::new(2, Kind::Position)],
+        DT,
+    )
+    .unwrap();
+    assert_eq!(
+        p.block.type_args().as_deref(),
+        Some("<fpiac::dims::Const<2>, fpiac::dims::Const<4>>")
+    );
+}
