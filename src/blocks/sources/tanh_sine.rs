@@ -61,6 +61,7 @@ impl PartialEq for Derived {
 }
 
 /// Derivatives 0..=3 of `tanh(u(t))` from those of `u(t)`.
+#[inline]
 pub fn tanh_jet(u: [f64; 4]) -> [f64; 4] {
     let th = u[0].tanh();
     let s = 1.0 - th * th; // sech^2
@@ -74,6 +75,7 @@ pub fn tanh_jet(u: [f64; 4]) -> [f64; 4] {
 }
 
 /// Derivatives 0..=3 of the product `f g` (Leibniz rule).
+#[inline]
 pub fn product_jet(f: [f64; 4], g: [f64; 4]) -> [f64; 4] {
     [
         f[0] * g[0],
