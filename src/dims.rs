@@ -5,7 +5,7 @@
 //! The engine holds such blocks with `Dyn` sizes; a compiled graph with the
 //! sizes of its ports ([`Block::type_args`](crate::engine::Block::type_args)).
 
-use nalgebra::Dim;
+use nalgebra::{Dim, Dyn};
 
 /// The size of dimension `D`: its constant for a fixed `D`, else `runtime`.
 #[inline(always)]
@@ -31,6 +31,43 @@ pub fn fixed(n: usize) -> String {
     format!("nalgebra::Const<{n}>")
 }
 
+/// The size a kernel runs with, chosen once (in a constructor or
+/// `prepare`): the block's own dimension `D`, or for a `Dyn` block of a
+/// small size that size fixed, so that the kernel's loops have a known
+/// length in the engine too. A block matches on it to call its kernel
+/// with `D`, `Const<1>`, ... `Const<4>`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum KernelSize {
+    /// The block's own `D`.
+    #[default]
+    Own,
+    /// `Const<1>`.
+    C1,
+    /// `Const<2>`.
+    C2,
+    /// `Const<3>`.
+    C3,
+    /// `Const<4>`.
+    C4,
+}
+
+impl KernelSize {
+    /// The size to run with for a block of dimension `D` and size `n`:
+    /// `Own` for a fixed `D` or for `n > 4`.
+    pub fn of<D: Dim>(n: usize) -> Self {
+        if !D::is::<Dyn>() {
+            return KernelSize::Own;
+        }
+        match n {
+            1 => KernelSize::C1,
+            2 => KernelSize::C2,
+            3 => KernelSize::C3,
+            4 => KernelSize::C4,
+            _ => KernelSize::Own,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -43,6 +80,9 @@ mod tests {
         assert!(check::<Const<3>>("the dimension", 3).is_ok());
         assert!(check::<Dyn>("the dimension", 5).is_ok());
         let e = check::<Const<3>>("the dimension", 2).unwrap_err();
-        assert!(e.contains("the dimension is 2 but the compiled form has 3"), "{e}");
+        assert!(
+            e.contains("the dimension is 2 but the compiled form has 3"),
+            "{e}"
+        );
     }
 }

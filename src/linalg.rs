@@ -5,8 +5,10 @@
 //! work in place on buffers allocated once in `prepare`, so that a cycle does
 //! not allocate.
 
-use nalgebra::DMatrix;
+use crate::dims::{self, KernelSize};
+use nalgebra::{Const, DMatrix, Dim, Dyn};
 use std::fmt;
+use std::marker::PhantomData;
 
 /// Relative pivot tolerance of [`solve_in_place`]: a pivot whose absolute
 /// value is below `PIVOT_TOLERANCE` times the largest absolute entry of the
@@ -44,7 +46,8 @@ impl std::error::Error for Singular {}
 
 /// Solves `a x = b` by Gaussian elimination with partial pivoting, in place:
 /// on success `b` holds `x` and `a` is overwritten (by its row-permuted upper
-/// triangular factor). Does not allocate.
+/// triangular factor). Does not allocate. This is [`eliminate`] with a
+/// run-time size.
 ///
 /// The system is singular when, in some column, the largest remaining pivot
 /// has an absolute value below [`PIVOT_TOLERANCE`]` * max_ij |a_ij|` (the
@@ -63,13 +66,7 @@ pub fn solve_in_place(a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singula
         n,
         "solve_in_place: right-hand side of wrong length"
     );
-    match n {
-        1 => via_fixed::<1>(a, b),
-        2 => via_fixed::<2>(a, b),
-        3 => via_fixed::<3>(a, b),
-        4 => via_fixed::<4>(a, b),
-        _ => solve_columns(n, a.as_mut_slice(), b),
-    }
+    eliminate::<Dyn>(n, a.as_mut_slice(), b)
 }
 
 /// The singular error of a matrix with a non-finite entry.
@@ -79,30 +76,27 @@ const NOT_FINITE: Singular = Singular {
     threshold: f64::NAN,
 };
 
-/// [`solve_fixed`] on a row-major stack copy of `a` (`N x N`): `b` holds `x`
-/// on success; returns the eliminated copy with the result.
+/// The prologue of every solve: the pivot threshold [`PIVOT_TOLERANCE`]
+/// times the largest absolute value of `entries` (the matrix's entries, or
+/// those an elimination can meet), or the non-finite error if one of them
+/// is `NaN` or infinite.
 #[inline]
-fn solve_copy<const N: usize>(
-    a: &DMatrix<f64>,
-    b: &mut [f64],
-) -> ([[f64; N]; N], Result<(), Singular>) {
-    let mut m = [[0.0; N]; N];
-    for (c, col) in a.as_slice().chunks_exact(N).enumerate() {
-        for (r, v) in col.iter().enumerate() {
-            m[r][c] = *v;
-        }
+pub fn pivot_threshold(entries: impl IntoIterator<Item = f64>) -> Result<f64, Singular> {
+    let mut scale = 0.0_f64;
+    let mut finite = true;
+    for x in entries {
+        finite &= x.is_finite();
+        scale = scale.max(x.abs());
     }
-    let mut x = [0.0; N];
-    x.copy_from_slice(b);
-    let res = solve_fixed(&mut m, &mut x);
-    b.copy_from_slice(&x);
-    (m, res)
+    if !finite {
+        return Err(NOT_FINITE);
+    }
+    Ok(PIVOT_TOLERANCE * scale)
 }
 
 /// Solves `a x = b` for an `N x N` matrix on stack copies, leaving `a`
-/// unchanged: `b` holds `x` on success. The same operations as
-/// [`solve_in_place`] (which does this for `N <= 4` and writes the factor
-/// back), so the same `x` and the same errors, bit for bit.
+/// unchanged: `b` holds `x` on success. [`eliminate`] for `Const<N>`, so the
+/// same `x` and the same errors as [`solve_in_place`], bit for bit.
 ///
 /// # Panics
 ///
@@ -113,21 +107,12 @@ pub fn solve_stack<const N: usize>(a: &DMatrix<f64>, b: &mut [f64]) -> Result<()
         a.nrows() == N && a.ncols() == N && b.len() == N,
         "solve_stack: wrong dimensions"
     );
-    solve_copy::<N>(a, b).1
-}
-
-/// [`solve_copy`] with the eliminated copy written back into `a`, so that
-/// the result and the overwritten `a` are those of the general
-/// elimination, bit for bit.
-#[inline]
-fn via_fixed<const N: usize>(a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
-    let (m, res) = solve_copy::<N>(a, b);
-    for (c, col) in a.as_mut_slice().chunks_exact_mut(N).enumerate() {
-        for (r, v) in col.iter_mut().enumerate() {
-            *v = m[r][c];
-        }
+    // column-major, as the DMatrix
+    let mut m = [[0.0; N]; N];
+    for (col, v) in m.iter_mut().zip(a.as_slice().chunks_exact(N)) {
+        col.copy_from_slice(v);
     }
-    res
+    eliminate::<Const<N>>(N, m.as_flattened_mut(), b)
 }
 
 /// The pivot test shared by the eliminations: the largest candidate of
@@ -144,25 +129,60 @@ fn check_pivot(col: usize, best_abs: f64, threshold: f64) -> Result<(), Singular
     Ok(())
 }
 
-/// [`solve_in_place`] for a fixed size `N`, on a row-major matrix
-/// (`a[row][column]`) held on the stack: the same elimination, operation
-/// for operation, so the same result bit for bit, without bounds checks or
-/// loops of unknown length. Does not allocate.
+/// [`eliminate`] on a row-major `N x N` matrix (`a[row][column]`) on the
+/// stack: `b` holds `x` on success, `a` the row-permuted upper triangular
+/// factor (the same elimination on a column-major copy, so the same result
+/// bit for bit as [`solve_in_place`]). Does not allocate.
 #[inline]
 pub fn solve_fixed<const N: usize>(
     a: &mut [[f64; N]; N],
     b: &mut [f64; N],
 ) -> Result<(), Singular> {
-    if a.iter().flatten().any(|x| !x.is_finite()) {
-        return Err(NOT_FINITE);
+    let mut m = [[0.0; N]; N];
+    for (r, row) in a.iter().enumerate() {
+        for (c, v) in row.iter().enumerate() {
+            m[c][r] = *v;
+        }
     }
-    let scale = a.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
-    let threshold = PIVOT_TOLERANCE * scale;
-    for col in 0..N {
+    let res = eliminate::<Const<N>>(N, m.as_flattened_mut(), b);
+    for (r, row) in a.iter_mut().enumerate() {
+        for (c, v) in row.iter_mut().enumerate() {
+            *v = m[c][r];
+        }
+    }
+    res
+}
+
+/// Gaussian elimination with partial pivoting, the one implementation:
+/// solves `a x = b` in place for the column-major `n x n` matrix `a` (`n`
+/// is [`dims::size`]`::<D>(n)`: the constant of a fixed `D`, whose loops
+/// then have a known length, or the run-time `n` for `Dyn`). On success `b`
+/// holds `x` and `a` the row-permuted upper triangular factor (zeros below
+/// the diagonal). The pivot tests and errors are those documented at
+/// [`solve_in_place`]. Does not allocate.
+///
+/// The elimination is the row-by-row formulation (a row whose multiplier
+/// is zero is left as it is) on column-major storage; the row operations
+/// run over the columns to the right of the pivot, whose entries of a row
+/// are `n` apart.
+///
+/// # Panics
+///
+/// If `a.len() != n * n` or `b.len() != n`.
+#[inline]
+pub fn eliminate<D: Dim>(n: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), Singular> {
+    let n = dims::size::<D>(n);
+    assert!(
+        a.len() == n * n && b.len() == n,
+        "eliminate: wrong dimensions"
+    );
+    let (a, b) = (&mut a[..n * n], &mut b[..n]);
+    let threshold = pivot_threshold(a.iter().copied())?;
+    for col in 0..n {
         let mut best = col;
-        let mut best_abs = a[col][col].abs();
-        for (r, row) in a.iter().enumerate().skip(col + 1) {
-            let v = row[col].abs();
+        let mut best_abs = a[col * n + col].abs();
+        for r in col + 1..n {
+            let v = a[col * n + r].abs();
             if v > best_abs {
                 best = r;
                 best_abs = v;
@@ -170,95 +190,22 @@ pub fn solve_fixed<const N: usize>(
         }
         check_pivot(col, best_abs, threshold)?;
         if best != col {
-            a.swap(best, col);
+            for c in col..n {
+                a.swap(c * n + best, c * n + col);
+            }
             b.swap(best, col);
         }
-        let pivot_row = a[col];
-        let p = pivot_row[col];
-        for r in col + 1..N {
-            let f = a[r][col] / p;
+        let p = a[col * n + col];
+        for r in col + 1..n {
+            let f = a[col * n + r] / p;
+            a[col * n + r] = 0.0;
             if f != 0.0 {
-                a[r][col] = 0.0;
-                for c in col + 1..N {
-                    a[r][c] -= f * pivot_row[c];
+                for c in a[(col + 1) * n..].chunks_exact_mut(n) {
+                    c[r] -= f * c[col];
                 }
                 b[r] -= f * b[col];
             }
         }
-    }
-    for r in (0..N).rev() {
-        let mut s = b[r];
-        for c in r + 1..N {
-            s -= a[r][c] * b[c];
-        }
-        b[r] = s / a[r][r];
-    }
-    Ok(())
-}
-
-/// The elimination of [`solve_in_place`] on a column-major `n x n` slice,
-/// organised by columns so that the inner loops run over contiguous memory.
-/// Every entry receives the same operations in the same order as in the
-/// row-by-row formulation, so the results are identical.
-fn solve_columns(n: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), Singular> {
-    if a.iter().any(|x| !x.is_finite()) {
-        return Err(NOT_FINITE);
-    }
-    let scale = a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-    let threshold = PIVOT_TOLERANCE * scale;
-    for col in 0..n {
-        let (left, right) = a.split_at_mut((col + 1) * n);
-        let pivot_col = &mut left[col * n..];
-        let mut best = col;
-        let mut best_abs = pivot_col[col].abs();
-        for (r, v) in pivot_col.iter().enumerate().skip(col + 1) {
-            let v = v.abs();
-            if v > best_abs {
-                best = r;
-                best_abs = v;
-            }
-        }
-        check_pivot(col, best_abs, threshold)?;
-        if best != col {
-            pivot_col.swap(best, col);
-            for c in right.chunks_exact_mut(n) {
-                c.swap(best, col);
-            }
-            b.swap(best, col);
-        }
-        // the multipliers, kept in the pivot column until the columns to
-        // the right are updated
-        let p = pivot_col[col];
-        for v in &mut pivot_col[col + 1..] {
-            *v /= p;
-        }
-        let mult = &pivot_col[col + 1..];
-        for c in right.chunks_exact_mut(n) {
-            let top = c[col];
-            if top.is_finite() {
-                // `v - 0 * top` is `v` for a finite `top`: no branch needed,
-                // and the loop vectorises
-                for (v, f) in c[col + 1..].iter_mut().zip(mult) {
-                    *v -= f * top;
-                }
-            } else {
-                for (v, f) in c[col + 1..].iter_mut().zip(mult) {
-                    if *f != 0.0 {
-                        *v -= f * top;
-                    }
-                }
-            }
-        }
-        let top = b[col];
-        for (v, f) in b[col + 1..].iter_mut().zip(mult) {
-            if *f != 0.0 {
-                *v -= f * top;
-            }
-        }
-        // the eliminated part of the column (only this discarded lower part
-        // may differ from the row-by-row form, where an entry whose
-        // quotient underflows to zero is left as it was)
-        pivot_col[col + 1..].fill(0.0);
     }
     for r in (0..n).rev() {
         let mut s = b[r];
@@ -280,19 +227,18 @@ pub fn solve_diagonal(a: &DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
         a.nrows() == n && a.ncols() == n,
         "solve_diagonal: wrong dimensions"
     );
-    let mut scale = 0.0_f64;
-    let mut finite = true;
-    for i in 0..n {
-        let d = a[(i, i)];
-        finite &= d.is_finite();
-        scale = scale.max(d.abs());
-    }
-    if !finite {
-        return Err(NOT_FINITE);
-    }
-    let threshold = PIVOT_TOLERANCE * scale;
+    divide::<Dyn>(n, a.as_slice(), b)
+}
+
+/// [`solve_diagonal`] on the column-major `n x n` slice `a`, `n` as in
+/// [`eliminate`].
+#[inline]
+fn divide<D: Dim>(n: usize, a: &[f64], b: &mut [f64]) -> Result<(), Singular> {
+    let n = dims::size::<D>(n);
+    assert!(a.len() == n * n && b.len() == n, "divide: wrong dimensions");
+    let threshold = pivot_threshold((0..n).map(|i| a[i * n + i]))?;
     for (i, b) in b.iter_mut().enumerate() {
-        let d = a[(i, i)];
+        let d = a[i * n + i];
         check_pivot(i, d.abs(), threshold)?;
         *b /= d;
     }
@@ -304,19 +250,46 @@ pub fn solve_diagonal(a: &DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
 /// elimination of [`solve_in_place`] (fixed-size up to 4) is faster.
 pub const FAER_MIN_DIM: usize = 64;
 
-/// A solver of dense `n x n` systems `a x = b` chosen by size, with its
-/// workspace allocated once ([`LinearSolver::new`]), so that solving does not
-/// allocate. Below [`FAER_MIN_DIM`] it is [`solve_in_place`]; from there on
-/// faer's LU with partial pivoting (sequential), whose pivots are checked
-/// against the same relative tolerance ([`PIVOT_TOLERANCE`] times the
-/// largest entry), so a singular system gives the same kind of [`Singular`]
-/// error. Up to `n = 4` it solves on stack copies ([`solve_stack`]), and a
-/// solver made with [`LinearSolver::diagonal`] divides ([`solve_diagonal`]);
-/// both give what [`solve_in_place`] gives, bit for bit.
-pub struct LinearSolver {
+/// A solver of dense `n x n` systems `a x = b`, with its method chosen once
+/// by size ([`LinearSolver::new`]) and its workspace allocated then, so that
+/// solving does not allocate. Below [`FAER_MIN_DIM`] it is [`eliminate`]
+/// (with the size fixed: `D`'s, or for `Dyn` the sizes 1 to 4, so that the
+/// loops have a known length; the run-time size above); from there on faer's LU with partial pivoting (sequential), whose
+/// pivots are checked against the same relative tolerance
+/// ([`PIVOT_TOLERANCE`] times the largest entry), so a singular system
+/// gives the same kind of [`Singular`] error. A solver made with
+/// [`LinearSolver::diagonal`] divides ([`solve_diagonal`]). All the
+/// elimination forms give what [`solve_in_place`] gives, bit for bit.
+pub struct LinearSolver<D: Dim = Dyn> {
     n: usize,
-    faer: Option<FaerLu>,
-    diagonal: bool,
+    method: Method,
+    size: KernelSize,
+    dim: PhantomData<D>,
+}
+
+/// How a [`LinearSolver`] solves, chosen when it is made.
+enum Method {
+    /// [`divide`].
+    Diagonal,
+    /// [`eliminate`].
+    Eliminate,
+    /// faer's LU.
+    Faer(FaerLu),
+}
+
+/// `method` with the kernels of dimension `D`.
+#[inline(always)]
+fn run<D: Dim>(
+    method: &mut Method,
+    n: usize,
+    a: &mut [f64],
+    b: &mut [f64],
+) -> Result<(), Singular> {
+    match method {
+        Method::Diagonal => divide::<D>(n, a, b),
+        Method::Eliminate => eliminate::<D>(n, a, b),
+        Method::Faer(w) => w.solve(n, a, b),
+    }
 }
 
 /// faer's workspace for one size.
@@ -326,94 +299,30 @@ struct FaerLu {
     stack: Vec<std::mem::MaybeUninit<u8>>,
 }
 
-impl LinearSolver {
-    /// A solver for systems of dimension `n`.
-    pub fn new(n: usize) -> Self {
-        Self::with_threshold(n, FAER_MIN_DIM)
-    }
-
-    /// A solver for systems of dimension `n` that uses faer from dimension
-    /// `faer_min` on (for measurements of the crossover).
-    pub fn with_threshold(n: usize, faer_min: usize) -> Self {
+impl FaerLu {
+    fn new(n: usize) -> Self {
         use faer::linalg::lu::partial_pivoting::{factor, solve};
-        let faer = (n >= faer_min).then(|| {
-            let req =
-                factor::lu_in_place_scratch::<usize, f64>(n, n, faer::Par::Seq, Default::default())
-                    .or(solve::solve_in_place_scratch::<usize, f64>(
-                        n,
-                        1,
-                        faer::Par::Seq,
-                    ));
-            FaerLu {
-                perm: vec![0; n],
-                perm_inv: vec![0; n],
-                stack: vec![std::mem::MaybeUninit::uninit(); req.unaligned_bytes_required()],
-            }
-        });
-        LinearSolver {
-            n,
-            faer,
-            diagonal: false,
+        let req =
+            factor::lu_in_place_scratch::<usize, f64>(n, n, faer::Par::Seq, Default::default()).or(
+                solve::solve_in_place_scratch::<usize, f64>(n, 1, faer::Par::Seq),
+            );
+        FaerLu {
+            perm: vec![0; n],
+            perm_inv: vec![0; n],
+            stack: vec![std::mem::MaybeUninit::uninit(); req.unaligned_bytes_required()],
         }
     }
 
-    /// A solver for diagonal matrices of dimension `n` (only the diagonal
-    /// is read; [`solve_diagonal`]).
-    pub fn diagonal(n: usize) -> Self {
-        LinearSolver {
-            n,
-            faer: None,
-            diagonal: true,
-        }
-    }
-
-    /// The dimension the solver was made for.
-    pub fn dim(&self) -> usize {
-        self.n
-    }
-
-    /// Whether this solver uses faer.
-    pub fn uses_faer(&self) -> bool {
-        self.faer.is_some()
-    }
-
-    /// Solves `a x = b` in place (`b` becomes `x`; afterwards `a` holds a
-    /// factorisation, or is unchanged for `n <= 4` and diagonal solvers).
-    /// Does not allocate.
-    ///
-    /// # Panics
-    ///
-    /// If `a` is not `n x n` or `b` has not `n` components.
-    pub fn solve(&mut self, a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
+    /// Solves by faer's LU, with the pivot tests of the elimination.
+    fn solve(&mut self, n: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), Singular> {
         use faer::linalg::lu::partial_pivoting::{factor, solve};
-        if self.diagonal {
-            return solve_diagonal(a, b);
-        }
-        let Some(w) = &mut self.faer else {
-            return match self.n {
-                1 => solve_stack::<1>(a, b),
-                2 => solve_stack::<2>(a, b),
-                3 => solve_stack::<3>(a, b),
-                4 => solve_stack::<4>(a, b),
-                _ => solve_in_place(a, b),
-            };
-        };
-        let n = self.n;
-        assert!(
-            a.nrows() == n && a.ncols() == n && b.len() == n,
-            "LinearSolver::solve: wrong dimensions"
-        );
-        if a.iter().any(|x| !x.is_finite()) {
-            return Err(NOT_FINITE);
-        }
-        let scale = a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-        let threshold = PIVOT_TOLERANCE * scale;
-        let mut lu = faer::MatMut::from_column_major_slice_mut(a.as_mut_slice(), n, n);
-        let stack = faer::dyn_stack::MemStack::new(&mut w.stack);
+        let threshold = pivot_threshold(a.iter().copied())?;
+        let mut lu = faer::MatMut::from_column_major_slice_mut(a, n, n);
+        let stack = faer::dyn_stack::MemStack::new(&mut self.stack);
         let (_, perm) = factor::lu_in_place(
             lu.as_mut(),
-            &mut w.perm,
-            &mut w.perm_inv,
+            &mut self.perm,
+            &mut self.perm_inv,
             faer::Par::Seq,
             stack,
             Default::default(),
@@ -430,35 +339,132 @@ impl LinearSolver {
         }
         let rhs = faer::MatMut::from_column_major_slice_mut(b, n, 1);
         let lu = lu.as_ref();
-        let stack = faer::dyn_stack::MemStack::new(&mut w.stack);
+        let stack = faer::dyn_stack::MemStack::new(&mut self.stack);
         solve::solve_in_place(lu, lu, perm, rhs, faer::Par::Seq, stack);
         Ok(())
     }
 }
 
-impl Clone for LinearSolver {
-    fn clone(&self) -> Self {
-        match (&self.faer, self.diagonal) {
-            (_, true) => LinearSolver::diagonal(self.n),
-            (None, false) => LinearSolver::with_threshold(self.n, usize::MAX),
-            (Some(_), false) => LinearSolver::with_threshold(self.n, 0),
+impl LinearSolver {
+    /// A solver for systems of dimension `n`.
+    pub fn new(n: usize) -> Self {
+        Self::of_size(n)
+    }
+
+    /// A solver for systems of dimension `n` that uses faer from dimension
+    /// `faer_min` on (for measurements of the crossover).
+    pub fn with_threshold(n: usize, faer_min: usize) -> Self {
+        Self::of_size_with_threshold(n, faer_min)
+    }
+
+    /// A solver for diagonal matrices of dimension `n` (only the diagonal
+    /// is read; [`solve_diagonal`]).
+    pub fn diagonal(n: usize) -> Self {
+        Self::diagonal_of_size(n)
+    }
+}
+
+impl<D: Dim> LinearSolver<D> {
+    /// A solver for systems of dimension `n` (of `D`'s size if it is
+    /// fixed): [`LinearSolver::new`] for any `D`.
+    pub fn of_size(n: usize) -> Self {
+        Self::of_size_with_threshold(n, FAER_MIN_DIM)
+    }
+
+    /// [`LinearSolver::with_threshold`] for any `D`.
+    pub fn of_size_with_threshold(n: usize, faer_min: usize) -> Self {
+        let method = if n >= faer_min {
+            Method::Faer(FaerLu::new(n))
+        } else {
+            Method::Eliminate
+        };
+        LinearSolver {
+            n,
+            method,
+            size: KernelSize::of::<D>(n),
+            dim: PhantomData,
+        }
+    }
+
+    /// [`LinearSolver::diagonal`] for any `D`.
+    pub fn diagonal_of_size(n: usize) -> Self {
+        LinearSolver {
+            n,
+            method: Method::Diagonal,
+            size: KernelSize::of::<D>(n),
+            dim: PhantomData,
+        }
+    }
+
+    /// The dimension the solver was made for.
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// Whether this solver uses faer.
+    pub fn uses_faer(&self) -> bool {
+        matches!(self.method, Method::Faer(_))
+    }
+
+    /// Solves `a x = b` in place (`b` becomes `x`; afterwards `a` holds a
+    /// factorisation, or is unchanged for diagonal solvers). Does not
+    /// allocate.
+    ///
+    /// # Panics
+    ///
+    /// If `a` is not `n x n` or `b` has not `n` components.
+    #[inline]
+    pub fn solve(&mut self, a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
+        let n = dims::size::<D>(self.n);
+        assert!(
+            a.nrows() == n && a.ncols() == n && b.len() == n,
+            "LinearSolver::solve: wrong dimensions"
+        );
+        let a = a.as_mut_slice();
+        let m = &mut self.method;
+        if D::try_to_usize().is_some() {
+            // a fixed size is its own (known at compile time)
+            return run::<D>(m, n, a, b);
+        }
+        match self.size {
+            KernelSize::Own => run::<D>(m, n, a, b),
+            KernelSize::C1 => run::<Const<1>>(m, n, a, b),
+            KernelSize::C2 => run::<Const<2>>(m, n, a, b),
+            KernelSize::C3 => run::<Const<3>>(m, n, a, b),
+            KernelSize::C4 => run::<Const<4>>(m, n, a, b),
         }
     }
 }
 
-impl fmt::Debug for LinearSolver {
+impl<D: Dim> Clone for LinearSolver<D> {
+    fn clone(&self) -> Self {
+        let method = match &self.method {
+            Method::Diagonal => Method::Diagonal,
+            Method::Eliminate => Method::Eliminate,
+            Method::Faer(_) => Method::Faer(FaerLu::new(self.n)),
+        };
+        LinearSolver {
+            n: self.n,
+            method,
+            size: self.size,
+            dim: PhantomData,
+        }
+    }
+}
+
+impl<D: Dim> fmt::Debug for LinearSolver<D> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("LinearSolver")
             .field("n", &self.n)
-            .field("faer", &self.faer.is_some())
-            .field("diagonal", &self.diagonal)
+            .field("faer", &self.uses_faer())
+            .field("diagonal", &matches!(self.method, Method::Diagonal))
             .finish()
     }
 }
 
-impl Default for LinearSolver {
+impl<D: Dim> Default for LinearSolver<D> {
     fn default() -> Self {
-        LinearSolver::new(0)
+        LinearSolver::of_size(0)
     }
 }
 
@@ -550,6 +556,37 @@ mod tests {
             solve_in_place(&mut a, &mut [1.0, 1.0]).unwrap_err().pivot,
             1
         );
+    }
+
+    #[test]
+    fn every_size_and_form_of_the_elimination_gives_the_same_bits() {
+        // dense, with a zero multiplier, needing a row exchange
+        let rows: [[f64; 3]; 3] = [[1e-3, 2.0, -1.0], [0.0, 0.7, 3.0], [4.0, -0.3, 0.25]];
+        let a = DMatrix::from_fn(3, 3, |r, c| rows[r][c]);
+        let b0 = [0.3, -1.7, 2.2];
+        let mut want = b0;
+        solve_in_place(&mut a.clone(), &mut want).unwrap();
+        let mut x = b0;
+        let mut m = rows;
+        solve_fixed(&mut m, &mut x).unwrap();
+        assert_eq!(x, want);
+        let mut x = b0;
+        solve_stack::<3>(&a, &mut x).unwrap();
+        assert_eq!(x, want);
+        for mut solver in [
+            LinearSolver::<Const<3>>::of_size(3),
+            LinearSolver::<Const<3>>::of_size_with_threshold(3, usize::MAX),
+        ] {
+            let mut x = b0;
+            solver.solve(&mut a.clone(), &mut x).unwrap();
+            assert_eq!(x, want);
+        }
+        let mut x = b0;
+        LinearSolver::new(3).solve(&mut a.clone(), &mut x).unwrap();
+        assert_eq!(x, want);
+        let mut x = b0;
+        eliminate::<Dyn>(3, a.clone().as_mut_slice(), &mut x).unwrap();
+        assert_eq!(x, want);
     }
 
     #[test]
