@@ -5,7 +5,8 @@
 //! The engine holds such blocks with `Dyn` sizes; a compiled graph with the
 //! sizes of its ports ([`Block::type_args`](crate::engine::Block::type_args)).
 
-use nalgebra::{Dim, Dyn};
+use nalgebra::Dim;
+use std::fmt;
 
 /// The size of dimension `D`: its constant for a fixed `D`, else `runtime`.
 #[inline(always)]
@@ -25,10 +26,65 @@ pub fn check<D: Dim>(what: &str, runtime: usize) -> Result<(), String> {
     }
 }
 
+pub use nalgebra::{Const, Dyn};
+
 /// The Rust type of a fixed dimension `n`, for
-/// [`Block::type_args`](crate::engine::Block::type_args).
+/// [`Block::type_args`](crate::engine::Block::type_args): named through
+/// fpiac (the re-exported [`Const`]), so that a compiled graph's crate
+/// needs no dependency of its own on nalgebra.
 pub fn fixed(n: usize) -> String {
-    format!("nalgebra::Const<{n}>")
+    format!("fpiac::dims::Const<{n}>")
+}
+
+/// A dimension with its vector buffer: `Vec<f64>` for [`Dyn`] (the
+/// engine's blocks, sized in `prepare`), `[f64; N]` for [`Const<N>`] (a
+/// compiled graph's, on the stack, of a length the compiler knows).
+pub trait Vectors: Dim {
+    /// A vector of this dimension.
+    type Vector: AsRef<[f64]>
+        + AsMut<[f64]>
+        + Clone
+        + fmt::Debug
+        + PartialEq
+        + Send
+        + Sync
+        + 'static;
+
+    /// Zeros: `n` of them for `Dyn`, `N` for `Const<N>` (`n` unused).
+    fn zeros(n: usize) -> Self::Vector;
+
+    /// The values of `v` (of this dimension's size, else an error naming
+    /// `what`, as [`check`]).
+    fn from_slice(what: &str, v: &[f64]) -> Result<Self::Vector, String>;
+}
+
+impl Vectors for Dyn {
+    type Vector = Vec<f64>;
+
+    #[inline]
+    fn zeros(n: usize) -> Vec<f64> {
+        vec![0.0; n]
+    }
+
+    fn from_slice(_: &str, v: &[f64]) -> Result<Vec<f64>, String> {
+        Ok(v.to_vec())
+    }
+}
+
+impl<const N: usize> Vectors for Const<N> {
+    type Vector = [f64; N];
+
+    #[inline]
+    fn zeros(_: usize) -> [f64; N] {
+        [0.0; N]
+    }
+
+    fn from_slice(what: &str, v: &[f64]) -> Result<[f64; N], String> {
+        check::<Self>(what, v.len())?;
+        let mut a = [0.0; N];
+        a.copy_from_slice(v);
+        Ok(a)
+    }
 }
 
 /// The size a kernel runs with, chosen once (in a constructor or
@@ -68,6 +124,12 @@ impl KernelSize {
     }
 }
 
+/// An empty vector of dimension `D` (`N` zeros for `Const<N>`): the value
+/// of a block's unprepared buffers.
+pub fn empty<D: Vectors>() -> D::Vector {
+    D::zeros(0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -84,5 +146,17 @@ mod tests {
             e.contains("the dimension is 2 but the compiled form has 3"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn vectors_are_vecs_for_dyn_and_arrays_for_const() {
+        assert_eq!(Dyn::zeros(2), vec![0.0, 0.0]);
+        assert_eq!(<Const<3>>::zeros(7), [0.0; 3]);
+        assert_eq!(
+            <Const<2>>::from_slice("q", &[1.0, 2.0]).unwrap(),
+            [1.0, 2.0]
+        );
+        let e = <Const<2>>::from_slice("q", &[1.0]).unwrap_err();
+        assert!(e.contains("q is 1 but the compiled form has 2"), "{e}");
     }
 }

@@ -106,6 +106,7 @@ crate::register_model!(
 
 #[typetag::serde]
 impl Model for Arm3 {
+    #[inline]
     fn dof(&self) -> usize {
         3
     }
@@ -126,11 +127,13 @@ impl Model for Arm3 {
         p
     }
 
+    #[inline]
     fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
         self.mass_into([q[1].cos(), q[2].cos(), (q[1] + q[2]).cos()], m);
         Ok(())
     }
 
+    #[inline]
     fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
         self.bias_into(&Angles::of(q), qd, h);
         Ok(())

@@ -220,6 +220,7 @@ crate::register_model!(
 
 #[typetag::serde]
 impl Model for CoupledSprings {
+    #[inline]
     fn dof(&self) -> usize {
         2
     }
@@ -250,10 +251,12 @@ impl Model for CoupledSprings {
     }
 
     /// `M = diag(m1, m2)`.
+    #[inline]
     fn diagonal_mass(&self) -> bool {
         true
     }
 
+    #[inline]
     fn mass_matrix(&self, _q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
         // column-major 2 x 2
         if let [m11, m21, m12, m22] = m.as_mut_slice() {
@@ -262,6 +265,7 @@ impl Model for CoupledSprings {
         Ok(())
     }
 
+    #[inline]
     fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
         let (x1, x2) = (q[0], q[1] - q[0]);
         if !(x1 > 0.0 && x2 > 0.0) {

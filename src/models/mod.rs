@@ -95,6 +95,7 @@ pub trait Model: ModelClone + fmt::Debug + Send + Sync {
     /// default makes them). A model whose two share work (the arm's sines
     /// and cosines) overrides it to do that work once; `Plant` and
     /// `InverseDynamics` call this, one dynamic call instead of two.
+    #[inline]
     fn mass_and_bias(
         &self,
         q: &[f64],
@@ -110,6 +111,7 @@ pub trait Model: ModelClone + fmt::Debug + Send + Sync {
     /// then divide by the diagonal instead of eliminating: the same values,
     /// since Gaussian elimination with partial pivoting of a diagonal
     /// matrix is that division ([`crate::linalg::solve_diagonal`]).
+    #[inline]
     fn diagonal_mass(&self) -> bool {
         false
     }
@@ -138,6 +140,7 @@ pub trait Model: ModelClone + fmt::Debug + Send + Sync {
     /// [`Model::workspace`]) for scratch space, so that a model that needs
     /// some (a rigid-body tree) does not allocate. Default:
     /// [`Model::mass_and_bias`], bit for bit.
+    #[inline]
     fn mass_and_bias_in(
         &self,
         workspace: &mut Workspace,
@@ -190,15 +193,63 @@ pub trait Model: ModelClone + fmt::Debug + Send + Sync {
     }
 }
 
-/// Cloning of boxed models (blocks holding a model are cloned).
+/// Cloning of boxed models (blocks holding a model are cloned), and
+/// recovering a boxed model's concrete type (a compiled graph holds its
+/// blocks' models by type: [`downcast`]).
 pub trait ModelClone {
     /// A boxed copy of this model.
     fn clone_box(&self) -> Box<dyn Model>;
+    /// The model as [`Any`](std::any::Any), to ask for its type.
+    fn as_any(&self) -> &dyn std::any::Any;
+    /// The boxed model as [`Any`](std::any::Any), for
+    /// [`Box::downcast`](Box::downcast) to its concrete type.
+    fn into_any(self: Box<Self>) -> Box<dyn std::any::Any>;
 }
 
 impl<T: Model + Clone + 'static> ModelClone for T {
     fn clone_box(&self) -> Box<dyn Model> {
         Box::new(self.clone())
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+    fn into_any(self: Box<Self>) -> Box<dyn std::any::Any> {
+        self
+    }
+}
+
+/// The boxed model as its concrete type `M`, or an error naming both
+/// types (for [`FromPrepared`](crate::engine::FromPrepared)).
+pub fn downcast<M: Model + 'static>(model: Box<dyn Model>) -> Result<Box<M>, String> {
+    if !model.as_any().is::<M>() {
+        return Err(format!(
+            "the model is {:?}, not a {}: regenerate with `fpiac compile`",
+            model,
+            std::any::type_name::<M>()
+        ));
+    }
+    model
+        .into_any()
+        .downcast::<M>()
+        .map_err(|_| format!("the model is not a {}", std::any::type_name::<M>()))
+}
+
+/// The Rust path of the model's type if it is one of fpiac's own
+/// (`"fpiac::models::Arm3"`), for the generic arguments of a block that
+/// holds it in a compiled graph ([`Block::type_args`](crate::engine::Block::type_args));
+/// `None` for a model defined elsewhere (the block keeps `dyn Model`).
+pub fn type_path(model: &dyn Model) -> Option<&'static str> {
+    let any = model.as_any();
+    if any.is::<Arm3>() {
+        Some("fpiac::models::Arm3")
+    } else if any.is::<CoupledSprings>() {
+        Some("fpiac::models::CoupledSprings")
+    } else if any.is::<PlanarArm>() {
+        Some("fpiac::models::PlanarArm")
+    } else if any.is::<Urdf>() {
+        Some("fpiac::models::Urdf")
+    } else {
+        None
     }
 }
 
