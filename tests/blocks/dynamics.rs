@@ -2,9 +2,9 @@
 
 use approx::assert_relative_eq;
 use fpiac::blocks::{AffineModel, InverseDynamics, Plant, SpringsJerkInverse};
-use fpiac::engine::{Block, Kind, Probe, Signal};
+use fpiac::engine::{Block, Cycle, Fault, FromPrepared, Inputs, Kind, Outputs, Probe, Signal};
 use fpiac::models::{Arm3, CoupledSprings, Model};
-use nalgebra::DMatrix;
+use nalgebra::{Const, DMatrix};
 
 const DT: f64 = 1e-3;
 
@@ -362,4 +362,105 @@ fn registered_examples_are_valid() {
             "{name}"
         );
     }
+}
+
+/// The fixed form `InverseDynamics<M, Const<N>>` of a prepared block gives
+/// the engine form's outputs bit for bit.
+fn fixed_inverse_equals_engine<M: Model + 'static, const N: usize>(
+    model: Box<dyn Model>,
+    p: Vec<usize>,
+    a: Vec<usize>,
+) {
+    let np = p.len();
+    let mut engine = inverse(model, p, a);
+    let mut fixed = <InverseDynamics<M, Const<N>> as FromPrepared<InverseDynamics>>::from_prepared(
+        engine.block.clone(),
+    )
+    .unwrap();
+    let sizes: Vec<usize> = engine
+        .ports()
+        .iter()
+        .map(|o| o.signal.unwrap().dim)
+        .collect();
+    for k in 0..25 {
+        let t = k as f64 * 0.1;
+        let q: Vec<f64> = (0..N)
+            .map(|i| 1.0 + 0.5 * i as f64 + 0.1 * (t + i as f64).sin())
+            .collect();
+        let qd: Vec<f64> = (0..N).map(|i| (t * (i + 1) as f64).cos()).collect();
+        let qdd: Vec<f64> = (0..np).map(|i| 3.0 * (t - i as f64).sin()).collect();
+        let ins: [&[f64]; 3] = [&q, &qd, &qdd];
+        let want = engine.output(&ins).unwrap();
+        let c = Cycle::new(k, DT);
+        let got = call(&ins, &sizes, |i, y| fixed.output(&c, i, y)).unwrap();
+        assert_eq!(got, want, "cycle {k}");
+    }
+}
+
+/// The buffers of one call: `inputs` one after the other, outputs of the
+/// given sizes; `call` gets them, the outputs are returned.
+fn call(
+    inputs: &[&[f64]],
+    outputs: &[usize],
+    call: impl FnOnce(&Inputs<'_>, &mut Outputs<'_>) -> Result<(), Fault>,
+) -> Result<Vec<Vec<f64>>, Fault> {
+    let ranges = |sizes: &mut dyn Iterator<Item = usize>| {
+        let mut at = 0;
+        sizes
+            .map(|n| {
+                at += n;
+                (at - n, at)
+            })
+            .collect::<Vec<_>>()
+    };
+    let in_ranges = ranges(&mut inputs.iter().map(|u| u.len()));
+    let in_buf: Vec<f64> = inputs.concat();
+    let out_ranges = ranges(&mut outputs.iter().copied());
+    let mut out_buf = vec![0.0; outputs.iter().sum()];
+    let u = Inputs::new(&in_buf, &in_ranges);
+    let mut y = Outputs::new(&mut out_buf, &out_ranges);
+    call(&u, &mut y)?;
+    Ok(out_ranges
+        .iter()
+        .map(|&(a, e)| out_buf[a..e].to_vec())
+        .collect())
+}
+
+#[test]
+fn the_fixed_inverse_dynamics_equals_the_engine_form_bit_for_bit() {
+    // Fig. 5's (elimination), Fig. 3's (fully actuated), Fig. 13's
+    // (decoupled rows of a diagonal mass matrix)
+    let arm = || Box::new(Arm3::approximate());
+    fixed_inverse_equals_engine::<Arm3, 3>(arm(), vec![0, 2], vec![0, 1]);
+    fixed_inverse_equals_engine::<Arm3, 3>(arm(), vec![0, 1, 2], vec![0, 1, 2]);
+    fixed_inverse_equals_engine::<Arm3, 3>(arm(), vec![1], vec![2]);
+    let springs = || Box::new(CoupledSprings::approximate());
+    fixed_inverse_equals_engine::<CoupledSprings, 2>(springs(), vec![0], vec![0]);
+}
+
+#[test]
+fn the_fixed_inverse_dynamics_is_named_by_type_args_and_checked_by_from_prepared() {
+    let p = inverse(Box::new(Arm3::approximate()), vec![0, 2], vec![0, 1]);
+    assert_eq!(
+        p.block.type_args().as_deref(),
+        Some("<fpiac::models::Arm3, fpiac::dims::Const<3>>")
+    );
+    let e = <InverseDynamics<Arm3, Const<2>> as FromPrepared<InverseDynamics>>::from_prepared(
+        p.block.clone(),
+    )
+    .unwrap_err();
+    assert!(
+        e.contains(
+            "the inverse dynamics' dimension (its model's dof) is 3 but the compiled form has 2"
+        ),
+        "{e}"
+    );
+    let e = <InverseDynamics<CoupledSprings, Const<3>> as FromPrepared<InverseDynamics>>::from_prepared(
+        p.block.clone(),
+    )
+    .unwrap_err();
+    assert!(
+        e.contains("not a fpiac::models::coupled_springs::CoupledSprings"),
+        "{e}"
+    );
 }

@@ -2,8 +2,9 @@
 
 use approx::assert_relative_eq;
 use fpiac::blocks::{Integrator, Plant};
-use fpiac::engine::{Block, Kind, Probe, Signal};
-use fpiac::models::{Arm3, CoupledSprings};
+use fpiac::engine::{Block, Cycle, Fault, FromPrepared, Inputs, Kind, Outputs, Probe, Signal};
+use fpiac::models::{Arm3, CoupledSprings, Model};
+use nalgebra::{Const, Dyn};
 
 const DT: f64 = 1e-3;
 
@@ -361,4 +362,125 @@ fn substeps_must_be_positive() {
     .with_integrator(Integrator::Rk4, 0);
     let e = Probe::new(plant, &[Signal::new(1, Kind::Force)], DT).unwrap_err();
     assert!(e.contains("substeps"), "{e}");
+}
+
+/// The buffers of one call: `inputs` laid out one after the other, and
+/// outputs of the given sizes; `call` gets them, the outputs are returned.
+fn call(
+    inputs: &[&[f64]],
+    outputs: &[usize],
+    call: impl FnOnce(&Inputs<'_>, &mut Outputs<'_>) -> Result<(), Fault>,
+) -> Result<Vec<Vec<f64>>, Fault> {
+    let ranges = |sizes: &mut dyn Iterator<Item = usize>| {
+        let mut at = 0;
+        sizes
+            .map(|n| {
+                at += n;
+                (at - n, at)
+            })
+            .collect::<Vec<_>>()
+    };
+    let in_ranges = ranges(&mut inputs.iter().map(|u| u.len()));
+    let in_buf: Vec<f64> = inputs.concat();
+    let out_ranges = ranges(&mut outputs.iter().copied());
+    let mut out_buf = vec![0.0; outputs.iter().sum()];
+    let u = Inputs::new(&in_buf, &in_ranges);
+    let mut y = Outputs::new(&mut out_buf, &out_ranges);
+    call(&u, &mut y)?;
+    Ok(out_ranges
+        .iter()
+        .map(|&(a, e)| out_buf[a..e].to_vec())
+        .collect())
+}
+
+/// The fixed form `Plant<M, Const<N>>` of a prepared plant computes its
+/// outputs and next states bit for bit, cycle after cycle, and after a
+/// reset.
+fn fixed_plant_equals_engine<M: Model + 'static, const N: usize>(
+    plant: Plant,
+    u: impl Fn(usize) -> Vec<f64>,
+) {
+    let inputs = plant.inputs();
+    let types: Vec<Signal> = inputs
+        .iter()
+        .map(|p| Signal::new(p.dim.unwrap(), p.kind.unwrap()))
+        .collect();
+    let mut engine = Probe::new(plant, &types, DT).unwrap();
+    let mut fixed =
+        <Plant<M, Const<N>> as FromPrepared<Plant>>::from_prepared(engine.block.clone()).unwrap();
+    for round in 0..2 {
+        for k in 0..40 {
+            let u = u(k);
+            let ins: Vec<&[f64]> = if inputs.is_empty() { vec![] } else { vec![&u] };
+            let c = Cycle::new(k, DT);
+            let want = engine.step(&ins).unwrap();
+            let got = call(&ins, &[N, N, N], |i, y| fixed.output(&c, i, y)).unwrap();
+            assert_eq!(got, want, "round {round}, cycle {k}");
+            call(&ins, &[], |i, _| fixed.update(&c, i)).unwrap();
+            assert_eq!(fixed.q.to_vec(), engine.block.q, "round {round}, cycle {k}");
+            assert_eq!(
+                fixed.qd.to_vec(),
+                engine.block.qd,
+                "round {round}, cycle {k}"
+            );
+            assert_eq!(
+                fixed.qdd.to_vec(),
+                engine.block.qdd,
+                "round {round}, cycle {k}"
+            );
+        }
+        engine.reset();
+        fixed.reset();
+    }
+}
+
+#[test]
+fn the_fixed_plant_equals_the_engine_form_bit_for_bit() {
+    let arm = || {
+        Plant::new(
+            Box::new(Arm3::exact()),
+            vec![0, 1],
+            vec![0.1, 0.4, -0.3],
+            vec![0.0; 3],
+        )
+    };
+    let force = |k: usize| vec![60.0 * (k as f64 * 0.3).sin(), 400.0 + 5.0 * k as f64];
+    fixed_plant_equals_engine::<Arm3, 3>(arm(), force);
+    fixed_plant_equals_engine::<Arm3, 3>(arm().with_integrator(Integrator::Rk4, 3), force);
+    fixed_plant_equals_engine::<Arm3, 3>(
+        arm().with_integrator(Integrator::SemiImplicitEuler, 2),
+        force,
+    );
+    // the diagonal mass matrix (a division)
+    let springs = Plant::new(
+        Box::new(CoupledSprings::exact()),
+        vec![0],
+        vec![1.0, 2.5],
+        vec![0.0, 0.0],
+    );
+    fixed_plant_equals_engine::<CoupledSprings, 2>(springs, |k| vec![-15.0 + 0.5 * k as f64]);
+    // no input
+    let free = Plant::new(Box::new(Arm3::exact()), vec![], vec![0.0; 3], vec![0.0; 3]);
+    fixed_plant_equals_engine::<Arm3, 3>(free, |_| vec![]);
+}
+
+#[test]
+fn the_fixed_plant_is_named_by_type_args_and_checked_by_from_prepared() {
+    let p = springs_plant(vec![1.0, 2.5], vec![0.0, 0.0]);
+    assert_eq!(
+        p.block.type_args().as_deref(),
+        Some("<fpiac::models::CoupledSprings, fpiac::dims::Const<2>>")
+    );
+    let e =
+        <Plant<CoupledSprings, Const<3>> as FromPrepared<Plant>>::from_prepared(p.block.clone())
+            .unwrap_err();
+    assert!(
+        e.contains("the plant's dimension (its model's dof) is 2 but the compiled form has 3"),
+        "{e}"
+    );
+    let e =
+        <Plant<Arm3, Const<2>> as FromPrepared<Plant>>::from_prepared(p.block.clone()).unwrap_err();
+    assert!(e.contains("not a fpiac::models::arm3::Arm3"), "{e}");
+    // a run-time size is always accepted
+    <Plant<CoupledSprings, Dyn> as FromPrepared<Plant>>::from_prepared(p.block.clone()).unwrap();
 }

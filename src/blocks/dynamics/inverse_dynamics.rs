@@ -2,13 +2,14 @@
 //! accelerations, given some prescribed accelerations.
 
 use crate::blocks::{all_finite, copy_values};
+use crate::dims::{self, KernelSize, Vectors, size};
 use crate::engine::{
-    Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
-    Setup, Signal,
+    Block, Cycle, Fault, FromPrepared, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem,
+    PortProblem, Setup, Signal,
 };
-use crate::linalg::{LinearSolver, PIVOT_TOLERANCE, Singular, solve_fixed, solve_in_place};
+use crate::linalg::{LinearSolver, Singular, pivot_threshold, solve_in_place};
 use crate::models::{Model, Workspace, check_indices, check_model};
-use nalgebra::DMatrix;
+use nalgebra::{Const, DMatrix, Dim, Dyn};
 use serde::{Deserialize, Serialize};
 
 /// Inverse dynamics with prescribed and actuated sets (SPEC §4.6; the
@@ -60,11 +61,24 @@ use serde::{Deserialize, Serialize};
 ///   `qdd_free` (acceleration, `n - |P|`, in increasing coordinate order);
 ///   both feedthrough.
 /// - State: none (scratch space only).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct InverseDynamics {
+///
+/// `InverseDynamics` alone is the engine's form, `InverseDynamics<dyn
+/// Model, Dyn>`: any model, sizes known at run time. A compiled graph holds
+/// `InverseDynamics<M, Const<n>>` ([`Block::type_args`], [`FromPrepared`]):
+/// the model's type and dimension fixed, so that the model's methods and
+/// the solve are called statically, with loops of a known length; the
+/// same code, so the same values bit for bit.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    bound(
+        serialize = "Box<M>: Serialize",
+        deserialize = "Box<M>: Deserialize<'de>"
+    )
+)]
+pub struct InverseDynamics<M: Model + ?Sized = dyn Model, D: Vectors = Dyn> {
     /// The model, usually with approximate parameters.
-    pub model: Box<dyn Model>,
+    pub model: Box<M>,
     /// Indices `P` (0-based) of the prescribed accelerations.
     pub prescribed: Vec<usize>,
     /// Indices `A` (0-based) of the actuated coordinates.
@@ -75,12 +89,12 @@ pub struct InverseDynamics {
     m: DMatrix<f64>,
     #[serde(skip)]
     a: DMatrix<f64>,
+    #[serde(skip, default = "dims::empty::<D>")]
+    h: D::Vector,
+    #[serde(skip, default = "dims::empty::<D>")]
+    x: D::Vector,
     #[serde(skip)]
-    h: Vec<f64>,
-    #[serde(skip)]
-    x: Vec<f64>,
-    #[serde(skip)]
-    solver: LinearSolver,
+    solver: LinearSolver<D>,
     /// Diagonal mass matrix and `P = A` as sets: the rows decouple.
     #[serde(skip)]
     decoupled: bool,
@@ -91,6 +105,32 @@ pub struct InverseDynamics {
     /// dynamics: `u` by [`Model::inverse_dynamics`], without `M`.
     #[serde(skip)]
     recursive: bool,
+    /// The size the cycle's loops run with (chosen in `prepare`).
+    #[serde(skip)]
+    size: KernelSize,
+}
+
+impl<M: Model + ?Sized, D: Vectors> Clone for InverseDynamics<M, D>
+where
+    Box<M>: Clone,
+{
+    fn clone(&self) -> Self {
+        InverseDynamics {
+            model: self.model.clone(),
+            prescribed: self.prescribed.clone(),
+            actuated: self.actuated.clone(),
+            free: self.free.clone(),
+            m: self.m.clone(),
+            a: self.a.clone(),
+            h: self.h.clone(),
+            x: self.x.clone(),
+            solver: self.solver.clone(),
+            decoupled: self.decoupled,
+            workspace: self.workspace.clone(),
+            recursive: self.recursive,
+            size: self.size,
+        }
+    }
 }
 
 impl InverseDynamics {
@@ -110,18 +150,19 @@ impl InverseDynamics {
             decoupled: false,
             workspace: Workspace::default(),
             recursive: false,
+            size: KernelSize::Own,
         }
     }
+}
 
+impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
     /// The free coordinates `F` (not prescribed), in increasing order.
     pub fn free_coordinates(&self) -> Vec<usize> {
         (0..self.model.dof())
             .filter(|i| !self.prescribed.contains(i))
             .collect()
     }
-}
 
-impl InverseDynamics {
     /// Every coordinate prescribed (`P` a permutation of the coordinates,
     /// `|A| = n`), by the model's recursive inverse dynamics:
     /// `tau = M qdd + h` with `qdd[P_j] = qdd_P[j]`, then `u_j = tau[A_j]`
@@ -133,62 +174,118 @@ impl InverseDynamics {
         qdd_p: &[f64],
         y: &mut Outputs<'_>,
     ) -> Result<(), Fault> {
+        let x = self.x.as_mut();
         for (&c, &v) in self.prescribed.iter().zip(qdd_p) {
-            self.x[c] = v;
+            x[c] = v;
         }
+        let h = self.h.as_mut();
         self.model
-            .inverse_dynamics(&mut self.workspace, q, qd, &self.x, &mut self.h)
+            .inverse_dynamics(&mut self.workspace, q, qd, x, h)
             .map_err(|e| Fault::new(e.message))?;
         for (u, &a) in y.get_mut(0).iter_mut().zip(&self.actuated) {
-            *u = self.h[a];
+            *u = h[a];
         }
         Ok(())
     }
 
     /// The decoupled rows (diagonal `M`, `P = A`): `u_j = -x[A_j]` and
     /// `qdd_f = x[f] / M[f, f]`, with the pivot test of the elimination
-    /// (the system matrix's largest entry is `max(1, M[f, f])`).
+    /// (the system matrix's entries are the `M[f, f]` and the `-1` of `B`).
     fn decoupled_output(&mut self, q: &[f64], y: &mut Outputs<'_>) -> Result<(), Fault> {
+        let x = self.x.as_ref();
         for (y, &a) in y.get_mut(0).iter_mut().zip(&self.actuated) {
-            *y = -self.x[a];
+            *y = -x[a];
         }
         if self.free.is_empty() {
             return Ok(());
         }
-        let scale = self
-            .free
-            .iter()
-            .fold(1.0_f64, |s, &f| s.max(self.m[(f, f)].abs()));
-        let threshold = PIVOT_TOLERANCE * scale;
+        let m = &self.m;
+        let diagonal = self.free.iter().map(|&f| m[(f, f)]);
+        let threshold = match pivot_threshold(std::iter::once(-1.0).chain(diagonal)) {
+            Ok(t) => t,
+            Err(e) => return Err(self.unsolvable(q, e)),
+        };
         let out = y.get_mut(1);
         for (j, (y, &f)) in out.iter_mut().zip(&self.free).enumerate() {
-            let d = self.m[(f, f)];
+            let d = m[(f, f)];
             if !(d.abs() >= threshold && d != 0.0) {
                 return Err(self.singular(q, j, d, threshold));
             }
-            *y = self.x[f] / d;
+            *y = x[f] / d;
         }
         Ok(())
     }
 
-    /// The mixed system for `n = N` on the stack: the matrix of
-    /// [`system_matrix`] as an array, solved by [`solve_fixed`] (what
-    /// [`crate::linalg::LinearSolver`] does for `n <= 4`, without the
-    /// `DMatrix` copies; the same values bit for bit).
+    /// Nothing to restore ([`Block::reset`]): no state.
     #[inline]
-    fn small_output<const N: usize>(
+    pub fn reset(&mut self) {}
+
+    /// The forces `u` and the free accelerations ([`Block::output`]).
+    #[inline]
+    pub fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        let (q, qd, qdd_p) = (u.get(0), u.get(1), u.get(2));
+        if !(all_finite(q) & all_finite(qd) & all_finite(qdd_p)) {
+            check_inputs("q", q)?;
+            check_inputs("qd", qd)?;
+            check_inputs("qdd", qdd_p)?;
+        }
+        if self.recursive {
+            return self.recursive_output(q, qd, qdd_p, y);
+        }
+        if D::try_to_usize().is_some() {
+            // a fixed size is its own (known at compile time)
+            return self.solved_output::<D>(q, qd, qdd_p, y);
+        }
+        match self.size {
+            KernelSize::Own => self.solved_output::<D>(q, qd, qdd_p, y),
+            KernelSize::C1 => self.solved_output::<Const<1>>(q, qd, qdd_p, y),
+            KernelSize::C2 => self.solved_output::<Const<2>>(q, qd, qdd_p, y),
+            KernelSize::C3 => self.solved_output::<Const<3>>(q, qd, qdd_p, y),
+            KernelSize::C4 => self.solved_output::<Const<4>>(q, qd, qdd_p, y),
+        }
+    }
+
+    /// The output from `M` and `h` (not recursive), with the loops of
+    /// size `E` (`D`, or a fixed size for the engine's small systems).
+    #[inline(always)]
+    fn solved_output<E: Dim>(
         &mut self,
         q: &[f64],
+        qd: &[f64],
+        qdd_p: &[f64],
         y: &mut Outputs<'_>,
     ) -> Result<(), Fault> {
+        self.model
+            .mass_and_bias_in(&mut self.workspace, q, qd, &mut self.m, self.h.as_mut())
+            .map_err(|e| Fault::new(e.message))?;
+        let n = size::<E>(self.h.as_ref().len());
         let nf = self.free.len();
-        let mut a = [[0.0; N]; N];
-        system_entries(&self.m, &self.free, &self.actuated, |r, c, v| a[r][c] = v);
-        let mut x = [0.0; N];
-        x.copy_from_slice(&self.x[..N]);
-        if let Err(e) = solve_fixed(&mut a, &mut x) {
+        // right-hand side: -h - M[:, P] qdd_P
+        let m = &self.m.as_slice()[..n * n];
+        let (h, x) = (&self.h.as_ref()[..n], &mut self.x.as_mut()[..n]);
+        for r in 0..n {
+            let mut s = -h[r];
+            for (&c, &v) in self.prescribed.iter().zip(qdd_p) {
+                s -= m[c * n + r] * v;
+            }
+            x[r] = s;
+        }
+        if nf == 0 {
+            // fully actuated (|A| = |P| = n): the matrix is -B, a signed
+            // permutation, and elimination gives u_j = -x[A_j] exactly
+            for (y, &a) in y.get_mut(0).iter_mut().zip(&self.actuated) {
+                *y = -x[a];
+            }
+            return Ok(());
+        }
+        if self.decoupled {
+            return self.decoupled_output(q, y);
+        }
+        system_matrix::<E>(n, &self.m, &self.free, &self.actuated, &mut self.a);
+        if let Err(e) = self.solver.solve(&mut self.a, self.x.as_mut()) {
             return Err(self.unsolvable(q, e));
         }
+        let x = self.x.as_ref();
         copy_values(y.get_mut(0), &x[nf..]);
         if nf > 0 {
             copy_values(y.get_mut(1), &x[..nf]);
@@ -219,30 +316,27 @@ impl InverseDynamics {
     }
 }
 
-/// The unknowns' matrix: the columns `M[:, F]`, then `-e_a` for every
-/// actuated coordinate `a`.
-fn system_matrix(m: &DMatrix<f64>, free: &[usize], actuated: &[usize], a: &mut DMatrix<f64>) {
-    a.as_mut_slice().fill(0.0);
-    system_entries(m, free, actuated, |r, c, v| a[(r, c)] = v);
-}
-
-/// Calls `set(row, column, value)` for every entry of the unknowns' matrix
-/// that is not zero: column `j < |F|` is `M[:, F_j]`, column `|F| + j` is
-/// `-e_{A_j}`. Shared by the `DMatrix` and the stack-array forms.
+/// The unknowns' matrix of dimension `n` ([`dims::size`]`::<D>(n)`): the
+/// columns `M[:, F]`, then `-e_a` for every actuated coordinate `a`.
 #[inline]
-fn system_entries(
+fn system_matrix<D: Dim>(
+    n: usize,
     m: &DMatrix<f64>,
     free: &[usize],
     actuated: &[usize],
-    mut set: impl FnMut(usize, usize, f64),
+    a: &mut DMatrix<f64>,
 ) {
-    for (j, &c) in free.iter().enumerate() {
-        for r in 0..m.nrows() {
-            set(r, j, m[(r, c)]);
+    let n = size::<D>(n);
+    let m = &m.as_slice()[..n * n];
+    let a = &mut a.as_mut_slice()[..n * n];
+    for (j, col) in a.chunks_exact_mut(n).enumerate() {
+        match free.get(j) {
+            Some(&c) => col.copy_from_slice(&m[c * n..(c + 1) * n]),
+            None => {
+                col.fill(0.0);
+                col[actuated[j - free.len()]] = -1.0;
+            }
         }
-    }
-    for (j, &c) in actuated.iter().enumerate() {
-        set(c, free.len() + j, -1.0);
     }
 }
 
@@ -327,7 +421,7 @@ impl Block for InverseDynamics {
             let mut b = vec![1.0; n];
             let free = self.free_coordinates();
             if self.model.mass_matrix(&q, &mut m).is_ok() {
-                system_matrix(&m, &free, &self.actuated, &mut a);
+                system_matrix::<Dyn>(n, &m, &free, &self.actuated, &mut a);
                 if solve_in_place(&mut a, &mut b).is_err() {
                     p.push(ParamProblem::new(
                         "actuated",
@@ -351,13 +445,14 @@ impl Block for InverseDynamics {
         self.a = DMatrix::zeros(n, n);
         self.h = vec![0.0; n];
         self.x = vec![0.0; n];
-        self.solver = LinearSolver::new(n);
+        self.solver = LinearSolver::of_size(n);
         let (mut p, mut a) = (self.prescribed.clone(), self.actuated.clone());
         p.sort_unstable();
         a.sort_unstable();
         self.decoupled = self.model.diagonal_mass() && p == a;
         self.workspace = self.model.workspace();
         self.recursive = self.free.is_empty() && self.model.recursive_inverse_dynamics();
+        self.size = KernelSize::of::<Dyn>(n);
         Ok(())
     }
 
@@ -366,55 +461,38 @@ impl Block for InverseDynamics {
     fn has_state(&self) -> bool {
         false
     }
-    fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        let (q, qd, qdd_p) = (u.get(0), u.get(1), u.get(2));
-        if !(all_finite(q) & all_finite(qd) & all_finite(qdd_p)) {
-            check_inputs("q", q)?;
-            check_inputs("qd", qd)?;
-            check_inputs("qdd", qdd_p)?;
-        }
-        if self.recursive {
-            return self.recursive_output(q, qd, qdd_p, y);
-        }
-        self.model
-            .mass_and_bias_in(&mut self.workspace, q, qd, &mut self.m, &mut self.h)
-            .map_err(|e| Fault::new(e.message))?;
-        let n = self.h.len();
-        let nf = self.free.len();
-        // right-hand side: -h - M[:, P] qdd_P
-        for r in 0..n {
-            let mut s = -self.h[r];
-            for (&c, &v) in self.prescribed.iter().zip(qdd_p) {
-                s -= self.m[(r, c)] * v;
-            }
-            self.x[r] = s;
-        }
-        if nf == 0 {
-            // fully actuated (|A| = |P| = n): the matrix is -B, a signed
-            // permutation, and elimination gives u_j = -x[A_j] exactly
-            for (y, &a) in y.get_mut(0).iter_mut().zip(&self.actuated) {
-                *y = -self.x[a];
-            }
-            return Ok(());
-        }
-        if self.decoupled {
-            return self.decoupled_output(q, y);
-        }
-        match n {
-            2 => return self.small_output::<2>(q, y),
-            3 => return self.small_output::<3>(q, y),
-            4 => return self.small_output::<4>(q, y),
-            _ => {}
-        }
-        system_matrix(&self.m, &self.free, &self.actuated, &mut self.a);
-        if let Err(e) = self.solver.solve(&mut self.a, &mut self.x) {
-            return Err(self.unsolvable(q, e));
-        }
-        copy_values(y.get_mut(0), &self.x[nf..]);
-        if nf > 0 {
-            copy_values(y.get_mut(1), &self.x[..nf]);
-        }
-        Ok(())
+
+    fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        Self::output(self, c, u, y)
+    }
+
+    /// `<M, Const<n>>` for fpiac's own models ([`crate::models::type_path`]).
+    fn type_args(&self) -> Option<String> {
+        let model = crate::models::type_path(self.model.as_ref())?;
+        Some(format!("<{model}, {}>", dims::fixed(self.model.dof())))
+    }
+}
+
+impl<M: Model + 'static, D: Vectors> FromPrepared<InverseDynamics> for InverseDynamics<M, D> {
+    fn from_prepared(b: InverseDynamics) -> Result<Self, String> {
+        let n = b.model.dof();
+        dims::check::<D>("the inverse dynamics' dimension (its model's dof)", n)?;
+        let model = crate::models::downcast::<M>(b.model)?;
+        Ok(InverseDynamics {
+            model,
+            prescribed: b.prescribed,
+            actuated: b.actuated,
+            free: b.free,
+            m: b.m,
+            a: b.a,
+            h: D::from_slice("the inverse dynamics' h", &b.h)?,
+            x: D::from_slice("the inverse dynamics' x", &b.x)?,
+            solver: LinearSolver::of_size(n),
+            decoupled: b.decoupled,
+            workspace: b.workspace,
+            recursive: b.recursive,
+            size: KernelSize::of::<D>(n),
+        })
     }
 }
 

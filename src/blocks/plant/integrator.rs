@@ -21,10 +21,11 @@
 //! (`tests/blocks/plant.rs` measures it).
 
 use crate::blocks::all_finite;
+use crate::dims::{Vectors, size};
 use crate::engine::Fault;
 use crate::linalg::LinearSolver;
 use crate::models::{Model, Workspace};
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, Dyn};
 use serde::{Deserialize, Serialize};
 
 /// The integration method of a plant (default `Euler`, as in the paper).
@@ -41,27 +42,52 @@ pub enum Integrator {
 }
 
 /// The acceleration `a(q, qd) = M(q)^-1 (B u - h(q, qd))` of a model, with
-/// the mass matrix and solver prepared once.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct Dynamics {
+/// the mass matrix and solver prepared once; `D` is the model's dimension
+/// (`Dyn` in the engine, fixed in a compiled graph).
+#[derive(Debug, Clone)]
+pub(crate) struct Dynamics<D: Vectors = Dyn> {
     m: DMatrix<f64>,
-    solver: LinearSolver,
+    solver: LinearSolver<D>,
     /// The model's scratch space ([`Model::workspace`]).
     workspace: Workspace,
 }
 
-impl Dynamics {
+impl<D: Vectors> Default for Dynamics<D> {
+    fn default() -> Self {
+        Dynamics {
+            m: DMatrix::zeros(0, 0),
+            solver: LinearSolver::default(),
+            workspace: Workspace::default(),
+        }
+    }
+}
+
+impl<D: Vectors> Dynamics<D> {
     /// The workspace for `model`.
-    pub fn new(model: &dyn Model) -> Self {
+    pub fn new<M: Model + ?Sized>(model: &M) -> Self {
         let n = model.dof();
         Dynamics {
             m: DMatrix::zeros(n, n),
             solver: if model.diagonal_mass() {
-                LinearSolver::diagonal(n)
+                LinearSolver::diagonal_of_size(n)
             } else {
-                LinearSolver::new(n)
+                LinearSolver::of_size(n)
             },
             workspace: model.workspace(),
+        }
+    }
+
+    /// The same workspace for dimension `E` (the solver made again for it).
+    pub fn resized<E: Vectors, M: Model + ?Sized>(self, model: &M) -> Dynamics<E> {
+        let n = model.dof();
+        Dynamics {
+            m: self.m,
+            solver: if model.diagonal_mass() {
+                LinearSolver::diagonal_of_size(n)
+            } else {
+                LinearSolver::of_size(n)
+            },
+            workspace: self.workspace,
         }
     }
 
@@ -69,9 +95,10 @@ impl Dynamics {
     /// into `acc`. A domain error, a singular mass matrix or a non-finite
     /// acceleration is a fault.
     #[allow(clippy::too_many_arguments)]
-    pub fn acceleration(
+    #[inline]
+    pub fn acceleration<M: Model + ?Sized>(
         &mut self,
-        model: &dyn Model,
+        model: &M,
         actuated: &[usize],
         q: &[f64],
         qd: &[f64],
@@ -82,7 +109,8 @@ impl Dynamics {
         model
             .mass_and_bias_in(&mut self.workspace, q, qd, &mut self.m, acc)
             .map_err(|e| Fault::new(e.message))?;
-        for a in acc.iter_mut() {
+        let n = size::<D>(acc.len());
+        for a in &mut acc[..n] {
             *a = -*a;
         }
         for (&i, &ui) in actuated.iter().zip(u) {
@@ -98,49 +126,64 @@ impl Dynamics {
     }
 }
 
-/// Buffers of one integration step, allocated once for `n` coordinates.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct Stages {
+/// Buffers of one integration step, allocated once for `n` coordinates
+/// (of dimension `D`).
+#[derive(Debug, Clone)]
+pub(crate) struct Stages<D: Vectors = Dyn> {
     /// The acceleration at the step's start (Euler's only one).
-    pub a1: Vec<f64>,
-    a2: Vec<f64>,
-    a3: Vec<f64>,
-    a4: Vec<f64>,
-    v2: Vec<f64>,
-    v3: Vec<f64>,
-    v4: Vec<f64>,
-    stage_q: Vec<f64>,
+    pub a1: D::Vector,
+    a2: D::Vector,
+    a3: D::Vector,
+    a4: D::Vector,
+    v2: D::Vector,
+    v3: D::Vector,
+    v4: D::Vector,
+    stage_q: D::Vector,
 }
 
-impl Stages {
+impl<D: Vectors> Default for Stages<D> {
+    fn default() -> Self {
+        Stages::new(0, Integrator::Euler)
+    }
+}
+
+impl<D: Vectors> Stages<D> {
     /// Buffers for `n` coordinates and `method` (RK4 needs its stages).
     pub fn new(n: usize, method: Integrator) -> Self {
         let rk = if method == Integrator::Rk4 { n } else { 0 };
         Stages {
-            a1: vec![0.0; n],
-            a2: vec![0.0; rk],
-            a3: vec![0.0; rk],
-            a4: vec![0.0; rk],
-            v2: vec![0.0; rk],
-            v3: vec![0.0; rk],
-            v4: vec![0.0; rk],
-            stage_q: vec![0.0; rk],
+            a1: D::zeros(n),
+            a2: D::zeros(rk),
+            a3: D::zeros(rk),
+            a4: D::zeros(rk),
+            v2: D::zeros(rk),
+            v3: D::zeros(rk),
+            v4: D::zeros(rk),
+            stage_q: D::zeros(rk),
         }
+    }
+
+    /// The same buffers for dimension `E`, with the values of `a1`.
+    pub fn resized<E: Vectors>(&self, n: usize, method: Integrator) -> Result<Stages<E>, String> {
+        let mut s = Stages::<E>::new(n, method);
+        s.a1 = E::from_slice("the plant's acceleration", self.a1.as_ref())?;
+        Ok(s)
     }
 }
 
 /// What one step needs: the model, the held input, the workspace.
-pub(crate) struct Step<'a> {
-    pub model: &'a dyn Model,
+pub(crate) struct Step<'a, M: Model + ?Sized, D: Vectors> {
+    pub model: &'a M,
     pub actuated: &'a [usize],
     pub u: &'a [f64],
-    pub dynamics: &'a mut Dynamics,
-    pub stages: &'a mut Stages,
+    pub dynamics: &'a mut Dynamics<D>,
+    pub stages: &'a mut Stages<D>,
 }
 
-impl Step<'_> {
+impl<M: Model + ?Sized, D: Vectors> Step<'_, M, D> {
     /// One step of length `h` of `method` from `(q, qd)` into
     /// `(next_q, next_qd)`.
+    #[inline]
     pub fn take(
         &mut self,
         method: Integrator,
@@ -151,56 +194,70 @@ impl Step<'_> {
         next_qd: &mut [f64],
     ) -> Result<(), Fault> {
         let (model, act, u) = (self.model, self.actuated, self.u);
+        let n = size::<D>(q.len());
+        let (q, qd) = (&q[..n], &qd[..n]);
+        let (next_q, next_qd) = (&mut next_q[..n], &mut next_qd[..n]);
         let s = &mut *self.stages;
         match method {
             Integrator::Euler => {
-                self.dynamics
-                    .acceleration(model, act, q, qd, u, &mut s.a1)?;
-                for i in 0..q.len() {
+                let a1 = s.a1.as_mut();
+                self.dynamics.acceleration(model, act, q, qd, u, a1)?;
+                for i in 0..n {
                     next_q[i] = q[i] + h * qd[i];
-                    next_qd[i] = qd[i] + h * s.a1[i];
+                    next_qd[i] = qd[i] + h * a1[i];
                 }
             }
             Integrator::SemiImplicitEuler => {
-                self.dynamics
-                    .acceleration(model, act, q, qd, u, &mut s.a1)?;
-                for i in 0..q.len() {
-                    next_qd[i] = qd[i] + h * s.a1[i];
+                let a1 = s.a1.as_mut();
+                self.dynamics.acceleration(model, act, q, qd, u, a1)?;
+                for i in 0..n {
+                    next_qd[i] = qd[i] + h * a1[i];
                     next_q[i] = q[i] + h * next_qd[i];
                 }
             }
             Integrator::Rk4 => {
                 let half = 0.5 * h;
                 let stage = |n: usize| move |f: Fault| Fault::new(format!("RK4 stage {n}: {f}"));
+                let (a1, a2, a3, a4) = (
+                    &mut s.a1.as_mut()[..n],
+                    &mut s.a2.as_mut()[..n],
+                    &mut s.a3.as_mut()[..n],
+                    &mut s.a4.as_mut()[..n],
+                );
+                let (v2, v3, v4, stage_q) = (
+                    &mut s.v2.as_mut()[..n],
+                    &mut s.v3.as_mut()[..n],
+                    &mut s.v4.as_mut()[..n],
+                    &mut s.stage_q.as_mut()[..n],
+                );
                 self.dynamics
-                    .acceleration(model, act, q, qd, u, &mut s.a1)
+                    .acceleration(model, act, q, qd, u, a1)
                     .map_err(stage(1))?;
-                for i in 0..q.len() {
-                    s.stage_q[i] = q[i] + half * qd[i];
-                    s.v2[i] = qd[i] + half * s.a1[i];
+                for i in 0..n {
+                    stage_q[i] = q[i] + half * qd[i];
+                    v2[i] = qd[i] + half * a1[i];
                 }
                 self.dynamics
-                    .acceleration(model, act, &s.stage_q, &s.v2, u, &mut s.a2)
+                    .acceleration(model, act, stage_q, v2, u, a2)
                     .map_err(stage(2))?;
-                for i in 0..q.len() {
-                    s.stage_q[i] = q[i] + half * s.v2[i];
-                    s.v3[i] = qd[i] + half * s.a2[i];
+                for i in 0..n {
+                    stage_q[i] = q[i] + half * v2[i];
+                    v3[i] = qd[i] + half * a2[i];
                 }
                 self.dynamics
-                    .acceleration(model, act, &s.stage_q, &s.v3, u, &mut s.a3)
+                    .acceleration(model, act, stage_q, v3, u, a3)
                     .map_err(stage(3))?;
-                for i in 0..q.len() {
-                    s.stage_q[i] = q[i] + h * s.v3[i];
-                    s.v4[i] = qd[i] + h * s.a3[i];
+                for i in 0..n {
+                    stage_q[i] = q[i] + h * v3[i];
+                    v4[i] = qd[i] + h * a3[i];
                 }
                 self.dynamics
-                    .acceleration(model, act, &s.stage_q, &s.v4, u, &mut s.a4)
+                    .acceleration(model, act, stage_q, v4, u, a4)
                     .map_err(stage(4))?;
                 let sixth = h / 6.0;
-                for i in 0..q.len() {
-                    next_q[i] = q[i] + sixth * (qd[i] + 2.0 * s.v2[i] + 2.0 * s.v3[i] + s.v4[i]);
-                    next_qd[i] =
-                        qd[i] + sixth * (s.a1[i] + 2.0 * s.a2[i] + 2.0 * s.a3[i] + s.a4[i]);
+                for i in 0..n {
+                    next_q[i] = q[i] + sixth * (qd[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
+                    next_qd[i] = qd[i] + sixth * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i]);
                 }
             }
         }

@@ -3,11 +3,13 @@
 
 use super::integrator::{Dynamics, Integrator, Stages, Step, not_finite_input};
 use crate::blocks::{all_finite, copy_values};
+use crate::dims::{self, Vectors};
 use crate::engine::{
-    Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
-    Setup, Signal,
+    Block, Cycle, Fault, FromPrepared, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem,
+    PortProblem, Setup, Signal,
 };
 use crate::models::{Model, check_indices, check_model};
+use nalgebra::Dyn;
 use serde::{Deserialize, Serialize};
 
 /// The plant (SPEC §4.5): a [`Model`] `M(q) qdd + h(q, qd) = B u` with its
@@ -50,11 +52,24 @@ use serde::{Deserialize, Serialize};
 /// - Outputs: `q` (position), `qd` (velocity), `qdd` (acceleration), each of
 ///   the model's dimension `n`, none feedthrough.
 /// - State: `q`, `qd`, and `qdd` of the previous period.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Plant {
+///
+/// `Plant` alone is the engine's form, `Plant<dyn Model, Dyn>`: any model,
+/// sizes known at run time. A compiled graph holds `Plant<M, Const<n>>`
+/// ([`Block::type_args`], [`FromPrepared`]): the model's type `M` and its
+/// dimension fixed, so that the model's methods and the solve are called
+/// statically and the state is on the stack; the same code, so the same
+/// values bit for bit.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    bound(
+        serialize = "Box<M>: Serialize",
+        deserialize = "Box<M>: Deserialize<'de>"
+    )
+)]
+pub struct Plant<M: Model + ?Sized = dyn Model, D: Vectors = Dyn> {
     /// The model, with its exact parameters.
-    pub model: Box<dyn Model>,
+    pub model: Box<M>,
     /// Indices (0-based) of the actuated coordinates, in the order of `u`.
     pub actuated: Vec<usize>,
     /// Initial coordinates `q(0)`.
@@ -68,23 +83,54 @@ pub struct Plant {
     #[serde(default = "one")]
     pub substeps: usize,
     /// State: coordinates `q(k)`.
-    #[serde(skip)]
-    pub q: Vec<f64>,
+    #[serde(skip, default = "dims::empty::<D>")]
+    pub q: D::Vector,
     /// State: velocities `qd(k)`.
-    #[serde(skip)]
-    pub qd: Vec<f64>,
+    #[serde(skip, default = "dims::empty::<D>")]
+    pub qd: D::Vector,
     /// State: the acceleration of the previous period (zeros at `k = 0`).
+    #[serde(skip, default = "dims::empty::<D>")]
+    pub qdd: D::Vector,
     #[serde(skip)]
-    pub qdd: Vec<f64>,
+    dynamics: Dynamics<D>,
     #[serde(skip)]
-    dynamics: Dynamics,
-    #[serde(skip)]
-    stages: Stages,
+    stages: Stages<D>,
     /// Two buffer pairs the substeps alternate between.
-    #[serde(skip)]
-    next: [(Vec<f64>, Vec<f64>); 2],
+    #[serde(skip, default = "empty_pairs::<D>")]
+    next: [(D::Vector, D::Vector); 2],
     #[serde(skip)]
     period: f64,
+}
+
+/// The unprepared `next` buffers.
+fn empty_pairs<D: Vectors>() -> [(D::Vector, D::Vector); 2] {
+    [
+        (dims::empty::<D>(), dims::empty::<D>()),
+        (dims::empty::<D>(), dims::empty::<D>()),
+    ]
+}
+
+impl<M: Model + ?Sized, D: Vectors> Clone for Plant<M, D>
+where
+    Box<M>: Clone,
+{
+    fn clone(&self) -> Self {
+        Plant {
+            model: self.model.clone(),
+            actuated: self.actuated.clone(),
+            q0: self.q0.clone(),
+            qd0: self.qd0.clone(),
+            integrator: self.integrator,
+            substeps: self.substeps,
+            q: self.q.clone(),
+            qd: self.qd.clone(),
+            qdd: self.qdd.clone(),
+            dynamics: self.dynamics.clone(),
+            stages: self.stages.clone(),
+            next: self.next.clone(),
+            period: self.period,
+        }
+    }
 }
 
 fn one() -> usize {
@@ -119,9 +165,12 @@ impl Plant {
         self.substeps = substeps;
         self
     }
+}
 
+impl<M: Model + ?Sized, D: Vectors> Plant<M, D> {
     /// Several steps of the method over one period with `u` held; the
     /// result in `self.next[last]`, which is returned.
+    #[inline]
     fn substeps(&mut self, u: &[f64]) -> Result<usize, Fault> {
         let n = self.substeps;
         let h = if n == 1 {
@@ -146,18 +195,104 @@ impl Plant {
                 }
             }
         };
-        step.take(self.integrator, h, &self.q, &self.qd, &mut a.0, &mut a.1)
-            .map_err(named(0))?;
+        step.take(
+            self.integrator,
+            h,
+            self.q.as_ref(),
+            self.qd.as_ref(),
+            a.0.as_mut(),
+            a.1.as_mut(),
+        )
+        .map_err(named(0))?;
         for s in 1..n {
             let (from, to) = if s % 2 == 1 {
                 (&*a, &mut *b)
             } else {
                 (&*b, &mut *a)
             };
-            step.take(self.integrator, h, &from.0, &from.1, &mut to.0, &mut to.1)
-                .map_err(named(s))?;
+            step.take(
+                self.integrator,
+                h,
+                from.0.as_ref(),
+                from.1.as_ref(),
+                to.0.as_mut(),
+                to.1.as_mut(),
+            )
+            .map_err(named(s))?;
         }
         Ok((n - 1) % 2)
+    }
+
+    /// Restores the initial state ([`Block::reset`]).
+    #[inline]
+    pub fn reset(&mut self) {
+        self.q.as_mut().copy_from_slice(&self.q0);
+        self.qd.as_mut().copy_from_slice(&self.qd0);
+        self.qdd.as_mut().fill(0.0);
+    }
+
+    /// The outputs `q`, `qd`, `qdd` ([`Block::output`]).
+    #[inline]
+    pub fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        copy_values(y.get_mut(0), self.q.as_ref());
+        copy_values(y.get_mut(1), self.qd.as_ref());
+        copy_values(y.get_mut(2), self.qdd.as_ref());
+        Ok(())
+    }
+
+    /// Advances the state over one period ([`Block::update`]).
+    #[inline]
+    pub fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        let u = if self.actuated.is_empty() {
+            &[][..]
+        } else {
+            u.get(0)
+        };
+        if !all_finite(u) {
+            return Err(not_finite_input(u));
+        }
+        let last = self.substeps(u)?;
+        let (q, qd) = &mut self.next[last];
+        if self.integrator == Integrator::Euler && self.substeps == 1 {
+            // the paper's: the acceleration of the one Euler step
+            std::mem::swap(&mut self.qdd, &mut self.stages.a1);
+        } else {
+            // the mean acceleration over the period
+            let old = self.qd.as_ref();
+            for ((a, new), old) in self.qdd.as_mut().iter_mut().zip(qd.as_ref()).zip(old) {
+                *a = (new - old) / self.period;
+            }
+        }
+        std::mem::swap(&mut self.q, q);
+        std::mem::swap(&mut self.qd, qd);
+        Ok(())
+    }
+}
+
+impl<M: Model + 'static, D: Vectors> FromPrepared<Plant> for Plant<M, D> {
+    fn from_prepared(p: Plant) -> Result<Self, String> {
+        let n = p.model.dof();
+        dims::check::<D>("the plant's dimension (its model's dof)", n)?;
+        let model = crate::models::downcast::<M>(p.model)?;
+        let v = |what: &str, x: &[f64]| D::from_slice(&format!("the plant's {what}"), x);
+        Ok(Plant {
+            actuated: p.actuated,
+            q0: p.q0,
+            qd0: p.qd0,
+            integrator: p.integrator,
+            substeps: p.substeps,
+            q: v("q", &p.q)?,
+            qd: v("qd", &p.qd)?,
+            qdd: v("qdd", &p.qdd)?,
+            dynamics: p.dynamics.resized(model.as_ref()),
+            stages: p.stages.resized(n, p.integrator)?,
+            next: [
+                (v("q", &p.next[0].0)?, v("qd", &p.next[0].1)?),
+                (v("q", &p.next[1].0)?, v("qd", &p.next[1].1)?),
+            ],
+            period: p.period,
+            model,
+        })
     }
 }
 
@@ -238,41 +373,21 @@ impl Block for Plant {
     }
 
     fn reset(&mut self) {
-        self.q.copy_from_slice(&self.q0);
-        self.qd.copy_from_slice(&self.qd0);
-        self.qdd.fill(0.0);
+        Self::reset(self)
     }
 
-    fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        copy_values(y.get_mut(0), &self.q);
-        copy_values(y.get_mut(1), &self.qd);
-        copy_values(y.get_mut(2), &self.qdd);
-        Ok(())
+    fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        Self::output(self, c, u, y)
     }
 
-    fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        let u = if self.actuated.is_empty() {
-            &[][..]
-        } else {
-            u.get(0)
-        };
-        if !all_finite(u) {
-            return Err(not_finite_input(u));
-        }
-        let last = self.substeps(u)?;
-        let (q, qd) = &mut self.next[last];
-        if self.integrator == Integrator::Euler && self.substeps == 1 {
-            // the paper's: the acceleration of the one Euler step
-            std::mem::swap(&mut self.qdd, &mut self.stages.a1);
-        } else {
-            // the mean acceleration over the period
-            for ((a, new), old) in self.qdd.iter_mut().zip(qd.iter()).zip(&self.qd) {
-                *a = (new - old) / self.period;
-            }
-        }
-        std::mem::swap(&mut self.q, q);
-        std::mem::swap(&mut self.qd, qd);
-        Ok(())
+    fn update(&mut self, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        Self::update(self, c, u)
+    }
+
+    /// `<M, Const<n>>` for fpiac's own models ([`crate::models::type_path`]).
+    fn type_args(&self) -> Option<String> {
+        let model = crate::models::type_path(self.model.as_ref())?;
+        Some(format!("<{model}, {}>", dims::fixed(self.model.dof())))
     }
 }
 
