@@ -6,6 +6,7 @@
 //! sizes of its ports ([`Block::type_args`](crate::engine::Block::type_args)).
 
 pub use nalgebra::{Const, Dim, Dyn};
+use std::fmt;
 
 /// The size of dimension `D`: its constant for a fixed `D`, else `runtime`.
 #[inline(always)]
@@ -26,7 +27,9 @@ pub fn check<D: Dim>(what: &str, runtime: usize) -> Result<(), String> {
 }
 
 /// The Rust type of a fixed dimension `n`, for
-/// [`Block::type_args`](crate::engine::Block::type_args).
+/// [`Block::type_args`](crate::engine::Block::type_args): named through
+/// fpiac (the re-exported [`Const`]), so that a compiled graph's crate
+/// needs no dependency of its own on nalgebra.
 pub fn fixed(n: usize) -> String {
     format!("fpiac::dims::Const<{n}>")
 }
@@ -65,6 +68,100 @@ macro_rules! by_size {
     };
 }
 
+/// A dimension with its vector buffer: `Vec<f64>` for [`Dyn`] (the
+/// engine's blocks, sized in `prepare`), `[f64; N]` for [`Const<N>`] (a
+/// compiled graph's, on the stack, of a length the compiler knows).
+pub trait Vectors: Dim {
+    /// A vector of this dimension.
+    type Vector: AsRef<[f64]>
+        + AsMut<[f64]>
+        + Clone
+        + fmt::Debug
+        + PartialEq
+        + Send
+        + Sync
+        + 'static;
+
+    /// Zeros: `n` of them for `Dyn`, `N` for `Const<N>` (`n` unused).
+    fn zeros(n: usize) -> Self::Vector;
+
+    /// The values of `v` (of this dimension's size, else an error naming
+    /// `what`, as [`check`]).
+    fn from_slice(what: &str, v: &[f64]) -> Result<Self::Vector, String>;
+}
+
+impl Vectors for Dyn {
+    type Vector = Vec<f64>;
+
+    #[inline]
+    fn zeros(n: usize) -> Vec<f64> {
+        vec![0.0; n]
+    }
+
+    fn from_slice(_: &str, v: &[f64]) -> Result<Vec<f64>, String> {
+        Ok(v.to_vec())
+    }
+}
+
+impl<const N: usize> Vectors for Const<N> {
+    type Vector = [f64; N];
+
+    #[inline]
+    fn zeros(_: usize) -> [f64; N] {
+        [0.0; N]
+    }
+
+    fn from_slice(what: &str, v: &[f64]) -> Result<[f64; N], String> {
+        check::<Self>(what, v.len())?;
+        let mut a = [0.0; N];
+        a.copy_from_slice(v);
+        Ok(a)
+    }
+}
+
+/// The size a kernel runs with, chosen once (in a constructor or
+/// `prepare`): the block's own dimension `D`, or for a `Dyn` block of a
+/// small size that size fixed, so that the kernel's loops have a known
+/// length in the engine too. A block matches on it to call its kernel
+/// with `D`, `Const<1>`, ... `Const<4>`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum KernelSize {
+    /// The block's own `D`.
+    #[default]
+    Own,
+    /// `Const<1>`.
+    C1,
+    /// `Const<2>`.
+    C2,
+    /// `Const<3>`.
+    C3,
+    /// `Const<4>`.
+    C4,
+}
+
+impl KernelSize {
+    /// The size to run with for a block of dimension `D` and size `n`:
+    /// `Own` for a fixed `D` or for `n > 4`.
+    pub fn of<D: Dim>(n: usize) -> Self {
+        if !D::is::<Dyn>() {
+            return KernelSize::Own;
+        }
+        match n {
+            1 => KernelSize::C1,
+            2 => KernelSize::C2,
+            3 => KernelSize::C3,
+            4 => KernelSize::C4,
+            _ => KernelSize::Own,
+        }
+    }
+}
+
+/// An empty vector of dimension `D` (`N` zeros for `Const<N>`): the value
+/// of a block's unprepared buffers.
+pub fn empty<D: Vectors>() -> D::Vector {
+    D::zeros(0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -91,5 +188,17 @@ mod tests {
             let got = crate::by_size!(n, |N| value::<N>());
             assert_eq!(got, (1..=4).contains(&n).then_some(n), "n = {n}");
         }
+    }
+
+    #[test]
+    fn vectors_are_vecs_for_dyn_and_arrays_for_const() {
+        assert_eq!(Dyn::zeros(2), vec![0.0, 0.0]);
+        assert_eq!(<Const<3>>::zeros(7), [0.0; 3]);
+        assert_eq!(
+            <Const<2>>::from_slice("q", &[1.0, 2.0]).unwrap(),
+            [1.0, 2.0]
+        );
+        let e = <Const<2>>::from_slice("q", &[1.0]).unwrap_err();
+        assert!(e.contains("q is 1 but the compiled form has 2"), "{e}");
     }
 }

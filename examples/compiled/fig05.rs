@@ -33,7 +33,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 3), (3, 6), (6, 9)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::models::Arm3, fpiac::dims::Const<3>>".into()),
             },
             BlockLayout {
                 name: "noise".into(),
@@ -93,7 +93,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 2), (2, 3)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::models::Arm3, fpiac::dims::Const<3>>".into()),
             },
             BlockLayout {
                 name: "realised".into(),
@@ -113,7 +113,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 2), (2, 3)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::models::Arm3, fpiac::dims::Const<3>>".into()),
             },
             BlockLayout {
                 name: "deformation".into(),
@@ -167,7 +167,7 @@ pub struct Compiled {
     /// `nominal`
     b0: fpiac::blocks::Ramp,
     /// `plant`
-    b1: fpiac::blocks::Plant,
+    b1: fpiac::blocks::Plant<fpiac::models::Arm3, fpiac::dims::Const<3>>,
     /// `noise`
     b2: fpiac::blocks::GaussianNoise<fpiac::dims::Const<3>>,
     /// `filter`
@@ -179,11 +179,11 @@ pub struct Compiled {
     /// `prescribed`
     b6: fpiac::blocks::Mux,
     /// `desired`
-    b7: fpiac::blocks::InverseDynamics,
+    b7: fpiac::blocks::InverseDynamics<fpiac::models::Arm3, fpiac::dims::Const<3>>,
     /// `realised`
     b8: fpiac::blocks::Select,
     /// `response`
-    b9: fpiac::blocks::InverseDynamics,
+    b9: fpiac::blocks::InverseDynamics<fpiac::models::Arm3, fpiac::dims::Const<3>>,
     /// `deformation`
     b10: fpiac::blocks::AbstractRotation<fpiac::dims::Const<2>>,
     /// `delay`
@@ -201,15 +201,15 @@ impl Compiled {
         fpiac::codegen::check_layout(&layout(), &sim.layout(), GRAPH)?;
         Ok(Compiled {
             b0: fpiac::codegen::take(sim, 0)?,
-            b1: fpiac::codegen::take(sim, 1)?,
+            b1: <fpiac::blocks::Plant<fpiac::models::Arm3, fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::Plant>>::from_prepared(fpiac::codegen::take(sim, 1)?)?,
             b2: <fpiac::blocks::GaussianNoise<fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::GaussianNoise>>::from_prepared(fpiac::codegen::take(sim, 2)?)?,
             b3: <fpiac::blocks::ChainFilter<fpiac::dims::Const<3>, fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::ChainFilter>>::from_prepared(fpiac::codegen::take(sim, 3)?)?,
             b4: <fpiac::blocks::Kinematic<fpiac::dims::Const<1>, fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::Kinematic>>::from_prepared(fpiac::codegen::take(sim, 4)?)?,
             b5: <fpiac::blocks::Kinematic<fpiac::dims::Const<1>, fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::Kinematic>>::from_prepared(fpiac::codegen::take(sim, 5)?)?,
             b6: fpiac::codegen::take(sim, 6)?,
-            b7: fpiac::codegen::take(sim, 7)?,
+            b7: <fpiac::blocks::InverseDynamics<fpiac::models::Arm3, fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::InverseDynamics>>::from_prepared(fpiac::codegen::take(sim, 7)?)?,
             b8: fpiac::codegen::take(sim, 8)?,
-            b9: fpiac::codegen::take(sim, 9)?,
+            b9: <fpiac::blocks::InverseDynamics<fpiac::models::Arm3, fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::InverseDynamics>>::from_prepared(fpiac::codegen::take(sim, 9)?)?,
             b10: <fpiac::blocks::AbstractRotation<fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::AbstractRotation>>::from_prepared(fpiac::codegen::take(sim, 10)?)?,
             b11: fpiac::codegen::take(sim, 11)?,
             b12: <fpiac::blocks::Sum<fpiac::dims::Const<2>, fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::Sum>>::from_prepared(fpiac::codegen::take(sim, 12)?)?,

@@ -33,7 +33,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 2), (2, 4), (4, 6)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::models::CoupledSprings, fpiac::dims::Const<2>>".into()),
             },
             BlockLayout {
                 name: "noise".into(),
@@ -83,7 +83,7 @@ pub fn layout() -> Layout {
                 outputs: vec![(0, 1), (1, 2)],
                 rate: 1,
                 reads_own: false,
-                type_args: None,
+                type_args: Some("<fpiac::models::CoupledSprings, fpiac::dims::Const<2>>".into()),
             },
             BlockLayout {
                 name: "deformation".into(),
@@ -127,7 +127,7 @@ pub struct Compiled {
     /// `nominal`
     b0: fpiac::blocks::TanhSine,
     /// `plant`
-    b1: fpiac::blocks::Plant,
+    b1: fpiac::blocks::Plant<fpiac::models::CoupledSprings, fpiac::dims::Const<2>>,
     /// `noise`
     b2: fpiac::blocks::GaussianNoise<fpiac::dims::Const<2>>,
     /// `filter`
@@ -137,7 +137,7 @@ pub struct Compiled {
     /// `desired`
     b5: fpiac::blocks::AffineModel,
     /// `response`
-    b6: fpiac::blocks::InverseDynamics,
+    b6: fpiac::blocks::InverseDynamics<fpiac::models::CoupledSprings, fpiac::dims::Const<2>>,
     /// `deformation`
     b7: fpiac::blocks::AbstractRotation<fpiac::dims::Const<1>>,
     /// `delay`
@@ -153,12 +153,12 @@ impl Compiled {
         fpiac::codegen::check_layout(&layout(), &sim.layout(), GRAPH)?;
         Ok(Compiled {
             b0: fpiac::codegen::take(sim, 0)?,
-            b1: fpiac::codegen::take(sim, 1)?,
+            b1: <fpiac::blocks::Plant<fpiac::models::CoupledSprings, fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::Plant>>::from_prepared(fpiac::codegen::take(sim, 1)?)?,
             b2: <fpiac::blocks::GaussianNoise<fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::GaussianNoise>>::from_prepared(fpiac::codegen::take(sim, 2)?)?,
             b3: <fpiac::blocks::ChainFilter<fpiac::dims::Const<2>, fpiac::dims::Const<4>> as FromPrepared<fpiac::blocks::ChainFilter>>::from_prepared(fpiac::codegen::take(sim, 3)?)?,
             b4: <fpiac::blocks::Kinematic<fpiac::dims::Const<1>, fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::Kinematic>>::from_prepared(fpiac::codegen::take(sim, 4)?)?,
             b5: fpiac::codegen::take(sim, 5)?,
-            b6: fpiac::codegen::take(sim, 6)?,
+            b6: <fpiac::blocks::InverseDynamics<fpiac::models::CoupledSprings, fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::InverseDynamics>>::from_prepared(fpiac::codegen::take(sim, 6)?)?,
             b7: <fpiac::blocks::AbstractRotation<fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::AbstractRotation>>::from_prepared(fpiac::codegen::take(sim, 7)?)?,
             b8: fpiac::codegen::take(sim, 8)?,
             b9: <fpiac::blocks::Sum<fpiac::dims::Const<2>, fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::Sum>>::from_prepared(fpiac::codegen::take(sim, 9)?)?,
