@@ -1,7 +1,7 @@
 //! Sizes fixed at compile time or at run time: the blocks and kernels that
 //! are generic over nalgebra's [`Dim`] read their sizes through [`size`],
-//! which is a constant for [`Const`](nalgebra::Const) (so loops have a
-//! known length and unroll) and the run-time value for [`Dyn`](nalgebra::Dyn).
+//! which is a constant for [`Const`] (so loops have a
+//! known length and unroll) and the run-time value for [`Dyn`].
 //! The engine holds such blocks with `Dyn` sizes; a compiled graph with the
 //! sizes of its ports ([`Block::type_args`](crate::engine::Block::type_args)).
 
