@@ -10,7 +10,8 @@
 
 #![allow(dead_code, clippy::needless_range_loop)]
 
-use fpiac::linalg::solve_fixed;
+use fpiac::dims::Const;
+use fpiac::linalg::eliminate;
 use fpiac::models::{Arm3, spring_force};
 use fpiac::rng::GaussianRng;
 
@@ -517,12 +518,13 @@ pub(crate) fn arm_inverse(
         s -= m[r][2] * qdd_p[1];
         x[r] = s;
     }
+    // the mixed system by columns (fpiac's elimination is column-major)
     let mut a = [
-        [m[0][1], -1.0, 0.0],
-        [m[1][1], 0.0, -1.0],
-        [m[2][1], 0.0, 0.0],
+        [m[0][1], m[1][1], m[2][1]],
+        [-1.0, 0.0, 0.0],
+        [0.0, -1.0, 0.0],
     ];
-    solve_fixed(&mut a, &mut x).map_err(|e| e.to_string())?;
+    eliminate::<Const<3>>(3, a.as_flattened_mut(), &mut x).map_err(|e| e.to_string())?;
     Ok([x[1], x[2]])
 }
 
@@ -716,7 +718,8 @@ impl Fig05 {
             let mut acc = [-h[0], -h[1], -h[2]];
             acc[0] += deformed[0];
             acc[1] += deformed[1];
-            solve_fixed(&mut m, &mut acc).map_err(|e| e.to_string())?;
+            // M is symmetric: its rows are its columns
+            eliminate::<Const<3>>(3, m.as_flattened_mut(), &mut acc).map_err(|e| e.to_string())?;
             if !finite(&acc) {
                 return Err(format!("cycle {k}: acceleration not finite"));
             }
