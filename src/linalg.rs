@@ -413,7 +413,7 @@ impl<D: Dim> LinearSolver<D> {
     /// # Panics
     ///
     /// If `a` is not `n x n` or `b` has not `n` components.
-    #[inline]
+    #[inline(always)]
     pub fn solve(&mut self, a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), Singular> {
         let n = dims::size::<D>(self.n);
         assert!(

@@ -191,6 +191,7 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
     /// The decoupled rows (diagonal `M`, `P = A`): `u_j = -x[A_j]` and
     /// `qdd_f = x[f] / M[f, f]`, with the pivot test of the elimination
     /// (the system matrix's entries are the `M[f, f]` and the `-1` of `B`).
+    #[inline(always)]
     fn decoupled_output(&mut self, q: &[f64], y: &mut Outputs<'_>) -> Result<(), Fault> {
         let x = self.x.as_ref();
         for (y, &a) in y.get_mut(0).iter_mut().zip(&self.actuated) {

@@ -95,7 +95,7 @@ impl<D: Vectors> Dynamics<D> {
     /// into `acc`. A domain error, a singular mass matrix or a non-finite
     /// acceleration is a fault.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     pub fn acceleration<M: Model + ?Sized>(
         &mut self,
         model: &M,
@@ -183,7 +183,7 @@ pub(crate) struct Step<'a, M: Model + ?Sized, D: Vectors> {
 impl<M: Model + ?Sized, D: Vectors> Step<'_, M, D> {
     /// One step of length `h` of `method` from `(q, qd)` into
     /// `(next_q, next_qd)`.
-    #[inline]
+    #[inline(always)]
     pub fn take(
         &mut self,
         method: Integrator,

@@ -170,7 +170,7 @@ impl Plant {
 impl<M: Model + ?Sized, D: Vectors> Plant<M, D> {
     /// Several steps of the method over one period with `u` held; the
     /// result in `self.next[last]`, which is returned.
-    #[inline]
+    #[inline(always)]
     fn substeps(&mut self, u: &[f64]) -> Result<usize, Fault> {
         let n = self.substeps;
         let h = if n == 1 {
@@ -241,7 +241,7 @@ impl<M: Model + ?Sized, D: Vectors> Plant<M, D> {
     }
 
     /// Advances the state over one period ([`Block::update`]).
-    #[inline]
+    #[inline(always)]
     pub fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         let u = if self.actuated.is_empty() {
             &[][..]
