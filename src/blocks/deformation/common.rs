@@ -67,7 +67,7 @@ pub(crate) fn outputs(inputs: &[Option<Signal>]) -> Result<Vec<OutputPort>, Port
 /// Writes the pass-through (`deformed = desired`, `angle = 0`) and returns
 /// `true` when the law is switched off or cycle `k` is in the warm-up
 /// (`k < warmup`); returns `false` (writing nothing) otherwise.
-#[inline]
+#[inline(always)]
 pub(crate) fn pass_through(
     cycle: &Cycle,
     adaptive: bool,
