@@ -82,6 +82,37 @@ fn default_position() -> Kind {
     Kind::Position
 }
 
+/// The per-cycle methods of the `Block` impl of a block type generic over
+/// its sizes: `reset`, `output` and `update` call the type's own generic
+/// methods of the same names (which a compiled graph calls on the type with
+/// its sizes fixed). For use inside `impl Block for Type`, when `Type` has
+/// all three.
+macro_rules! generic_cycle {
+    () => {
+        fn reset(&mut self) {
+            Self::reset(self)
+        }
+        #[inline]
+        fn output(
+            &mut self,
+            c: &$crate::engine::Cycle,
+            u: &$crate::engine::Inputs<'_>,
+            y: &mut $crate::engine::Outputs<'_>,
+        ) -> Result<(), $crate::engine::Fault> {
+            Self::output(self, c, u, y)
+        }
+        #[inline]
+        fn update(
+            &mut self,
+            c: &$crate::engine::Cycle,
+            u: &$crate::engine::Inputs<'_>,
+        ) -> Result<(), $crate::engine::Fault> {
+            Self::update(self, c, u)
+        }
+    };
+}
+pub(crate) use generic_cycle;
+
 #[cfg(test)]
 mod tests {
     use super::copy_values;

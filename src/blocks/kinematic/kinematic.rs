@@ -303,17 +303,7 @@ impl Block for Kinematic {
         let (n, t) = (self.dim, self.terms.len());
         Some(format!("<{}, {}>", dims::fixed(n), dims::fixed(t)))
     }
-    fn reset(&mut self) {
-        Self::reset(self)
-    }
-    #[inline]
-    fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        Self::output(self, c, u, y)
-    }
-    #[inline]
-    fn update(&mut self, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        Self::update(self, c, u)
-    }
+    crate::blocks::generic_cycle!();
 }
 
 impl<D: Dim, T: Dim> Kinematic<D, T> {

@@ -102,17 +102,7 @@ impl Block for GaussianNoise {
     fn type_args(&self) -> Option<String> {
         Some(format!("<{}>", dims::fixed(self.current.len())))
     }
-    fn reset(&mut self) {
-        Self::reset(self)
-    }
-    #[inline]
-    fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        Self::output(self, c, u, y)
-    }
-    #[inline]
-    fn update(&mut self, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        Self::update(self, c, u)
-    }
+    crate::blocks::generic_cycle!();
 }
 
 impl<D: Dim> GaussianNoise<D> {

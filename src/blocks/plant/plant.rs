@@ -372,17 +372,7 @@ impl Block for Plant {
         Ok(())
     }
 
-    fn reset(&mut self) {
-        Self::reset(self)
-    }
-
-    fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        Self::output(self, c, u, y)
-    }
-
-    fn update(&mut self, c: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        Self::update(self, c, u)
-    }
+    crate::blocks::generic_cycle!();
 
     /// `<M, Const<n>>` for fpiac's own models ([`crate::models::type_path`]).
     fn type_args(&self) -> Option<String> {
