@@ -129,30 +129,6 @@ fn check_pivot(col: usize, best_abs: f64, threshold: f64) -> Result<(), Singular
     Ok(())
 }
 
-/// [`eliminate`] on a row-major `N x N` matrix (`a[row][column]`) on the
-/// stack: `b` holds `x` on success, `a` the row-permuted upper triangular
-/// factor (the same elimination on a column-major copy, so the same result
-/// bit for bit as [`solve_in_place`]). Does not allocate.
-#[inline]
-pub fn solve_fixed<const N: usize>(
-    a: &mut [[f64; N]; N],
-    b: &mut [f64; N],
-) -> Result<(), Singular> {
-    let mut m = [[0.0; N]; N];
-    for (r, row) in a.iter().enumerate() {
-        for (c, v) in row.iter().enumerate() {
-            m[c][r] = *v;
-        }
-    }
-    let res = eliminate::<Const<N>>(N, m.as_flattened_mut(), b);
-    for (r, row) in a.iter_mut().enumerate() {
-        for (c, v) in row.iter_mut().enumerate() {
-            *v = m[c][r];
-        }
-    }
-    res
-}
-
 /// Gaussian elimination with partial pivoting, the one implementation:
 /// solves `a x = b` in place for the column-major `n x n` matrix `a` (`n`
 /// is [`dims::size`]`::<D>(n)`: the constant of a fixed `D`, whose loops
@@ -566,9 +542,16 @@ mod tests {
         let b0 = [0.3, -1.7, 2.2];
         let mut want = b0;
         solve_in_place(&mut a.clone(), &mut want).unwrap();
+        // on a column-major stack array of fixed size, as the hand-fused
+        // baselines call it
         let mut x = b0;
-        let mut m = rows;
-        solve_fixed(&mut m, &mut x).unwrap();
+        let mut m = [[0.0; 3]; 3];
+        for (c, col) in m.iter_mut().enumerate() {
+            for (r, v) in col.iter_mut().enumerate() {
+                *v = rows[r][c];
+            }
+        }
+        eliminate::<Const<3>>(3, m.as_flattened_mut(), &mut x).unwrap();
         assert_eq!(x, want);
         let mut x = b0;
         solve_stack::<3>(&a, &mut x).unwrap();
