@@ -1,8 +1,9 @@
 //! Tests of `src/blocks/dynamics`.
 
+use crate::fixed_sizes::call;
 use approx::assert_relative_eq;
 use fpiac::blocks::{AffineModel, InverseDynamics, Plant, SpringsJerkInverse};
-use fpiac::engine::{Block, Cycle, Fault, FromPrepared, Inputs, Kind, Outputs, Probe, Signal};
+use fpiac::engine::{Block, Cycle, FromPrepared, Kind, Probe, Signal};
 use fpiac::models::{Arm3, CoupledSprings, Model};
 use nalgebra::{Const, DMatrix};
 
@@ -395,35 +396,6 @@ fn fixed_inverse_equals_engine<M: Model + 'static, const N: usize>(
         let got = call(&ins, &sizes, |i, y| fixed.output(&c, i, y)).unwrap();
         assert_eq!(got, want, "cycle {k}");
     }
-}
-
-/// The buffers of one call: `inputs` one after the other, outputs of the
-/// given sizes; `call` gets them, the outputs are returned.
-fn call(
-    inputs: &[&[f64]],
-    outputs: &[usize],
-    call: impl FnOnce(&Inputs<'_>, &mut Outputs<'_>) -> Result<(), Fault>,
-) -> Result<Vec<Vec<f64>>, Fault> {
-    let ranges = |sizes: &mut dyn Iterator<Item = usize>| {
-        let mut at = 0;
-        sizes
-            .map(|n| {
-                at += n;
-                (at - n, at)
-            })
-            .collect::<Vec<_>>()
-    };
-    let in_ranges = ranges(&mut inputs.iter().map(|u| u.len()));
-    let in_buf: Vec<f64> = inputs.concat();
-    let out_ranges = ranges(&mut outputs.iter().copied());
-    let mut out_buf = vec![0.0; outputs.iter().sum()];
-    let u = Inputs::new(&in_buf, &in_ranges);
-    let mut y = Outputs::new(&mut out_buf, &out_ranges);
-    call(&u, &mut y)?;
-    Ok(out_ranges
-        .iter()
-        .map(|&(a, e)| out_buf[a..e].to_vec())
-        .collect())
 }
 
 #[test]

@@ -5,7 +5,7 @@
 
 use fpiac::blocks::{AbstractRotation, ChainFilter, GaussianNoise, Kinematic, Sum};
 use fpiac::dims::{Const, Dyn};
-use fpiac::engine::{Block, Cycle, FromPrepared, Inputs, Kind, Outputs, Probe, Signal};
+use fpiac::engine::{Block, Cycle, Fault, FromPrepared, Inputs, Kind, Outputs, Probe, Signal};
 
 const DT: f64 = 1e-3;
 
@@ -15,42 +15,51 @@ const DT: f64 = 1e-3;
 /// in every cycle.
 macro_rules! fixed_matches {
     ($engine:expr, $fixed:ty, $types:expr, $input:expr) => {{
-        let types: &[Signal] = $types;
-        let mut p = Probe::new($engine, types, DT).unwrap();
+        let mut p = Probe::new($engine, $types, DT).unwrap();
         let mut f = <$fixed as FromPrepared<_>>::from_prepared(p.block.clone()).unwrap();
-        let mut in_ranges = Vec::new();
-        let mut at = 0;
-        for s in types {
-            in_ranges.push((at, at + s.dim));
-            at += s.dim;
-        }
-        let mut out_ranges = Vec::new();
-        let mut at = 0;
-        for o in p.ports() {
-            let d = o.signal.unwrap().dim;
-            out_ranges.push((at, at + d));
-            at += d;
-        }
-        let mut out = vec![0.0; at];
+        let sizes: Vec<usize> = p.ports().iter().map(|o| o.signal.unwrap().dim).collect();
         let input = $input;
         for k in 0..40usize {
             let u: Vec<Vec<f64>> = input(k);
             let refs: Vec<&[f64]> = u.iter().map(Vec::as_slice).collect();
-            let flat = u.concat();
             let c = Cycle::new(k, DT);
-            let want = p.output(&refs).unwrap().concat();
-            f.output(
-                &c,
-                &Inputs::new(&flat, &in_ranges),
-                &mut Outputs::new(&mut out, &out_ranges),
-            )
-            .unwrap();
-            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&out), bits(&want), "cycle {k}: {out:?} vs {want:?}");
+            let want = p.output(&refs).unwrap();
+            let got = call(&refs, &sizes, |i, y| f.output(&c, i, y)).unwrap();
+            let bits = |v: &[Vec<f64>]| v.concat().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&got), bits(&want), "cycle {k}: {got:?} vs {want:?}");
             p.update(&refs).unwrap();
-            f.update(&c, &Inputs::new(&flat, &in_ranges)).unwrap();
+            call(&refs, &[], |i, _| f.update(&c, i)).unwrap();
         }
     }};
+}
+
+/// The buffers of one call: `inputs` one after the other, outputs of the
+/// given sizes; `call` gets them, the outputs are returned.
+pub(crate) fn call(
+    inputs: &[&[f64]],
+    outputs: &[usize],
+    call: impl FnOnce(&Inputs<'_>, &mut Outputs<'_>) -> Result<(), Fault>,
+) -> Result<Vec<Vec<f64>>, Fault> {
+    let ranges = |sizes: &mut dyn Iterator<Item = usize>| {
+        let mut at = 0;
+        sizes
+            .map(|n| {
+                at += n;
+                (at - n, at)
+            })
+            .collect::<Vec<_>>()
+    };
+    let in_ranges = ranges(&mut inputs.iter().map(|u| u.len()));
+    let in_buf: Vec<f64> = inputs.concat();
+    let out_ranges = ranges(&mut outputs.iter().copied());
+    let mut out_buf = vec![0.0; outputs.iter().sum()];
+    let u = Inputs::new(&in_buf, &in_ranges);
+    let mut y = Outputs::new(&mut out_buf, &out_ranges);
+    call(&u, &mut y)?;
+    Ok(out_ranges
+        .iter()
+        .map(|&(a, e)| out_buf[a..e].to_vec())
+        .collect())
 }
 
 fn wave(k: usize, i: usize) -> f64 {

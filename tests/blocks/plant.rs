@@ -1,8 +1,9 @@
 //! Tests of `src/blocks/plant`.
 
+use crate::fixed_sizes::call;
 use approx::assert_relative_eq;
 use fpiac::blocks::{Integrator, Plant};
-use fpiac::engine::{Block, Cycle, Fault, FromPrepared, Inputs, Kind, Outputs, Probe, Signal};
+use fpiac::engine::{Block, Cycle, FromPrepared, Kind, Probe, Signal};
 use fpiac::models::{Arm3, CoupledSprings, Model};
 use nalgebra::{Const, Dyn};
 
@@ -362,35 +363,6 @@ fn substeps_must_be_positive() {
     .with_integrator(Integrator::Rk4, 0);
     let e = Probe::new(plant, &[Signal::new(1, Kind::Force)], DT).unwrap_err();
     assert!(e.contains("substeps"), "{e}");
-}
-
-/// The buffers of one call: `inputs` laid out one after the other, and
-/// outputs of the given sizes; `call` gets them, the outputs are returned.
-fn call(
-    inputs: &[&[f64]],
-    outputs: &[usize],
-    call: impl FnOnce(&Inputs<'_>, &mut Outputs<'_>) -> Result<(), Fault>,
-) -> Result<Vec<Vec<f64>>, Fault> {
-    let ranges = |sizes: &mut dyn Iterator<Item = usize>| {
-        let mut at = 0;
-        sizes
-            .map(|n| {
-                at += n;
-                (at - n, at)
-            })
-            .collect::<Vec<_>>()
-    };
-    let in_ranges = ranges(&mut inputs.iter().map(|u| u.len()));
-    let in_buf: Vec<f64> = inputs.concat();
-    let out_ranges = ranges(&mut outputs.iter().copied());
-    let mut out_buf = vec![0.0; outputs.iter().sum()];
-    let u = Inputs::new(&in_buf, &in_ranges);
-    let mut y = Outputs::new(&mut out_buf, &out_ranges);
-    call(&u, &mut y)?;
-    Ok(out_ranges
-        .iter()
-        .map(|&(a, e)| out_buf[a..e].to_vec())
-        .collect())
 }
 
 /// The fixed form `Plant<M, Const<N>>` of a prepared plant computes its
