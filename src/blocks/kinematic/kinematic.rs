@@ -2,7 +2,7 @@
 //! derivative (Eqs. 9a, 9b, 16).
 
 use crate::blocks::copy_values;
-use crate::dims::{self, size};
+use crate::dims::{self, Vectors, size};
 use crate::engine::{
     Block, Cycle, Fault, FromPrepared, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem,
     PortProblem, Setup, Signal,
@@ -78,7 +78,7 @@ impl Base {
 /// (`Kinematic<Const<1>, Const<3>>`, made by [`FromPrepared`]).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Kinematic<D: Dim = Dyn, T: Dim = Dyn> {
+pub struct Kinematic<D: Dim = Dyn, T: Vectors = Dyn> {
     /// The poles `lambda_i` (1/s).
     pub poles: Vec<f64>,
     /// The base signal of the prescribed dynamics.
@@ -91,13 +91,13 @@ pub struct Kinematic<D: Dim = Dyn, T: Dim = Dyn> {
     /// first term), if any.
     #[serde(skip)]
     integral: Option<f64>,
-    /// The other terms in order: coefficient and the input ports
-    /// `(nominal, measured)` of the error derivative it multiplies.
-    #[serde(skip)]
-    terms: Vec<(f64, usize, usize)>,
-    /// The input port of the nominal highest derivative.
-    #[serde(skip)]
-    top: usize,
+    /// The coefficients of the other terms in order: term `k` multiplies
+    /// the error derivative of input ports `k` (nominal) and `T + 1 + k`
+    /// (measured), whatever the base (the `T + 1` nominal inputs come
+    /// first, the nominal highest derivative at port `T`), so the ports are
+    /// constants where `T` is.
+    #[serde(skip, default = "dims::empty::<T>")]
+    terms: T::Vector,
     #[serde(skip)]
     dt: f64,
     /// The dimension `n` of the signals.
@@ -127,7 +127,6 @@ impl Kinematic {
             e_int: Vec::new(),
             integral: None,
             terms: Vec::new(),
-            top: 0,
             dt: 0.0,
             dim: 0,
             sizes: PhantomData,
@@ -154,7 +153,7 @@ impl Kinematic {
     }
 }
 
-impl<D: Dim, T: Dim> Kinematic<D, T> {
+impl<D: Dim, T: Vectors> Kinematic<D, T> {
     /// The order `r = b + m` of the prescribed derivative (may be out of the
     /// valid range 1..=3 for invalid parameters).
     pub fn order(&self) -> i32 {
@@ -280,17 +279,13 @@ impl Block for Kinematic {
         self.dt = setup.dt;
         self.dim = n;
         let coeff = self.coefficients();
-        let (b, j0, nc) = (self.base.order(), self.lowest(), self.nominal_count());
-        self.top = nc - 1;
+        // the integral's coefficient c_0 for base Integral (b = -1), then
+        // one term per error derivative j = max(b, 0) .. r - 1: the
+        // nominal_count() - 1 terms of ports (k, nominal_count() + k)
+        let b = self.base.order();
         self.integral = (b < 0).then(|| coeff[0]);
-        self.terms = coeff
-            .iter()
-            .enumerate()
-            .filter_map(|(i, &c)| {
-                let j = usize::try_from(b + i as i32).ok()?;
-                Some((c, j - j0, nc + j - j0))
-            })
-            .collect();
+        self.terms = coeff[usize::from(b < 0)..].to_vec();
+        debug_assert_eq!(self.terms.len() + 1, self.nominal_count());
         self.e_int = if self.base == Base::Integral {
             vec![0.0; n]
         } else {
@@ -306,7 +301,7 @@ impl Block for Kinematic {
     crate::blocks::generic_cycle!();
 }
 
-impl<D: Dim, T: Dim> Kinematic<D, T> {
+impl<D: Dim, T: Vectors> Kinematic<D, T> {
     /// Restores the initial state: `e_int = 0`.
     #[inline]
     pub fn reset(&mut self) {
@@ -318,28 +313,29 @@ impl<D: Dim, T: Dim> Kinematic<D, T> {
     #[inline(always)]
     pub fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         // per component: acc = nominal^(r), then += c_i e^(b+i) in order of i
-        let terms = &self.terms[..size::<T>(self.terms.len())];
+        let t = size::<T>(self.terms.as_ref().len());
+        let terms = &self.terms.as_ref()[..t];
         let y = &mut y.get_mut(0)[..size::<D>(self.dim)];
         if let [d] = y {
             // one component (the paper's instances): one accumulator
-            let mut acc = u.get(self.top)[0];
+            let mut acc = u.get(t)[0];
             if let Some(c) = self.integral {
                 acc += c * self.e_int[0];
             }
-            for &(c, n, m) in terms {
-                acc += c * (u.get(n)[0] - u.get(m)[0]);
+            for (k, &c) in terms.iter().enumerate() {
+                acc += c * (u.get(k)[0] - u.get(t + 1 + k)[0]);
             }
             *d = acc;
             return Ok(());
         }
-        copy_values(y, u.get(self.top));
+        copy_values(y, u.get(t));
         if let Some(c) = self.integral {
             for (d, e) in y.iter_mut().zip(&self.e_int) {
                 *d += c * e;
             }
         }
-        for &(c, n, m) in terms {
-            for (d, (qn, q)) in y.iter_mut().zip(u.get(n).iter().zip(u.get(m))) {
+        for (k, &c) in terms.iter().enumerate() {
+            for (d, (qn, q)) in y.iter_mut().zip(u.get(k).iter().zip(u.get(t + 1 + k))) {
                 *d += c * (qn - q);
             }
         }
@@ -361,17 +357,15 @@ impl<D: Dim, T: Dim> Kinematic<D, T> {
     }
 }
 
-impl<D: Dim, T: Dim> FromPrepared<Kinematic> for Kinematic<D, T> {
+impl<D: Dim, T: Vectors> FromPrepared<Kinematic> for Kinematic<D, T> {
     fn from_prepared(b: Kinematic) -> Result<Self, String> {
         dims::check::<D>("the dimension", b.dim)?;
-        dims::check::<T>("the number of error terms", b.terms.len())?;
         Ok(Kinematic {
             poles: b.poles,
             base: b.base,
             e_int: b.e_int,
             integral: b.integral,
-            terms: b.terms,
-            top: b.top,
+            terms: T::from_slice("the number of error terms", &b.terms)?,
             dt: b.dt,
             dim: b.dim,
             sizes: PhantomData,
