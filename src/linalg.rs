@@ -94,6 +94,17 @@ pub fn pivot_threshold(entries: impl IntoIterator<Item = f64>) -> Result<f64, Si
     Ok(PIVOT_TOLERANCE * scale)
 }
 
+/// Whether dividing by `divisors` passes the pivot tests of an elimination
+/// whose matrix has the entries `entries` (the threshold of
+/// [`pivot_threshold`], every divisor at or above it and not zero): then
+/// the elimination of that matrix is the division, with no error. A block
+/// with a constant diagonal system checks so once, when it is prepared,
+/// and then only divides.
+pub fn pivots_pass(entries: impl IntoIterator<Item = f64>, divisors: &[f64]) -> bool {
+    pivot_threshold(entries)
+        .is_ok_and(|t| divisors.iter().all(|d| check_pivot(0, d.abs(), t).is_ok()))
+}
+
 /// Solves `a x = b` for an `N x N` matrix on stack copies, leaving `a`
 /// unchanged: `b` holds `x` on success. [`eliminate`] for `Const<N>`, so the
 /// same `x` and the same errors as [`solve_in_place`], bit for bit.

@@ -256,6 +256,12 @@ impl Model for CoupledSprings {
         true
     }
 
+    /// `M = diag(m1, m2)` at every `q`.
+    #[inline]
+    fn constant_mass(&self) -> bool {
+        true
+    }
+
     #[inline]
     fn mass_matrix(&self, _q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
         // column-major 2 x 2

@@ -116,6 +116,16 @@ pub trait Model: ModelClone + fmt::Debug + Send + Sync {
         false
     }
 
+    /// Whether `M(q)` is one matrix for every `q` and
+    /// [`Model::mass_matrix`] never fails (default `false`). Blocks then
+    /// evaluate it once, when they are prepared, and call only
+    /// [`Model::bias`] in the cycle: the same values, since `M` is the same
+    /// (`CoupledSprings`: `diag(m1, m2)`).
+    #[inline]
+    fn constant_mass(&self) -> bool {
+        false
+    }
+
     /// A configuration inside the model's domain, where load-time checks
     /// evaluate the mass matrix (for instance whether a choice of prescribed
     /// and actuated coordinates can be solved for). Default: `q = 0`.

@@ -1,18 +1,19 @@
-//! The blocks' fast paths (fixed sizes, scalar signals, diagonal mass
-//! matrices, the chain filter's reuse of its output step) give exactly the
-//! values of the general code.
+//! The blocks' fast paths (fixed sizes, scalar signals, diagonal and
+//! constant mass matrices, the chain filter's reuse of its output step) give
+//! exactly the values of the general code.
 
 use fpiac::blocks::{AbstractRotation, ChainFilter, InverseDynamics, Kinematic, Plant, Sum};
 use fpiac::engine::{Block, Kind, Probe, Signal};
-use fpiac::linalg::{solve_diagonal, solve_in_place, solve_stack};
+use fpiac::linalg::{pivots_pass, solve_diagonal, solve_in_place, solve_stack};
 use fpiac::models::{Arm3, CoupledSprings, DomainError, Model};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 const DT: f64 = 1e-3;
 
-/// The coupled springs, but not declaring their mass matrix diagonal: the
-/// blocks take the general elimination path.
+/// The coupled springs, but not declaring their mass matrix diagonal or
+/// constant: the blocks take the general elimination path, evaluating `M`
+/// in every cycle.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct DenseSprings(CoupledSprings);
 
@@ -35,6 +36,41 @@ impl Model for DenseSprings {
     }
 }
 
+/// A model with the springs' `h` and the constant diagonal mass matrix
+/// `diag(d)`, declaring it constant and diagonal or not (`declared`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct ConstantMass {
+    d: [f64; 2],
+    declared: bool,
+}
+
+#[typetag::serde]
+impl Model for ConstantMass {
+    fn dof(&self) -> usize {
+        2
+    }
+    fn check_parameters(&self) -> Vec<fpiac::engine::ParamProblem> {
+        Vec::new()
+    }
+    fn mass_matrix(&self, _: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
+        m.fill(0.0);
+        (m[(0, 0)], m[(1, 1)]) = (self.d[0], self.d[1]);
+        Ok(())
+    }
+    fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
+        CoupledSprings::exact().bias(q, qd, h)
+    }
+    fn diagonal_mass(&self) -> bool {
+        self.declared
+    }
+    fn constant_mass(&self) -> bool {
+        self.declared
+    }
+    fn reference_state(&self) -> Vec<f64> {
+        vec![1.0, 2.5]
+    }
+}
+
 /// A few states of the springs, compressed and stretched.
 fn states() -> Vec<([f64; 2], [f64; 2], f64)> {
     vec![
@@ -46,13 +82,19 @@ fn states() -> Vec<([f64; 2], [f64; 2], f64)> {
 }
 
 fn inverse(model: Box<dyn Model>) -> Probe<InverseDynamics> {
+    try_inverse(model).unwrap()
+}
+
+/// `Q1` and `qdd_2` of a two-coordinate model from `qdd_1`, if it can be
+/// prepared.
+fn try_inverse(model: Box<dyn Model>) -> Result<Probe<InverseDynamics>, String> {
     let block = InverseDynamics::new(model, vec![0], vec![0]);
     let types = [
         Signal::new(2, Kind::Position),
         Signal::new(2, Kind::Velocity),
         Signal::new(1, Kind::Acceleration),
     ];
-    Probe::new(block, &types, DT).unwrap()
+    Probe::new(block, &types, DT)
 }
 
 #[test]
@@ -83,6 +125,57 @@ fn diagonal_plant_equals_elimination_bit_for_bit() {
         let b = run(Box::new(DenseSprings(CoupledSprings::exact())));
         assert_eq!(a, b, "q0 = {q:?}, qd0 = {qd:?}, u = {u}");
     }
+}
+
+#[test]
+fn a_constant_mass_matrix_gives_the_values_and_faults_of_the_general_path() {
+    // evaluated once when prepared; with failing pivot tests the blocks
+    // keep the general path, and fault in the cycle as it does
+    for d in [[1.5, 2.0], [1.0, 0.0], [1.0, 1e-300], [f64::NAN, 1.0]] {
+        let model = |declared| Box::new(ConstantMass { d, declared });
+        let plant = |declared| {
+            let p = Plant::new(model(declared), vec![0], vec![1.0, 2.5], vec![0.0, 0.3]);
+            let mut p = Probe::new(p, &[Signal::new(1, Kind::Force)], DT).unwrap();
+            (0..3).map(|_| p.step(&[&[4.0]])).collect::<Vec<_>>()
+        };
+        assert_eq!(plant(true), plant(false), "plant, M = diag({d:?})");
+        if d.iter().any(|m| m.is_nan()) {
+            // the decoupled rows give the NaN only to `u`, the elimination
+            // (0 * NaN in its back substitution) to `qdd_free` too: either
+            // way the first non-finite output is `u[0]`, the same fault
+            continue;
+        }
+        match (try_inverse(model(true)), try_inverse(model(false))) {
+            (Ok(mut a), Ok(mut b)) => {
+                for (q, qd, qdd) in states() {
+                    let u: [&[f64]; 3] = [&q, &qd, &[qdd]];
+                    let (ya, yb) = (a.output(&u), b.output(&u));
+                    assert_eq!(ya, yb, "inverse dynamics, M = diag({d:?})");
+                }
+            }
+            // a singular system is refused when it is checked, alike
+            (a, b) => assert_eq!(a.err(), b.err(), "M = diag({d:?})"),
+        }
+    }
+}
+
+#[test]
+fn pivots_pass_is_whether_the_division_succeeds() {
+    for d in [
+        &[2.0, 0.5][..],
+        &[1e-3, 7.0, -3.0],
+        &[1e300, 1e-300, 1.0],
+        &[1.0, 0.0],
+        &[1.0, f64::INFINITY],
+    ] {
+        let n = d.len();
+        let a = DMatrix::from_fn(n, n, |r, c| if r == c { d[r] } else { 0.0 });
+        let ok = solve_diagonal(&a, &mut vec![1.0; n]).is_ok();
+        assert_eq!(pivots_pass(d.iter().copied(), d), ok, "diagonal {d:?}");
+    }
+    // the entries set the threshold: a divisor far below the largest fails
+    assert!(!pivots_pass([1e300, 1.0], &[1.0]));
+    assert!(pivots_pass([-1.0, 2.0], &[2.0]));
 }
 
 #[test]

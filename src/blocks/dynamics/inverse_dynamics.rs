@@ -7,7 +7,7 @@ use crate::engine::{
     Block, Cycle, Fault, FromPrepared, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem,
     PortProblem, Setup, Signal,
 };
-use crate::linalg::{LinearSolver, Singular, pivot_threshold, solve_in_place};
+use crate::linalg::{LinearSolver, Singular, pivot_threshold, pivots_pass, solve_in_place};
 use crate::models::{Model, Workspace, check_indices, check_model};
 use nalgebra::{Const, DMatrix, Dim, Dyn};
 use serde::{Deserialize, Serialize};
@@ -108,6 +108,14 @@ pub struct InverseDynamics<M: Model + ?Sized = dyn Model, D: Vectors = Dyn> {
     /// The size the cycle's loops run with (chosen in `prepare`).
     #[serde(skip)]
     size: KernelSize,
+    /// The model's mass matrix is constant ([`Model::constant_mass`]): `m`
+    /// holds it, evaluated in `prepare`, and the cycle evaluates only `h`.
+    #[serde(skip)]
+    constant_mass: bool,
+    /// Decoupled with a constant mass matrix whose pivot tests pass: the
+    /// cycle divides without them (they cannot fail).
+    #[serde(skip)]
+    checked_pivots: bool,
 }
 
 impl<M: Model + ?Sized, D: Vectors> Clone for InverseDynamics<M, D>
@@ -129,6 +137,8 @@ where
             workspace: self.workspace.clone(),
             recursive: self.recursive,
             size: self.size,
+            constant_mass: self.constant_mass,
+            checked_pivots: self.checked_pivots,
         }
     }
 }
@@ -151,6 +161,8 @@ impl InverseDynamics {
             workspace: Workspace::default(),
             recursive: false,
             size: KernelSize::Own,
+            constant_mass: false,
+            checked_pivots: false,
         }
     }
 }
@@ -201,12 +213,18 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
             return Ok(());
         }
         let m = &self.m;
+        let out = y.get_mut(1);
+        if self.checked_pivots {
+            for (y, &f) in out.iter_mut().zip(&self.free) {
+                *y = x[f] / m[(f, f)];
+            }
+            return Ok(());
+        }
         let diagonal = self.free.iter().map(|&f| m[(f, f)]);
         let threshold = match pivot_threshold(std::iter::once(-1.0).chain(diagonal)) {
             Ok(t) => t,
             Err(e) => return Err(self.unsolvable(q, e)),
         };
-        let out = y.get_mut(1);
         for (j, (y, &f)) in out.iter_mut().zip(&self.free).enumerate() {
             let d = m[(f, f)];
             if !(d.abs() >= threshold && d != 0.0) {
@@ -222,7 +240,7 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
     pub fn reset(&mut self) {}
 
     /// The forces `u` and the free accelerations ([`Block::output`]).
-    #[inline]
+    #[inline(always)]
     pub fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         let (q, qd, qdd_p) = (u.get(0), u.get(1), u.get(2));
         if !(all_finite(q) & all_finite(qd) & all_finite(qdd_p)) {
@@ -256,20 +274,26 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
         qdd_p: &[f64],
         y: &mut Outputs<'_>,
     ) -> Result<(), Fault> {
-        self.model
-            .mass_and_bias_in(&mut self.workspace, q, qd, &mut self.m, self.h.as_mut())
-            .map_err(|e| Fault::new(e.message))?;
+        if self.constant_mass {
+            self.model.bias(q, qd, self.h.as_mut())
+        } else {
+            self.model
+                .mass_and_bias_in(&mut self.workspace, q, qd, &mut self.m, self.h.as_mut())
+        }
+        .map_err(|e| Fault::new(e.message))?;
         let n = size::<E>(self.h.as_ref().len());
         let nf = self.free.len();
         // right-hand side: -h - M[:, P] qdd_P
         let m = &self.m.as_slice()[..n * n];
         let (h, x) = (&self.h.as_ref()[..n], &mut self.x.as_mut()[..n]);
-        for r in 0..n {
-            let mut s = -h[r];
-            for (&c, &v) in self.prescribed.iter().zip(qdd_p) {
-                s -= m[c * n + r] * v;
+        for (x, h) in x.iter_mut().zip(h) {
+            *x = -h;
+        }
+        // column by column: each row gets its terms in the order of P
+        for (&c, &v) in self.prescribed.iter().zip(qdd_p) {
+            for (x, m) in x.iter_mut().zip(&m[c * n..(c + 1) * n]) {
+                *x -= m * v;
             }
-            x[r] = s;
         }
         if nf == 0 {
             // fully actuated (|A| = |P| = n): the matrix is -B, a signed
@@ -454,6 +478,16 @@ impl Block for InverseDynamics {
         self.workspace = self.model.workspace();
         self.recursive = self.free.is_empty() && self.model.recursive_inverse_dynamics();
         self.size = KernelSize::of::<Dyn>(n);
+        let q = self.model.reference_state();
+        self.constant_mass =
+            self.model.constant_mass() && self.model.mass_matrix(&q, &mut self.m).is_ok();
+        let divisors: Vec<f64> = self.free.iter().map(|&f| self.m[(f, f)]).collect();
+        self.checked_pivots = self.constant_mass
+            && self.decoupled
+            && pivots_pass(
+                std::iter::once(-1.0).chain(divisors.iter().copied()),
+                &divisors,
+            );
         Ok(())
     }
 
@@ -493,6 +527,8 @@ impl<M: Model + 'static, D: Vectors> FromPrepared<InverseDynamics> for InverseDy
             workspace: b.workspace,
             recursive: b.recursive,
             size: KernelSize::of::<D>(n),
+            constant_mass: b.constant_mass,
+            checked_pivots: b.checked_pivots,
         })
     }
 }

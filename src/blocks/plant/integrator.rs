@@ -23,7 +23,7 @@
 use crate::blocks::all_finite;
 use crate::dims::{Vectors, size};
 use crate::engine::Fault;
-use crate::linalg::LinearSolver;
+use crate::linalg::{LinearSolver, pivots_pass};
 use crate::models::{Model, Workspace};
 use nalgebra::{DMatrix, Dyn};
 use serde::{Deserialize, Serialize};
@@ -50,6 +50,12 @@ pub(crate) struct Dynamics<D: Vectors = Dyn> {
     solver: LinearSolver<D>,
     /// The model's scratch space ([`Model::workspace`]).
     workspace: Workspace,
+    /// For a constant diagonal mass matrix ([`Model::constant_mass`],
+    /// [`Model::diagonal_mass`]) whose pivot tests pass: its diagonal,
+    /// evaluated once. The cycle then evaluates only `h` and divides by it,
+    /// which is what the solver does, bit for bit, without the tests that
+    /// cannot fail.
+    divisors: Option<D::Vector>,
 }
 
 impl<D: Vectors> Default for Dynamics<D> {
@@ -58,8 +64,25 @@ impl<D: Vectors> Default for Dynamics<D> {
             m: DMatrix::zeros(0, 0),
             solver: LinearSolver::default(),
             workspace: Workspace::default(),
+            divisors: None,
         }
     }
+}
+
+/// The diagonal of `model`'s mass matrix if it is constant and diagonal and
+/// passes the solver's pivot tests ([`Dynamics::divisors`]).
+fn constant_divisors<D: Vectors, M: Model + ?Sized>(model: &M) -> Option<D::Vector> {
+    if !(model.constant_mass() && model.diagonal_mass()) {
+        return None;
+    }
+    let n = model.dof();
+    let mut m = DMatrix::zeros(n, n);
+    model.mass_matrix(&model.reference_state(), &mut m).ok()?;
+    let d: Vec<f64> = (0..n).map(|i| m[(i, i)]).collect();
+    if !pivots_pass(d.iter().copied(), &d) {
+        return None;
+    }
+    D::from_slice("the mass matrix's diagonal", &d).ok()
 }
 
 impl<D: Vectors> Dynamics<D> {
@@ -74,6 +97,7 @@ impl<D: Vectors> Dynamics<D> {
                 LinearSolver::of_size(n)
             },
             workspace: model.workspace(),
+            divisors: constant_divisors::<D, M>(model),
         }
     }
 
@@ -88,6 +112,7 @@ impl<D: Vectors> Dynamics<D> {
                 LinearSolver::of_size(n)
             },
             workspace: self.workspace,
+            divisors: constant_divisors::<E, M>(model),
         }
     }
 
@@ -106,9 +131,12 @@ impl<D: Vectors> Dynamics<D> {
         acc: &mut [f64],
     ) -> Result<(), Fault> {
         // acc = B u - h
-        model
-            .mass_and_bias_in(&mut self.workspace, q, qd, &mut self.m, acc)
-            .map_err(|e| Fault::new(e.message))?;
+        if self.divisors.is_some() {
+            model.bias(q, qd, acc)
+        } else {
+            model.mass_and_bias_in(&mut self.workspace, q, qd, &mut self.m, acc)
+        }
+        .map_err(|e| Fault::new(e.message))?;
         let n = size::<D>(acc.len());
         for a in &mut acc[..n] {
             *a = -*a;
@@ -116,7 +144,11 @@ impl<D: Vectors> Dynamics<D> {
         for (&i, &ui) in actuated.iter().zip(u) {
             acc[i] += ui;
         }
-        if let Err(e) = self.solver.solve(&mut self.m, acc) {
+        if let Some(d) = &self.divisors {
+            for (a, d) in acc[..n].iter_mut().zip(d.as_ref()) {
+                *a /= d;
+            }
+        } else if let Err(e) = self.solver.solve(&mut self.m, acc) {
             return Err(singular(q, e));
         }
         if !all_finite(acc) {
