@@ -381,22 +381,49 @@ impl<D: Dim> AbstractRotation<D> {
         if common::pass_through(c, self.adaptive, self.warmup, u, y) {
             return Ok(());
         }
-        let (x, p, r) = (u.get(DESIRED), u.get(PREVIOUS), u.get(RESPONSE));
-        let phi = rotate::<N>(
-            self.r_a,
-            self.lambda_a,
-            x,
-            p,
-            r,
+        let (r_a, lambda_a, n) = (self.r_a, self.lambda_a, self.dim);
+        if N::try_to_usize().is_some_and(|n| n <= STACK_DIM) {
+            // a fixed dimension: the scratch on the stack, of known length
+            let [a, w, c] = &mut [[0.0; STACK_DIM + 1]; 3];
+            return rotated::<N>(r_a, lambda_a, n, u, y, a, w, c);
+        }
+        rotated::<N>(
+            r_a,
+            lambda_a,
+            n,
+            u,
+            y,
             &mut self.a,
             &mut self.w,
             &mut self.c,
-        )?;
-        let n = size::<N>(self.dim);
-        copy_values(&mut y.get_mut(DEFORMED)[..n], &self.c[..n]);
-        y.get_mut(ANGLE)[0] = phi;
-        Ok(())
+        )
     }
+}
+
+/// The largest fixed dimension whose rotation keeps its scratch vectors on
+/// the stack (larger ones use the block's own, allocated in `prepare`).
+const STACK_DIM: usize = 8;
+
+/// The outputs of the rotation of dimension `N` (`n` at run time) with the
+/// scratch `a`, `w` and `c` (`n + 1` each, at least).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn rotated<N: Dim>(
+    r_a: f64,
+    lambda_a: f64,
+    n: usize,
+    u: &Inputs<'_>,
+    y: &mut Outputs<'_>,
+    a: &mut [f64],
+    w: &mut [f64],
+    c: &mut [f64],
+) -> Result<(), Fault> {
+    let (x, p, r) = (u.get(DESIRED), u.get(PREVIOUS), u.get(RESPONSE));
+    let phi = rotate::<N>(r_a, lambda_a, x, p, r, a, w, c)?;
+    let n = size::<N>(n);
+    copy_values(&mut y.get_mut(DEFORMED)[..n], &c[..n]);
+    y.get_mut(ANGLE)[0] = phi;
+    Ok(())
 }
 
 impl<D: Dim> FromPrepared<AbstractRotation> for AbstractRotation<D> {
