@@ -433,6 +433,14 @@ impl Kernel for Compiled {
         Ok(())
     }
 
+    #[inline]
+    fn all_below(&self, signals: &[f64], limit: f64) -> bool {
+        match <&[f64; LEN]>::try_from(signals) {
+            Ok(s) => fpiac::engine::all_below(s, limit),
+            Err(_) => fpiac::engine::all_below(signals, limit),
+        }
+    }
+
     fn reset(&mut self) {
         self.b0.reset();
         self.b1.reset();

@@ -123,6 +123,10 @@ impl Codegen {
             let _ = writeln!(w, "        let _ = (base, s);");
         }
         let _ = writeln!(w, "        Ok(())\n    }}");
+        let _ = writeln!(
+            w,
+            "\n    #[inline]\n    fn all_below(&self, signals: &[f64], limit: f64) -> bool {{\n        match <&[f64; LEN]>::try_from(signals) {{\n            Ok(s) => fpiac::engine::all_below(s, limit),\n            Err(_) => fpiac::engine::all_below(signals, limit),\n        }}\n    }}"
+        );
         let _ = writeln!(w, "\n    fn reset(&mut self) {{");
         for (b, bl) in layout.blocks.iter().enumerate() {
             let _ = writeln!(w, "        self.b{b}.reset();");

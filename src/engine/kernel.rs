@@ -39,6 +39,15 @@ pub trait Kernel {
     fn updates(&mut self, base: &Cycle, signals: &[f64]) -> Result<(), KernelFault>;
     /// Restores every block's initial state (cycle 0).
     fn reset(&mut self);
+
+    /// Whether every signal is below `limit` in absolute value: the check
+    /// of every output after the output phase, [`all_below`](super::all_below)
+    /// (a generated kernel calls it on its buffer of known length, so that
+    /// the loop unrolls).
+    #[inline]
+    fn all_below(&self, signals: &[f64], limit: f64) -> bool {
+        super::all_below(signals, limit)
+    }
 }
 
 /// A built simulation's structure, in graph order: what a compiled

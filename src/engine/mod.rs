@@ -125,7 +125,7 @@ pub use port::{InputPort, Inputs, OutputPort, Outputs};
 pub use probe::Probe;
 pub use section::{SectionInfo, parse_section, registered_sections};
 pub use signal::{Kind, Signal};
-pub use simulation::{RunFault, Simulation, round_time, run_summary};
+pub use simulation::{RunFault, Simulation, all_below, round_time, run_summary};
 pub use source::Source;
 pub use spans::{Part, Spans};
 pub use stream::{FLUSH_BYTES, FLUSH_INTERVAL, StreamLog, partial_path};

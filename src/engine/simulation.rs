@@ -81,10 +81,11 @@ fn seen<'a, const MULTI: bool>(
 }
 
 /// Whether every value of `v` is below `limit` in absolute value (NaN is
-/// not, and with `limit = inf` neither is an infinity). No branch per value:
-/// the loop vectorises.
+/// not, and with `limit = inf` neither is an infinity): the check of every
+/// output in every cycle. No branch per value: the loop vectorises (and
+/// unrolls, for a length known at compile time: [`Kernel::all_below`]).
 #[inline]
-fn all_below(v: &[f64], limit: f64) -> bool {
+pub fn all_below(v: &[f64], limit: f64) -> bool {
     v.iter().fold(true, |ok, x| ok & (x.abs() < limit))
 }
 
@@ -373,7 +374,7 @@ impl Simulation {
                     .unwrap_or_else(|| self.fault(b, &base, f.message)));
             }
         }
-        self.check_and_record(&base)?;
+        self.check_and_record(all_below(&self.signals, self.limit), &base)?;
         for &b in &self.stateful {
             let io = &self.io[b];
             let mut own = base;
@@ -393,10 +394,8 @@ impl Simulation {
     /// infinities, the default limit, and the bound; the first block in
     /// schedule order is the culprit), then the record.
     #[inline(always)]
-    fn check_and_record(&mut self, base: &Cycle) -> Result<(), RunFault> {
-        if !all_below(&self.signals, self.limit)
-            && let Some(f) = self.first_bad_output(self.order.len(), base)
-        {
+    fn check_and_record(&mut self, below: bool, base: &Cycle) -> Result<(), RunFault> {
+        if !below && let Some(f) = self.first_bad_output(self.order.len(), base) {
             return Err(f);
         }
         if self.recording {
@@ -420,7 +419,8 @@ impl Simulation {
             };
             return Err(upstream.unwrap_or_else(|| self.fault(e.block, &base, e.fault.message)));
         }
-        self.check_and_record(&base)?;
+        let below = kernel.all_below(&self.signals, self.limit);
+        self.check_and_record(below, &base)?;
         if let Err(e) = kernel.updates(&base, &self.signals) {
             return Err(self.fault(e.block, &base, e.fault.message));
         }
