@@ -211,6 +211,8 @@ fn run_options_work_compiled() {
         &[],
         &["--log", "all", "--duration", "2"],
     );
+    // one row in N
+    same_csv("fig13_springs_affine", &[], &["--log-every", "7"]);
     // a run-time fault: exit 3, the same message, the rows before it
     same_csv("fig13_springs_affine", &["desired.a=-1.0"], &[]);
 }
@@ -391,6 +393,16 @@ fn the_compiled_binary_reports_bad_options_and_outputs() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
+    // --log-every 0: the message of `fpiac run`
+    let out = Command::new(binary())
+        .args(["fig13_springs_affine", "--log-every", "0"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        stderr(&out).trim_end(),
+        "error: --log-every 0: keep one row in N needs N >= 1"
+    );
 }
 
 /// The `build.rs` route: `examples/build_rs/` (a crate with fpiac as a

@@ -36,6 +36,9 @@ struct Args {
     /// Which signals to record (default: the graph's `log`, or all).
     #[arg(long, value_parser = ["none", "all"])]
     log: Option<String>,
+    /// Keep one row in N of the log (cycles 0, N, 2N, ...).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    log_every: usize,
 }
 
 /// The `main` of a compiled binary: parses the command line (`args`
@@ -82,6 +85,12 @@ fn run_compiled<K: Kernel>(
     graph: &str,
     make: fn(&Simulation) -> Result<K, String>,
 ) -> Result<i32, (i32, String)> {
+    if args.log_every == 0 {
+        return Err((
+            EXIT_INPUT,
+            "error: --log-every 0: keep one row in N needs N >= 1".into(),
+        ));
+    }
     let file = args.graph.clone().unwrap_or_else(|| PathBuf::from(graph));
     let mut sim =
         load(args, &file).map_err(|e| (EXIT_INPUT, e.to_string().trim_end().to_string()))?;
@@ -103,7 +112,8 @@ fn run_compiled<K: Kernel>(
     if recording {
         std::fs::create_dir_all(&dir).map_err(|e| output("create the output folder", e))?;
         let columns = sim.recorder().columns().to_vec();
-        let stream = StreamLog::create(&csv, columns, 1).map_err(|e| output("write into", e))?;
+        let stream = StreamLog::create(&csv, columns, args.log_every)
+            .map_err(|e| output("write into", e))?;
         drop(sim.set_recorder(Box::new(stream)));
     }
     let start = Instant::now();
