@@ -34,33 +34,36 @@ pub fn fixed(n: usize) -> String {
     format!("fpiac::dims::Const<{n}>")
 }
 
-/// `by_size!(n, |N| expr)`: `expr` with the type `N` standing for
-/// `Const<n>` when `n` is 1 to 4, for `Dyn` otherwise. The one place where a
-/// run-time size picks compiled code: a block or solver calls it once, when
-/// it is prepared, to choose the kernel (a function pointer) its cycle then
-/// calls; `expr` must have the same type in every case (cast to the
-/// function pointer type).
+/// `by_size!(size, |N| expr)`: `expr` with the type `N` standing for the
+/// size `size` (a [`KernelSize`]) picks: `Const<1>` to `Const<4>`, or `Dyn`
+/// for [`KernelSize::Own`] (whose callers have handled a fixed own size
+/// before). The one place where a run-time size picks compiled code: a
+/// block or solver chooses its `KernelSize` once, when it is made or
+/// prepared, and either calls `by_size!` then to choose the kernel (a
+/// function pointer) its cycle calls, or calls it in the cycle; `expr` must
+/// have the same type in every case (a function item cast to the pointer
+/// type, or a call).
 #[macro_export]
 macro_rules! by_size {
-    ($n:expr, |$d:ident| $e:expr) => {
-        match $n {
-            1 => {
+    ($size:expr, |$d:ident| $e:expr) => {
+        match $size {
+            $crate::dims::KernelSize::C1 => {
                 type $d = $crate::dims::Const<1>;
                 $e
             }
-            2 => {
+            $crate::dims::KernelSize::C2 => {
                 type $d = $crate::dims::Const<2>;
                 $e
             }
-            3 => {
+            $crate::dims::KernelSize::C3 => {
                 type $d = $crate::dims::Const<3>;
                 $e
             }
-            4 => {
+            $crate::dims::KernelSize::C4 => {
                 type $d = $crate::dims::Const<4>;
                 $e
             }
-            _ => {
+            $crate::dims::KernelSize::Own => {
                 type $d = $crate::dims::Dyn;
                 $e
             }
@@ -185,7 +188,7 @@ mod tests {
             D::try_to_usize()
         }
         for n in 0..8 {
-            let got = crate::by_size!(n, |N| value::<N>());
+            let got = crate::by_size!(KernelSize::of::<Dyn>(n), |N| value::<N>());
             assert_eq!(got, (1..=4).contains(&n).then_some(n), "n = {n}");
         }
     }

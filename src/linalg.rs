@@ -413,13 +413,7 @@ impl<D: Dim> LinearSolver<D> {
             // a fixed size is its own (known at compile time)
             return run::<D>(m, n, a, b);
         }
-        match self.size {
-            KernelSize::Own => run::<D>(m, n, a, b),
-            KernelSize::C1 => run::<Const<1>>(m, n, a, b),
-            KernelSize::C2 => run::<Const<2>>(m, n, a, b),
-            KernelSize::C3 => run::<Const<3>>(m, n, a, b),
-            KernelSize::C4 => run::<Const<4>>(m, n, a, b),
-        }
+        crate::by_size!(self.size, |N| run::<N>(m, n, a, b))
     }
 }
 

@@ -336,7 +336,9 @@ impl Block for AbstractRotation {
         self.w = vec![0.0; n + 1];
         self.c = vec![0.0; n + 1];
         self.dim = n;
-        self.kernel = crate::by_size!(n, |N| Kernel(Self::output_for::<N>));
+        self.kernel = crate::by_size!(dims::KernelSize::of::<Dyn>(n), |N| Kernel(
+            Self::output_for::<N>
+        ));
         Ok(())
     }
     fn has_state(&self) -> bool {

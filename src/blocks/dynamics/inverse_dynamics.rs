@@ -9,7 +9,7 @@ use crate::engine::{
 };
 use crate::linalg::{LinearSolver, Singular, pivot_threshold, pivots_pass, solve_in_place};
 use crate::models::{Model, Workspace, check_indices, check_model};
-use nalgebra::{Const, DMatrix, Dim, Dyn};
+use nalgebra::{DMatrix, Dim, Dyn};
 use serde::{Deserialize, Serialize};
 
 /// Inverse dynamics with prescribed and actuated sets (SPEC §4.6; the
@@ -255,13 +255,7 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
             // a fixed size is its own (known at compile time)
             return self.solved_output::<D>(q, qd, qdd_p, y);
         }
-        match self.size {
-            KernelSize::Own => self.solved_output::<D>(q, qd, qdd_p, y),
-            KernelSize::C1 => self.solved_output::<Const<1>>(q, qd, qdd_p, y),
-            KernelSize::C2 => self.solved_output::<Const<2>>(q, qd, qdd_p, y),
-            KernelSize::C3 => self.solved_output::<Const<3>>(q, qd, qdd_p, y),
-            KernelSize::C4 => self.solved_output::<Const<4>>(q, qd, qdd_p, y),
-        }
+        crate::by_size!(self.size, |N| self.solved_output::<N>(q, qd, qdd_p, y))
     }
 
     /// The output from `M` and `h` (not recursive), with the loops of

@@ -304,7 +304,7 @@ impl Block for ChainFilter {
         self.z = vec![0.0; n * self.initial.len()];
         self.next = self.z.clone();
         self.next_for = vec![0.0; self.initial.len()];
-        self.kernel = crate::by_size!(n, |O| Kernel(
+        self.kernel = crate::by_size!(dims::KernelSize::of::<Dyn>(n), |O| Kernel(
             Self::output_for::<Dyn, O>,
             Self::update_for::<Dyn, O>
         ));
