@@ -101,21 +101,6 @@ impl<D: Vectors> Dynamics<D> {
         }
     }
 
-    /// The same workspace for dimension `E` (the solver made again for it).
-    pub fn resized<E: Vectors, M: Model + ?Sized>(self, model: &M) -> Dynamics<E> {
-        let n = model.dof();
-        Dynamics {
-            m: self.m,
-            solver: if model.diagonal_mass() {
-                LinearSolver::diagonal_of_size(n)
-            } else {
-                LinearSolver::of_size(n)
-            },
-            workspace: self.workspace,
-            divisors: constant_divisors::<E, M>(model),
-        }
-    }
-
     /// Writes `a(q, qd)` with the input `u` on the coordinates `actuated`
     /// into `acc`. A domain error, a singular mass matrix or a non-finite
     /// acceleration is a fault.

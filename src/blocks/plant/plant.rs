@@ -284,7 +284,8 @@ impl<M: Model + 'static, D: Vectors> FromPrepared<Plant> for Plant<M, D> {
             q: v("q", &p.q)?,
             qd: v("qd", &p.qd)?,
             qdd: v("qdd", &p.qdd)?,
-            dynamics: p.dynamics.resized(model.as_ref()),
+            // scratch space only: made again, with the solver, for `D`
+            dynamics: Dynamics::new(model.as_ref()),
             stages: p.stages.resized(n, p.integrator)?,
             next: [
                 (v("q", &p.next[0].0)?, v("qd", &p.next[0].1)?),
