@@ -126,10 +126,11 @@ pub fn solve_stack<const N: usize>(a: &DMatrix<f64>, b: &mut [f64]) -> Result<()
     eliminate::<Const<N>>(N, m.as_flattened_mut(), b)
 }
 
-/// The pivot test shared by the eliminations: the largest candidate of
-/// column `col` must reach `threshold` (and not be zero).
+/// The pivot test shared by the eliminations (and the inverse dynamics'
+/// decoupled rows): the largest candidate of column `col` must reach
+/// `threshold` (and not be zero).
 #[inline]
-fn check_pivot(col: usize, best_abs: f64, threshold: f64) -> Result<(), Singular> {
+pub(crate) fn check_pivot(col: usize, best_abs: f64, threshold: f64) -> Result<(), Singular> {
     if best_abs < threshold || best_abs == 0.0 {
         return Err(Singular {
             pivot: col,

@@ -228,6 +228,14 @@ impl<T: Model + Clone + 'static> ModelClone for T {
     }
 }
 
+/// Evaluates `model`'s mass matrix into `m` (`n x n`) once, at its
+/// [`Model::reference_state`], if it is constant ([`Model::constant_mass`]);
+/// whether it did. A block then keeps `m` and calls only [`Model::bias`]
+/// in the cycle.
+pub(crate) fn constant_mass_into<M: Model + ?Sized>(model: &M, m: &mut DMatrix<f64>) -> bool {
+    model.constant_mass() && model.mass_matrix(&model.reference_state(), m).is_ok()
+}
+
 /// The boxed model as its concrete type `M`, or an error naming both
 /// types (for [`FromPrepared`](crate::engine::FromPrepared)).
 pub fn downcast<M: Model + 'static>(model: Box<dyn Model>) -> Result<Box<M>, String> {

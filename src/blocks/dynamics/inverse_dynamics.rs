@@ -7,8 +7,10 @@ use crate::engine::{
     Block, Cycle, Fault, FromPrepared, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem,
     PortProblem, Setup, Signal,
 };
-use crate::linalg::{LinearSolver, Singular, pivot_threshold, pivots_pass, solve_in_place};
-use crate::models::{Model, Workspace, check_indices, check_model};
+use crate::linalg::{
+    LinearSolver, Singular, check_pivot, pivot_threshold, pivots_pass, solve_in_place,
+};
+use crate::models::{Model, Workspace, check_indices, check_model, constant_mass_into};
 use nalgebra::{DMatrix, Dim, Dyn};
 use serde::{Deserialize, Serialize};
 
@@ -227,8 +229,8 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
         };
         for (j, (y, &f)) in out.iter_mut().zip(&self.free).enumerate() {
             let d = m[(f, f)];
-            if !(d.abs() >= threshold && d != 0.0) {
-                return Err(self.singular(q, j, d, threshold));
+            if let Err(e) = check_pivot(j, d.abs(), threshold) {
+                return Err(self.unsolvable(q, e));
             }
             *y = x[f] / d;
         }
@@ -310,19 +312,6 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
             copy_values(y.get_mut(1), &x[..nf]);
         }
         Ok(())
-    }
-
-    #[cold]
-    fn singular(&self, q: &[f64], pivot: usize, d: f64, threshold: f64) -> Fault {
-        let value = if d.is_finite() { d.abs() } else { f64::NAN };
-        self.unsolvable(
-            q,
-            Singular {
-                pivot,
-                value,
-                threshold,
-            },
-        )
     }
 
     #[cold]
@@ -472,9 +461,7 @@ impl Block for InverseDynamics {
         self.workspace = self.model.workspace();
         self.recursive = self.free.is_empty() && self.model.recursive_inverse_dynamics();
         self.size = KernelSize::of::<Dyn>(n);
-        let q = self.model.reference_state();
-        self.constant_mass =
-            self.model.constant_mass() && self.model.mass_matrix(&q, &mut self.m).is_ok();
+        self.constant_mass = constant_mass_into(self.model.as_ref(), &mut self.m);
         let divisors: Vec<f64> = self.free.iter().map(|&f| self.m[(f, f)]).collect();
         self.checked_pivots = self.constant_mass
             && self.decoupled

@@ -24,7 +24,7 @@ use crate::blocks::all_finite;
 use crate::dims::{Vectors, size};
 use crate::engine::Fault;
 use crate::linalg::{LinearSolver, pivots_pass};
-use crate::models::{Model, Workspace};
+use crate::models::{Model, Workspace, constant_mass_into};
 use nalgebra::{DMatrix, Dyn};
 use serde::{Deserialize, Serialize};
 
@@ -72,12 +72,11 @@ impl<D: Vectors> Default for Dynamics<D> {
 /// The diagonal of `model`'s mass matrix if it is constant and diagonal and
 /// passes the solver's pivot tests ([`Dynamics::divisors`]).
 fn constant_divisors<D: Vectors, M: Model + ?Sized>(model: &M) -> Option<D::Vector> {
-    if !(model.constant_mass() && model.diagonal_mass()) {
-        return None;
-    }
     let n = model.dof();
     let mut m = DMatrix::zeros(n, n);
-    model.mass_matrix(&model.reference_state(), &mut m).ok()?;
+    if !(model.diagonal_mass() && constant_mass_into(model, &mut m)) {
+        return None;
+    }
     let d: Vec<f64> = (0..n).map(|i| m[(i, i)]).collect();
     if !pivots_pass(d.iter().copied(), &d) {
         return None;
