@@ -139,6 +139,7 @@ impl Model for Arm3 {
         Ok(())
     }
 
+    #[inline]
     fn mass_and_bias(
         &self,
         q: &[f64],
@@ -166,6 +167,7 @@ struct Angles {
 }
 
 impl Angles {
+    #[inline]
     fn of(q: &[f64]) -> Self {
         let (s2, c2) = q[1].sin_cos();
         let (s3, c3) = q[2].sin_cos();

@@ -54,7 +54,7 @@ impl Block for AffineModel {
     fn has_state(&self) -> bool {
         false
     }
-    #[inline]
+    #[inline(always)]
     fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         for (y, d) in y.get_mut(0).iter_mut().zip(u.get(0)) {
             *y = self.a * d + self.b;

@@ -346,9 +346,10 @@ impl<D: Dim, T: Vectors> Kinematic<D, T> {
     #[inline(always)]
     pub fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
         if self.base == Base::Integral {
-            // j0 = 0: input 0 is nominal_q, input nominal_count() is q
+            // j0 = 0: input 0 is nominal_q, input T + 1 (= nominal_count()) is q
             let n = size::<D>(self.dim);
-            let (qn, q) = (&u.get(0)[..n], &u.get(self.nominal_count())[..n]);
+            let t = size::<T>(self.terms.as_ref().len());
+            let (qn, q) = (&u.get(0)[..n], &u.get(t + 1)[..n]);
             for (k, e) in self.e_int[..n].iter_mut().enumerate() {
                 *e += self.dt * (qn[k] - q[k]);
             }

@@ -232,7 +232,7 @@ impl<M: Model + ?Sized, D: Vectors> Plant<M, D> {
     }
 
     /// The outputs `q`, `qd`, `qdd` ([`Block::output`]).
-    #[inline]
+    #[inline(always)]
     pub fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         copy_values(y.get_mut(0), self.q.as_ref());
         copy_values(y.get_mut(1), self.qd.as_ref());
