@@ -3,7 +3,10 @@
 //! `examples/compiled/` (the figures' graphs as they are, tracking-error
 //! helpers included, which the fused loops do not compute) against
 //! `common/fused.rs`; the engine's graph against the same loop for
-//! reference. Medians of `FPIAC_ROUNDS` (default 21) alternating rounds.
+//! reference, and the floor of the graph's semantics (the fused loops doing
+//! the graph's work besides: every signal in the buffer and checked,
+//! `run_as_graph`) against the fused loops. Medians of `FPIAC_ROUNDS`
+//! (default 21) alternating rounds.
 //!
 //! `cargo bench --bench compiled`
 
@@ -51,6 +54,20 @@ macro_rules! fused_time {
     };
 }
 
+macro_rules! as_graph {
+    ($f:expr) => {
+        || {
+            seconds(|| {
+                $f.reset();
+                $f.run_as_graph(f64::INFINITY, |s| {
+                    std::hint::black_box(s);
+                })
+                .unwrap();
+            })
+        }
+    };
+}
+
 fn main() {
     println!(
         "compiled / hand-fused, logging off, medians of {} alternating rounds",
@@ -78,6 +95,18 @@ fn main() {
         fused_time!(f05),
     );
     println!("fig05: compiled {c:.1} ns/cycle, hand-fused {h:.1} ns/cycle, ratio {r:.3}");
+    // the floor of the graph's semantics: the fused loops doing the graph's
+    // work besides (every signal in the buffer, checked; `run_as_graph`)
+    let mut g13 = fused::Fig13::new();
+    let (g, h, r) = alternate(rounds(21), n13, as_graph!(g13), fused_time!(f13));
+    println!(
+        "fig13: hand-fused as the graph {g:.1} ns/cycle, hand-fused {h:.1} ns/cycle, ratio {r:.3}"
+    );
+    let mut g05 = fused::Fig05::new();
+    let (g, h, r) = alternate(rounds(21), n05, as_graph!(g05), fused_time!(f05));
+    println!(
+        "fig05: hand-fused as the graph {g:.1} ns/cycle, hand-fused {h:.1} ns/cycle, ratio {r:.3}"
+    );
     for (name, fig) in [
         ("fig13", "fig13_springs_affine"),
         ("fig05", "fig05_corrupted_arm"),

@@ -9,7 +9,8 @@
 //!
 //! Arguments: `fig13`, `fig05` or a graph file (`graph` only), `graph`,
 //! `compiled` (the modules of `examples/compiled/`, fig13 or fig05) or
-//! `fused` (`fig13` or `fig05`), the number of rounds
+//! `fused` (`fig13` or `fig05`), `floor` (`fig13` or `fig05`: the fused
+//! loop doing the graph's work besides, `run_as_graph`), the number of rounds
 //! (default 1; each round is one full run).
 //! Prints the time per cycle.
 
@@ -88,8 +89,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
             }
         }
+        "floor" => {
+            for _ in 0..rounds {
+                if figure == "fig13" {
+                    let mut f = fused::Fig13::new();
+                    f.run_as_graph(f64::INFINITY, |s| {
+                        std::hint::black_box(s);
+                    })?;
+                } else {
+                    let mut f = fused::Fig05::new();
+                    f.run_as_graph(f64::INFINITY, |s| {
+                        std::hint::black_box(s);
+                    })?;
+                }
+            }
+        }
         other => {
-            return Err(format!("unknown workload `{other}` (graph, compiled or fused)").into());
+            return Err(
+                format!("unknown workload `{other}` (graph, compiled, fused or floor)").into(),
+            );
         }
     }
     Ok(())

@@ -94,7 +94,7 @@ pub(crate) fn filter_step<const D: usize, const O: usize>(
 
 /// One step of the abstract rotation (`N1 = n + 1`): returns `deformed`
 /// (first `n` components of `out`) in `out` and the angle `phi`.
-#[inline]
+#[inline(always)]
 pub(crate) fn rotate<const N: usize, const N1: usize>(
     r_a: f64,
     lambda_a: f64,
@@ -295,6 +295,9 @@ pub const FIG13_COLUMNS: [&str; 19] = [
     "deformation.angle[0]",
 ];
 
+/// Length of Fig. 13's signal buffer in the graph.
+pub const FIG13_SIGNALS: usize = 28;
+
 impl Default for Fig13 {
     fn default() -> Self {
         Self::new()
@@ -344,7 +347,33 @@ impl Fig13 {
 
     /// Runs every cycle, handing each cycle's signals to `sink`.
     #[inline]
-    pub fn run(&mut self, mut sink: impl FnMut(&Row<19>)) -> Result<(), String> {
+    pub fn run(&mut self, sink: impl FnMut(&Row<19>)) -> Result<(), String> {
+        self.cycles::<false>(f64::INFINITY, sink, |_| {})
+    }
+
+    /// The loop with what the graph does besides, and no more: every
+    /// signal of the graph's buffer (the layout of
+    /// `examples/compiled/fig13.rs`, the tracking error and the unused
+    /// `qdd_free` included) is computed and handed to `signals`, and all
+    /// are checked below `limit` (as `fpiac::engine::all_below`) before
+    /// the updates. The floor of a compiled graph's cost with the engine's
+    /// semantics (benches/compiled.rs).
+    #[inline]
+    pub fn run_as_graph(
+        &mut self,
+        limit: f64,
+        signals: impl FnMut(&Row<FIG13_SIGNALS>),
+    ) -> Result<(), String> {
+        self.cycles::<true>(limit, |_| {}, signals)
+    }
+
+    #[inline]
+    fn cycles<const GRAPH: bool>(
+        &mut self,
+        limit: f64,
+        mut sink: impl FnMut(&Row<19>),
+        mut signals: impl FnMut(&Row<FIG13_SIGNALS>),
+    ) -> Result<(), String> {
         let dt = self.dt;
         for k in 0..self.cycles {
             let t = k as f64 * dt;
@@ -405,6 +434,44 @@ impl Fig13 {
                 deformed,
                 angle,
             ]);
+            if GRAPH {
+                let qdd_free = -h[1] / self.approx.m2;
+                let tracking = qn[0] - self.q[1];
+                let s = [
+                    qn[0],
+                    qn[1],
+                    qn[2],
+                    qn[3],
+                    self.q[0],
+                    self.q[1],
+                    self.qd[0],
+                    self.qd[1],
+                    self.qdd[0],
+                    self.qdd[1],
+                    qo[0],
+                    qo[1],
+                    f[0][0],
+                    f[0][1],
+                    f[1][0],
+                    f[1][1],
+                    f[2][0],
+                    f[2][1],
+                    f[3][0],
+                    f[3][1],
+                    desired,
+                    u_des,
+                    u_resp,
+                    qdd_free,
+                    deformed,
+                    angle,
+                    self.delay,
+                    tracking,
+                ];
+                if !fpiac::engine::all_below(&s, limit) {
+                    return Err(format!("cycle {k}: a signal not below the limit"));
+                }
+                signals(&s);
+            }
             // updates
             for z in &mut self.noise {
                 *z = self.rng.normal();
@@ -498,14 +565,14 @@ pub(crate) fn arm_bias(p: &Arm3, q: &[f64; 3], qd: &[f64; 3]) -> [f64; 3] {
 }
 
 /// Fig. 5's inverse dynamics: prescribed `[0, 2]`, actuated `[0, 1]`, free
-/// `[1]`; returns `u = [Q1, Q2]`.
+/// `[1]`; returns the solution `[qdd_free, Q1, Q2]` (`u = [Q1, Q2]`).
 #[inline]
 pub(crate) fn arm_inverse(
     p: &Arm3,
     q: &[f64; 3],
     qd: &[f64; 3],
     qdd_p: &[f64; 2],
-) -> Result<[f64; 2], String> {
+) -> Result<[f64; 3], String> {
     if !(finite(q) && finite(qd) && finite(qdd_p)) {
         return Err("inverse dynamics input not finite".into());
     }
@@ -525,7 +592,7 @@ pub(crate) fn arm_inverse(
         [0.0, -1.0, 0.0],
     ];
     eliminate::<Const<3>>(3, a.as_flattened_mut(), &mut x).map_err(|e| e.to_string())?;
-    Ok([x[1], x[2]])
+    Ok(x)
 }
 
 /// Fig. 5's approximate model (Table 2).
@@ -588,6 +655,9 @@ pub const FIG05_COLUMNS: [&str; 23] = [
     "deformation.deformed[1]",
 ];
 
+/// Length of Fig. 5's signal buffer in the graph.
+pub const FIG05_SIGNALS: usize = 48;
+
 impl Default for Fig05 {
     fn default() -> Self {
         Self::new()
@@ -638,7 +708,31 @@ impl Fig05 {
 
     /// Runs every cycle, handing each cycle's signals to `sink`.
     #[inline]
-    pub fn run(&mut self, mut sink: impl FnMut(&Row<23>)) -> Result<(), String> {
+    pub fn run(&mut self, sink: impl FnMut(&Row<23>)) -> Result<(), String> {
+        self.cycles::<false>(f64::INFINITY, sink, |_| {})
+    }
+
+    /// The loop with what the graph does besides, as
+    /// [`Fig13::run_as_graph`] (the layout of `examples/compiled/fig05.rs`:
+    /// the ramp's four outputs, the multiplexed and selected accelerations,
+    /// both models' `qdd_free`, the angle, the delay and both tracking
+    /// errors included).
+    #[inline]
+    pub fn run_as_graph(
+        &mut self,
+        limit: f64,
+        signals: impl FnMut(&Row<FIG05_SIGNALS>),
+    ) -> Result<(), String> {
+        self.cycles::<true>(limit, |_| {}, signals)
+    }
+
+    #[inline]
+    fn cycles<const GRAPH: bool>(
+        &mut self,
+        limit: f64,
+        mut sink: impl FnMut(&Row<23>),
+        mut signals: impl FnMut(&Row<FIG05_SIGNALS>),
+    ) -> Result<(), String> {
         let dt = self.dt;
         for k in 0..self.cycles {
             let t = k as f64 * dt;
@@ -664,14 +758,15 @@ impl Fig05 {
             d3 += self.kc3[1] * (nq[1] - f[0][2]);
             d3 += self.kc3[2] * (nqd[1] - f[1][2]);
             // the two approximate models
-            let u_des = arm_inverse(&self.approx, &f[0], &f[1], &[d1, d3])?;
-            let u_resp = arm_inverse(&self.approx, &f[0], &f[1], &[self.qdd[0], self.qdd[2]])?;
+            let x_des = arm_inverse(&self.approx, &f[0], &f[1], &[d1, d3])?;
+            let x_resp = arm_inverse(&self.approx, &f[0], &f[1], &[self.qdd[0], self.qdd[2]])?;
+            let (u_des, u_resp) = ([x_des[1], x_des[2]], [x_resp[1], x_resp[2]]);
             // abstract rotation (warm-up: one cycle of pass-through)
-            let deformed = if k < 1 {
-                u_des
+            let (deformed, angle) = if k < 1 {
+                (u_des, 0.0)
             } else {
-                let (c, _) = rotate::<2, 3>(1e4, 0.9, &u_des, &self.delay, &u_resp)?;
-                [c[0], c[1]]
+                let (c, phi) = rotate::<2, 3>(1e4, 0.9, &u_des, &self.delay, &u_resp)?;
+                ([c[0], c[1]], phi)
             };
             sink(&[
                 self.q[0],
@@ -698,6 +793,62 @@ impl Fig05 {
                 deformed[0],
                 deformed[1],
             ]);
+            if GRAPH {
+                let s = [
+                    nq[0],
+                    nq[1],
+                    nqd[0],
+                    nqd[1],
+                    nqdd[0],
+                    nqdd[1],
+                    0.0,
+                    0.0,
+                    self.q[0],
+                    self.q[1],
+                    self.q[2],
+                    self.qd[0],
+                    self.qd[1],
+                    self.qd[2],
+                    self.qdd[0],
+                    self.qdd[1],
+                    self.qdd[2],
+                    qo[0],
+                    qo[1],
+                    qo[2],
+                    f[0][0],
+                    f[0][1],
+                    f[0][2],
+                    f[1][0],
+                    f[1][1],
+                    f[1][2],
+                    f[2][0],
+                    f[2][1],
+                    f[2][2],
+                    d1,
+                    d3,
+                    d1,
+                    d3,
+                    u_des[0],
+                    u_des[1],
+                    x_des[0],
+                    self.qdd[0],
+                    self.qdd[2],
+                    u_resp[0],
+                    u_resp[1],
+                    x_resp[0],
+                    deformed[0],
+                    deformed[1],
+                    angle,
+                    self.delay[0],
+                    self.delay[1],
+                    nqd[0] - self.qd[0],
+                    nq[1] - self.q[2],
+                ];
+                if !fpiac::engine::all_below(&s, limit) {
+                    return Err(format!("cycle {k}: a signal not below the limit"));
+                }
+                signals(&s);
+            }
             // updates
             for z in &mut self.noise {
                 *z = self.rng.normal();
