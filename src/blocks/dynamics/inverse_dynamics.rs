@@ -326,7 +326,7 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
 
 /// The unknowns' matrix of dimension `n` ([`dims::size`]`::<D>(n)`): the
 /// columns `M[:, F]`, then `-e_a` for every actuated coordinate `a`.
-#[inline]
+#[inline(always)]
 fn system_matrix<D: Dim>(
     n: usize,
     m: &DMatrix<f64>,
