@@ -405,6 +405,69 @@ fn the_compiled_binary_reports_bad_options_and_outputs() {
     );
 }
 
+/// SIGINT, SIGTERM and SIGHUP stop a compiled run at a cycle boundary, as
+/// they stop `fpiac run`: exit 128 + the signal, the note naming the last
+/// cycle written, a complete `signals.csv` (no partial file left) whose rows
+/// are the engine's.
+#[test]
+fn each_termination_signal_stops_a_compiled_run_and_keeps_its_rows() {
+    let base = std::env::temp_dir().join(format!("fpiac-compiled-sig-{}", std::process::id()));
+    let engine = base.join("engine");
+    let out = fpiac()
+        .args(["run", "graphs/fig13_springs_affine.ron", "--out"])
+        .arg(&engine)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    let reference = std::fs::read_to_string(engine.join("signals.csv")).unwrap();
+    for (sig, code, name) in [
+        ("-INT", 130, "SIGINT"),
+        ("-TERM", 143, "SIGTERM"),
+        ("-HUP", 129, "SIGHUP"),
+    ] {
+        let dir = base.join(name);
+        // 1e8 cycles: far longer than the test waits
+        let child = Command::new(binary())
+            .args(["fig13_springs_affine", "--duration", "100000", "--out"])
+            .arg(&dir)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(800));
+        let sent = Command::new("kill")
+            .args([sig, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(sent.success());
+        let o = child.wait_with_output().unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(code), "{name}: {err}");
+        assert!(err.starts_with("interrupted at cycle "), "{name}: {err}");
+        assert!(err.contains(&format!(") by {name}\n")), "{name}: {err}");
+        let last: usize = err
+            .split("cycles 0..")
+            .nth(1)
+            .and_then(|s| s.split(' ').next())
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("{name}: {err}"));
+        let csv = std::fs::read_to_string(dir.join("signals.csv")).unwrap();
+        assert!(csv.ends_with('\n'), "{name}: a torn last row");
+        let rows: Vec<&str> = csv.lines().collect();
+        assert_eq!(rows.len(), last + 2, "{name}: header and cycles 0..{last}");
+        // the rows are the engine's (its run is 10 s: compare what both have)
+        for (k, (a, b)) in rows.iter().zip(reference.lines()).enumerate() {
+            assert_eq!(*a, b, "{name}: line {k}");
+        }
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["signals.csv"], "{name}: no partial file left");
+    }
+    std::fs::remove_dir_all(&base).unwrap();
+}
+
 /// The `build.rs` route: `examples/build_rs/` (a crate with fpiac as a
 /// build dependency) builds and runs, and its compiled Fig. 13 ends where
 /// the engine's does. Ignored by default: the build dependency compiles

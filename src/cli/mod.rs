@@ -5,7 +5,6 @@ mod compile;
 mod dynamics;
 mod error;
 mod figures;
-mod interrupt;
 mod manifest;
 mod models;
 mod plots;

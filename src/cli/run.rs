@@ -9,10 +9,10 @@
 //! panels need them), and written at the end.
 
 use super::error::{CliError, finish};
-use super::interrupt::{self, Stop};
 use super::manifest::{Manifest, guard, manifest_path, overrides};
 use super::progress::RunProgress;
 use super::{GraphArgs, LogChoice, load};
+use fpiac::engine::interrupt::{self, Stop};
 use fpiac::engine::{Simulation, StreamLog, round_time, run_summary};
 use fpiac::sweep::fingerprint;
 use std::path::PathBuf;
@@ -149,7 +149,7 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
         }
         Err(stop) => {
             outln!("{summary} (stopped)");
-            let note = note_written(written.as_deref(), rows, args.log_every, sim.dt());
+            let note = interrupt::written_note(written.as_deref(), rows, args.log_every, sim.dt());
             match stop {
                 Stop::Fault(fault) => {
                     let status = format!("fault: {fault}");
@@ -198,26 +198,6 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
 
 fn input(m: &str) -> CliError {
     CliError::Input(m.to_string())
-}
-
-/// The note after a stop: which cycles the file holds (`\n  note: ...`).
-fn note_written(written: Option<&str>, rows: usize, every: usize, dt: f64) -> String {
-    match (written, rows) {
-        (Some(p), 0) => format!("\n  note: no cycle was recorded; `{p}` holds the header only"),
-        (Some(p), k) => {
-            let last = (k - 1) * every;
-            let step = if every > 1 {
-                format!(", one in {every}")
-            } else {
-                String::new()
-            };
-            format!(
-                "\n  note: the signals of cycles 0..{last}{step} (t <= {} s) were written to `{p}`",
-                round_time(last as f64 * dt)
-            )
-        }
-        (None, _) => "\n  note: recording was off (`--log none`): no signals written".to_string(),
-    }
 }
 
 /// The key of a run: what decides its rows (fpiac's version, the graph

@@ -1,7 +1,8 @@
 //! The command line of a compiled binary: `run`'s options, the engine's
 //! CSV through the compiled schedule.
 
-use crate::engine::{Graph, Kernel, LoadError, Simulation, StreamLog, run_summary};
+use crate::engine::interrupt::{self, Stop};
+use crate::engine::{Graph, Kernel, LoadError, Simulation, StreamLog, round_time, run_summary};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -44,8 +45,9 @@ struct Args {
 /// The `main` of a compiled binary: parses the command line (`args`
 /// without the program name), runs the graph compiled into `make`'s kernel
 /// and returns the exit code (0, 2 invalid input, 3 run-time fault, 4
-/// output not writable, as `fpiac run`). `graph` is the compiled graph's
-/// file.
+/// output not writable, 128 + the signal after SIGINT, SIGTERM or SIGHUP,
+/// as `fpiac run`: the run stops at a cycle boundary and keeps its rows).
+/// `graph` is the compiled graph's file.
 pub fn main<K: Kernel>(
     program: &str,
     args: impl IntoIterator<Item = String>,
@@ -117,7 +119,8 @@ fn run_compiled<K: Kernel>(
         drop(sim.set_recorder(Box::new(stream)));
     }
     let start = Instant::now();
-    let result = sim.run_kernel(&mut kernel);
+    // stops at a cycle boundary on SIGINT, SIGTERM or SIGHUP, as `fpiac run`
+    let result = interrupt::run_with(&mut sim, |_| {}, |s| s.step_kernel(&mut kernel));
     let wall = start.elapsed().as_secs_f64();
     if recording {
         sim.recorder_mut()
@@ -140,9 +143,21 @@ fn run_compiled<K: Kernel>(
             }
             Ok(0)
         }
-        Err(fault) => {
+        Err(stop) => {
             crate::outln!("{summary} (stopped)");
-            Err((EXIT_FAULT, format!("error: {fault}")))
+            let written = recording.then(|| csv.display().to_string());
+            let note = interrupt::written_note(written.as_deref(), rows, args.log_every, sim.dt());
+            Err(match stop {
+                Stop::Fault(fault) => (EXIT_FAULT, format!("error: {fault}{note}")),
+                Stop::Interrupted(sig) => (
+                    interrupt::exit_code(sig),
+                    format!(
+                        "interrupted at cycle {cycles} (t = {} s) by {}{note}",
+                        round_time(cycles as f64 * sim.dt()),
+                        interrupt::name(sig)
+                    ),
+                ),
+            })
         }
     }
 }

@@ -96,6 +96,7 @@ mod error;
 mod file;
 mod flatten;
 mod graph;
+pub mod interrupt;
 mod kernel;
 mod log;
 mod overrides;

@@ -1,4 +1,5 @@
-//! SIGINT, SIGTERM and SIGHUP: a run or a sweep that gets one stops at the
+//! SIGINT, SIGTERM and SIGHUP: a run (`fpiac run`, a compiled binary) or a
+//! sweep that gets one stops at the
 //! next cycle boundary (a sweep: between runs, or inside one which is then
 //! discarded), keeps what it has and exits with 128 + the signal's number
 //! (130, 143, 129). A second signal aborts at once (`_exit`), keeping what
@@ -8,7 +9,7 @@
 //! second time, writes a fixed message and calls `_exit`): both are
 //! async-signal-safe.
 
-use fpiac::engine::{RunFault, Simulation};
+use crate::engine::{RunFault, Simulation};
 use std::sync::atomic::{AtomicI32, Ordering};
 
 /// The first signal received (0: none).
@@ -77,16 +78,49 @@ pub enum Stop {
 
 /// Runs `sim` to its end, a fault, or a signal, whichever comes first;
 /// `tick(cycle)` is called every 4096 cycles (a progress bar).
-pub fn run(sim: &mut Simulation, mut tick: impl FnMut(usize)) -> Result<(), Stop> {
+pub fn run(sim: &mut Simulation, tick: impl FnMut(usize)) -> Result<(), Stop> {
+    run_with(sim, tick, Simulation::step)
+}
+
+/// [`run`] with each cycle taken by `step` (for example
+/// [`Simulation::step_kernel`] with a compiled schedule).
+pub fn run_with(
+    sim: &mut Simulation,
+    mut tick: impl FnMut(usize),
+    mut step: impl FnMut(&mut Simulation) -> Result<(), RunFault>,
+) -> Result<(), Stop> {
     install();
     while sim.cycle() < sim.cycles() {
         if let Some(sig) = received() {
             return Err(Stop::Interrupted(sig));
         }
-        sim.step().map_err(Stop::Fault)?;
+        step(sim).map_err(Stop::Fault)?;
         if sim.cycle() % 4096 == 0 {
             tick(sim.cycle());
         }
     }
     Ok(())
+}
+
+/// What a run that stopped early leaves behind, for its error message:
+/// `\n  note: the signals of cycles 0..K (t <= T s) were written to
+/// `FILE``, given the file written (`None`: recording was off), the rows
+/// in it and the log's `every`.
+pub fn written_note(written: Option<&str>, rows: usize, every: usize, dt: f64) -> String {
+    match (written, rows) {
+        (Some(p), 0) => format!("\n  note: no cycle was recorded; `{p}` holds the header only"),
+        (Some(p), k) => {
+            let last = (k - 1) * every;
+            let step = if every > 1 {
+                format!(", one in {every}")
+            } else {
+                String::new()
+            };
+            format!(
+                "\n  note: the signals of cycles 0..{last}{step} (t <= {} s) were written to `{p}`",
+                crate::engine::round_time(last as f64 * dt)
+            )
+        }
+        (None, _) => "\n  note: recording was off (`--log none`): no signals written".to_string(),
+    }
 }
