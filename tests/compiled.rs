@@ -459,13 +459,91 @@ fn each_termination_signal_stops_a_compiled_run_and_keeps_its_rows() {
         for (k, (a, b)) in rows.iter().zip(reference.lines()).enumerate() {
             assert_eq!(*a, b, "{name}: line {k}");
         }
-        let names: Vec<_> = std::fs::read_dir(&dir)
+        let mut names: Vec<_> = std::fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().file_name())
             .collect();
-        assert_eq!(names, ["signals.csv"], "{name}: no partial file left");
+        names.sort();
+        assert_eq!(
+            names,
+            ["signals.csv", "signals.manifest.ron"],
+            "{name}: no partial file left"
+        );
+        let manifest = std::fs::read_to_string(dir.join("signals.manifest.ron")).unwrap();
+        assert!(
+            manifest.contains(&format!("status: \"interrupted by {name}\"")),
+            "{manifest}"
+        );
+        assert!(
+            manifest.contains(&format!("exit_code: Some({code})")),
+            "{manifest}"
+        );
     }
     std::fs::remove_dir_all(&base).unwrap();
+}
+
+/// A compiled run writes `fpiac run`'s manifest, with the same key for the
+/// same settings (the rows are the same), so it replaces an output of the
+/// same run and refuses one of other settings unless `--overwrite`.
+#[test]
+fn a_compiled_run_writes_the_manifest_and_guards_earlier_outputs() {
+    let dir = std::env::temp_dir().join(format!("fpiac-compiled-manifest-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let short = ["--duration", "0.5"];
+    let out = fpiac()
+        .args(["run", "graphs/fig13_springs_affine.ron"])
+        .args(short)
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    let key = |text: &str| {
+        text.lines()
+            .find(|l| l.trim_start().starts_with("key:"))
+            .unwrap_or_else(|| panic!("no key in {text}"))
+            .to_string()
+    };
+    let manifest = dir.join("signals.manifest.ron");
+    let engine = std::fs::read_to_string(&manifest).unwrap();
+    // the same run, compiled: the same key, so it may replace the output
+    let compiled = |extra: &[&str]| {
+        Command::new(binary())
+            .arg("fig13_springs_affine")
+            .args(short)
+            .args(extra)
+            .arg("--out")
+            .arg(&dir)
+            .output()
+            .unwrap()
+    };
+    let out = compiled(&[]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let again = std::fs::read_to_string(&manifest).unwrap();
+    assert_eq!(key(&again), key(&engine));
+    assert!(again.contains("command: \"run (compiled)\""), "{again}");
+    assert!(again.contains("status: \"ok\""), "{again}");
+    assert!(again.contains("exit_code: Some(0)"), "{again}");
+    assert!(again.contains("done: 500"), "{again}");
+    // other settings: refused before running, the output left as it was
+    let csv = std::fs::read(dir.join("signals.csv")).unwrap();
+    let out = compiled(&["--set", "desired.a=5.0"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("holds an earlier run with other settings"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(stderr(&out).contains("--overwrite"), "{}", stderr(&out));
+    assert_eq!(std::fs::read(dir.join("signals.csv")).unwrap(), csv);
+    assert_eq!(std::fs::read_to_string(&manifest).unwrap(), again);
+    // unless --overwrite
+    let out = compiled(&["--set", "desired.a=5.0", "--overwrite"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let replaced = std::fs::read_to_string(&manifest).unwrap();
+    assert_ne!(key(&replaced), key(&engine));
+    assert!(replaced.contains("--set desired.a=5.0"), "{replaced}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// The `build.rs` route: `examples/build_rs/` (a crate with fpiac as a

@@ -5,7 +5,6 @@ mod compile;
 mod dynamics;
 mod error;
 mod figures;
-mod manifest;
 mod models;
 mod plots;
 mod progress;

@@ -4,7 +4,8 @@
 
 use super::error::CliError;
 use super::sweep::Job;
-use fpiac::engine::{Graph, Node};
+use fpiac::engine::Graph;
+use fpiac::engine::manifest::describe;
 use fpiac::sweep::{Journal, fingerprint};
 use std::path::Path;
 
@@ -27,25 +28,6 @@ pub fn sweep_key(job: &Job<'_>, graph: &Graph) -> Result<String, CliError> {
     parts.push(format!("duration {:?} dt {:?}", g.duration, g.dt).into_bytes());
     parts.push(format!("settle {:?} shard {:?}", job.opts.settle, job.opts.shard).into_bytes());
     Ok(fingerprint(parts.iter().map(Vec::as_slice)))
-}
-
-/// What decides the rows in a graph, as text: blocks (in RON), subsystems
-/// (recursively), wires, rates, log, times.
-pub fn describe(g: &Graph, out: &mut String) {
-    use std::fmt::Write as _;
-    let _ = write!(
-        out,
-        "graph {} dt {:?} duration {:?} log {:?} bound {:?} rates {:?} wires {:?};",
-        g.name, g.dt, g.duration, g.log, g.divergence_bound, g.rates, g.wires
-    );
-    for b in &g.blocks {
-        let _ = write!(out, "block {}:", b.name);
-        match &b.node {
-            Node::Block(block) => out.push_str(&ron::to_string(block).unwrap_or_default()),
-            Node::Subsystem(sub) => describe(&sub.graph, out),
-        }
-        out.push(';');
-    }
 }
 
 /// What to do with the journal of an interrupted run.

@@ -9,12 +9,11 @@
 //! panels need them), and written at the end.
 
 use super::error::{CliError, finish};
-use super::manifest::{Manifest, guard, manifest_path, overrides};
 use super::progress::RunProgress;
 use super::{GraphArgs, LogChoice, load};
 use fpiac::engine::interrupt::{self, Stop};
+use fpiac::engine::manifest::{Manifest, guard, manifest_path, overrides, run_key};
 use fpiac::engine::{Simulation, StreamLog, round_time, run_summary};
-use fpiac::sweep::fingerprint;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -94,7 +93,12 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
     let mut manifest = Manifest::start(
         "run",
         &args.graph.graph,
-        run_key(args, &graph),
+        run_key(
+            &args.graph.graph,
+            &graph,
+            args.log.map(|l| l as u8),
+            args.log_every,
+        ),
         overrides(&args.graph.set, args.graph.duration, args.graph.dt),
     );
     manifest.dt = sim.dt();
@@ -198,27 +202,6 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
 
 fn input(m: &str) -> CliError {
     CliError::Input(m.to_string())
-}
-
-/// The key of a run: what decides its rows (fpiac's version, the graph
-/// file's bytes, the loaded graph with its overrides, the log options;
-/// not `--plots`, which adds the panels' files and keeps the same signals).
-fn run_key(args: &RunArgs, graph: &fpiac::engine::Graph) -> String {
-    let bytes = std::fs::read(&args.graph.graph).unwrap_or_default();
-    let mut loaded = String::new();
-    super::resume::describe(graph, &mut loaded);
-    // not `--plots`: the panels add files, the signals are the same
-    let options = format!(
-        "log {:?} every {}",
-        args.log.map(|l| l as u8),
-        args.log_every
-    );
-    fingerprint([
-        env!("CARGO_PKG_VERSION").as_bytes(),
-        &bytes,
-        loaded.as_bytes(),
-        options.as_bytes(),
-    ])
 }
 
 /// Warns before a run whose log would exceed [`BIG_LOG_BYTES`].

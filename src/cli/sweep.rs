@@ -3,13 +3,13 @@
 //! outputs of shards.
 
 use super::error::{CliError, finish};
-use super::manifest::{Manifest, guard, manifest_path, overrides};
 use super::progress::sweep_bar;
 use super::resume::{Resume, open_journal, resume_command, sweep_key};
 use super::{GraphArgs, count, load_with};
 use clap::Subcommand;
 use clap::builder::PossibleValuesParser;
 use fpiac::engine::interrupt;
+use fpiac::engine::manifest::{Manifest, guard, manifest_path, overrides};
 use fpiac::plot::Format;
 use fpiac::sweep::{
     Axis, Checked, Ended, Grid, METRIC_NAMES, MapSpec, Shard, SweepOptions, SweepTable,

@@ -1,7 +1,9 @@
 //! The command line of a compiled binary: `run`'s options, the engine's
-//! CSV through the compiled schedule.
+//! CSV through the compiled schedule, `run`'s manifest and its guard of
+//! earlier outputs, and its stop on SIGINT, SIGTERM and SIGHUP.
 
 use crate::engine::interrupt::{self, Stop};
+use crate::engine::manifest::{Manifest, guard, manifest_path, overrides, run_key};
 use crate::engine::{Graph, Kernel, LoadError, Simulation, StreamLog, round_time, run_summary};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -40,6 +42,9 @@ struct Args {
     /// Keep one row in N of the log (cycles 0, N, 2N, ...).
     #[arg(long, value_name = "N", default_value_t = 1)]
     log_every: usize,
+    /// Replace an earlier run's output made with other settings.
+    #[arg(long)]
+    overwrite: bool,
 }
 
 /// The `main` of a compiled binary: parses the command line (`args`
@@ -72,13 +77,20 @@ pub fn main<K: Kernel>(
     }
 }
 
-/// Loads the graph, applies the overrides and builds it with the engine.
-fn load(args: &Args, file: &std::path::Path) -> Result<Simulation, LoadError> {
+/// Loads the graph, applies the overrides and builds it with the engine;
+/// also the run's key ([`run_key`], the same as `fpiac run`'s: the rows are).
+fn load(args: &Args, file: &std::path::Path) -> Result<(Simulation, String), LoadError> {
     let mut g = Graph::load_with(file, &args.set, args.duration, args.dt)?;
-    if args.log.as_deref() == Some("all") {
+    let log = match args.log.as_deref() {
+        Some("none") => Some(0),
+        Some("all") => Some(1),
+        _ => None,
+    };
+    if log == Some(1) {
         g.log = None;
     }
-    g.build()
+    let key = run_key(file, &g, log, args.log_every);
+    Ok((g.build()?, key))
 }
 
 /// Runs the compiled graph: the exit code, or an exit code and the message.
@@ -94,7 +106,7 @@ fn run_compiled<K: Kernel>(
         ));
     }
     let file = args.graph.clone().unwrap_or_else(|| PathBuf::from(graph));
-    let mut sim =
+    let (mut sim, key) =
         load(args, &file).map_err(|e| (EXIT_INPUT, e.to_string().trim_end().to_string()))?;
     let mut kernel =
         make(&sim).map_err(|e| (EXIT_INPUT, format!("error: {}: {e}", file.display())))?;
@@ -111,8 +123,22 @@ fn run_compiled<K: Kernel>(
             format!("error: cannot {what} `{}`: {e}", dir.display()),
         )
     };
+    let mpath = manifest_path(&csv);
+    let mut manifest = Manifest::start(
+        "run (compiled)",
+        &file,
+        key,
+        overrides(&args.set, args.duration, args.dt),
+    );
+    manifest.dt = sim.dt();
+    manifest.cycles = sim.cycles();
     if recording {
         std::fs::create_dir_all(&dir).map_err(|e| output("create the output folder", e))?;
+        guard(&csv, &manifest.key, args.overwrite)
+            .map_err(|e| (EXIT_INPUT, format!("error: {e}")))?;
+        manifest
+            .write(&mpath)
+            .map_err(|e| output("write into", e))?;
         let columns = sim.recorder().columns().to_vec();
         let stream = StreamLog::create(&csv, columns, args.log_every)
             .map_err(|e| output("write into", e))?;
@@ -135,29 +161,53 @@ fn run_compiled<K: Kernel>(
     );
     let width = sim.recorder().columns().len() + 1;
     let rows = sim.recorder().rows();
-    match result {
+    let (outcome, status) = match result {
         Ok(()) => {
             crate::outln!("{summary}");
             if recording {
                 crate::outln!("signals: {} ({width} columns, {rows} rows)", csv.display());
             }
-            Ok(0)
+            (Ok(0), "ok".to_string())
         }
         Err(stop) => {
             crate::outln!("{summary} (stopped)");
             let written = recording.then(|| csv.display().to_string());
             let note = interrupt::written_note(written.as_deref(), rows, args.log_every, sim.dt());
-            Err(match stop {
-                Stop::Fault(fault) => (EXIT_FAULT, format!("error: {fault}{note}")),
-                Stop::Interrupted(sig) => (
-                    interrupt::exit_code(sig),
-                    format!(
-                        "interrupted at cycle {cycles} (t = {} s) by {}{note}",
-                        round_time(cycles as f64 * sim.dt()),
-                        interrupt::name(sig)
-                    ),
+            match stop {
+                Stop::Fault(fault) => (
+                    Err((EXIT_FAULT, format!("error: {fault}{note}"))),
+                    format!("fault: {fault}"),
                 ),
-            })
+                Stop::Interrupted(sig) => (
+                    Err((
+                        interrupt::exit_code(sig),
+                        format!(
+                            "interrupted at cycle {cycles} (t = {} s) by {}{note}",
+                            round_time(cycles as f64 * sim.dt()),
+                            interrupt::name(sig)
+                        ),
+                    )),
+                    format!("interrupted by {}", interrupt::name(sig)),
+                ),
+            }
         }
+    };
+    if recording {
+        // as `fpiac run`: what was done, and how it ended
+        manifest.done = cycles;
+        manifest.wall_s = wall;
+        manifest.status = status;
+        manifest.exit_code = Some(match &outcome {
+            Ok(code) | Err((code, _)) => *code,
+        });
+        if let Err(e) = manifest.write(&mpath) {
+            // the run's own error first; then this one
+            if let Err((_, first)) = &outcome {
+                crate::errln!("{first}");
+            }
+            return Err(output("write into", e));
+        }
+        crate::outln!("manifest: {}", mpath.display());
     }
+    outcome
 }

@@ -99,6 +99,7 @@ mod graph;
 pub mod interrupt;
 mod kernel;
 mod log;
+pub mod manifest;
 mod overrides;
 mod parse;
 mod port;

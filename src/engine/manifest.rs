@@ -8,9 +8,11 @@
 //! An output that already exists is never replaced unknowingly: it is
 //! replaced when its manifest has the same key (the same rows again: runs
 //! are deterministic, nothing is lost) or with `--overwrite`; otherwise
-//! the command refuses (exit 2) before running anything.
+//! the command refuses (exit 2) before running anything. `fpiac run`,
+//! `fpiac sweep` and a compiled binary (`fpiac compile`) all write them.
 
-use fpiac::sweep::fingerprint;
+use crate::engine::{Graph, Node};
+use crate::sweep::fingerprint;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -75,7 +77,7 @@ impl Manifest {
     pub fn write(&self, path: &Path) -> std::io::Result<()> {
         let text = ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default())
             .map_err(std::io::Error::other)?;
-        fpiac::engine::write_atomically(path, format!("{text}\n").as_bytes())
+        crate::engine::write_atomically(path, format!("{text}\n").as_bytes())
     }
 }
 
@@ -135,4 +137,42 @@ pub fn guard(csv: &Path, key: &str, overwrite: bool) -> Result<(), String> {
         "`{}` holds {what}; nothing was run\n  help: add `--overwrite` to replace it, or choose another folder with `--out DIR`",
         existing.display()
     ))
+}
+
+/// What decides the rows in a graph, as text: blocks (in RON), subsystems
+/// (recursively), wires, rates, log, times.
+pub fn describe(g: &Graph, out: &mut String) {
+    use std::fmt::Write as _;
+    let _ = write!(
+        out,
+        "graph {} dt {:?} duration {:?} log {:?} bound {:?} rates {:?} wires {:?};",
+        g.name, g.dt, g.duration, g.log, g.divergence_bound, g.rates, g.wires
+    );
+    for b in &g.blocks {
+        let _ = write!(out, "block {}:", b.name);
+        match &b.node {
+            Node::Block(block) => out.push_str(&ron::to_string(block).unwrap_or_default()),
+            Node::Subsystem(sub) => describe(&sub.graph, out),
+        }
+        out.push(';');
+    }
+}
+
+/// The key of a run ([`Manifest::key`]): a hash of fpiac's version, the
+/// graph file's bytes (`file`), the loaded graph with its overrides and the
+/// log options (`log`: `None` for the graph's own, `Some(0)` for none,
+/// `Some(1)` for all; `every`: one row in N). Not `--plots`, which adds
+/// the panels' files and keeps the same signals. The same for `fpiac run`
+/// and a compiled binary, whose rows are the same.
+pub fn run_key(file: &Path, graph: &Graph, log: Option<u8>, every: usize) -> String {
+    let bytes = std::fs::read(file).unwrap_or_default();
+    let mut loaded = String::new();
+    describe(graph, &mut loaded);
+    let options = format!("log {log:?} every {every}");
+    fingerprint([
+        env!("CARGO_PKG_VERSION").as_bytes(),
+        &bytes,
+        loaded.as_bytes(),
+        options.as_bytes(),
+    ])
 }
