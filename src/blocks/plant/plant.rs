@@ -100,6 +100,9 @@ pub struct Plant<M: Model + ?Sized = dyn Model, D: Vectors = Dyn> {
     next: [(D::Vector, D::Vector); 2],
     #[serde(skip)]
     period: f64,
+    /// The length of one substep, `period / substeps` (set with `period`).
+    #[serde(skip)]
+    step: f64,
 }
 
 /// The unprepared `next` buffers.
@@ -129,6 +132,7 @@ where
             stages: self.stages.clone(),
             next: self.next.clone(),
             period: self.period,
+            step: self.step,
         }
     }
 }
@@ -155,6 +159,7 @@ impl Plant {
             stages: Stages::default(),
             next: Default::default(),
             period: 0.0,
+            step: 0.0,
         }
     }
 
@@ -172,12 +177,7 @@ impl<M: Model + ?Sized, D: Vectors> Plant<M, D> {
     /// result in `self.next[last]`, which is returned.
     #[inline(always)]
     fn substeps(&mut self, u: &[f64]) -> Result<usize, Fault> {
-        let n = self.substeps;
-        let h = if n == 1 {
-            self.period
-        } else {
-            self.period / n as f64
-        };
+        let (n, h) = (self.substeps, self.step);
         let mut step = Step {
             model: self.model.as_ref(),
             actuated: &self.actuated,
@@ -292,6 +292,7 @@ impl<M: Model + 'static, D: Vectors> FromPrepared<Plant> for Plant<M, D> {
                 (v("q", &p.next[1].0)?, v("qd", &p.next[1].1)?),
             ],
             period: p.period,
+            step: p.step,
             model,
         })
     }
@@ -363,6 +364,11 @@ impl Block for Plant {
     fn prepare(&mut self, setup: &Setup<'_>) -> Result<(), String> {
         let n = self.model.dof();
         self.period = setup.dt;
+        self.step = if self.substeps == 1 {
+            self.period
+        } else {
+            self.period / self.substeps as f64
+        };
         self.q = vec![0.0; n];
         self.qd = vec![0.0; n];
         self.qdd = vec![0.0; n];
