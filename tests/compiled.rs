@@ -546,6 +546,76 @@ fn a_compiled_run_writes_the_manifest_and_guards_earlier_outputs() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `--plots` compiled draws the panels of `fpiac run --plots`, file for
+/// file and byte for byte, beside the same CSV, and refuses what `run`
+/// refuses with it.
+#[test]
+fn plots_compiled_are_the_engines() {
+    let base = std::env::temp_dir().join(format!("fpiac-compiled-plots-{}", std::process::id()));
+    let (e, c) = (base.join("engine"), base.join("compiled"));
+    let short = ["--duration", "2", "--plots"];
+    let out = fpiac()
+        .args(["run", "graphs/fig13_springs_affine.ron"])
+        .args(short)
+        .arg("--out")
+        .arg(&e)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    let out = Command::new(binary())
+        .arg("fig13_springs_affine")
+        .args(short)
+        .arg("--out")
+        .arg(&c)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("plots: "),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let files = |d: &Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|f| f.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|f| f != "signals.manifest.ron")
+            .collect();
+        v.sort();
+        v
+    };
+    let names = files(&e);
+    assert!(names.iter().any(|f| f.ends_with(".png")), "{names:?}");
+    assert!(names.iter().any(|f| f.ends_with(".svg")), "{names:?}");
+    assert_eq!(files(&c), names);
+    for f in &names {
+        assert!(
+            std::fs::read(e.join(f)).unwrap() == std::fs::read(c.join(f)).unwrap(),
+            "{f} differs"
+        );
+    }
+    // what `run` refuses with --plots
+    for (extra, message) in [
+        (
+            ["--log", "none"],
+            "error: `--plots` needs recorded signals: drop `--log none`",
+        ),
+        (
+            ["--log-every", "2"],
+            "error: `--plots` draws every cycle: drop `--log-every`",
+        ),
+    ] {
+        let out = Command::new(binary())
+            .args(["fig13_springs_affine", "--plots"])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+        assert_eq!(stderr(&out).trim_end(), message);
+    }
+    std::fs::remove_dir_all(&base).unwrap();
+}
+
 /// The `build.rs` route: `examples/build_rs/` (a crate with fpiac as a
 /// build dependency) builds and runs, and its compiled Fig. 13 ends where
 /// the engine's does. Ignored by default: the build dependency compiles

@@ -71,7 +71,7 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
         if args.log_every != 1 {
             return Err(input("`--plots` draws every cycle: drop `--log-every`"));
         }
-        panels = super::plots::prepare(&mut graph)?;
+        panels = fpiac::plot::prepare_panels(&mut graph)?;
     }
     let mut sim = graph.build()?;
     let recording = !matches!(log, Some(LogChoice::None));
@@ -136,7 +136,7 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
     let mut drawn = None;
     if plots {
         let files =
-            fpiac::plot::write_panels(&panels, sim.log(), &dir, &super::plots::FORMATS, None)
+            fpiac::plot::write_panels(&panels, sim.log(), &dir, &fpiac::plot::FORMATS, None)
                 .map_err(|e| CliError::Output(format!("{}: {e}", graph.source.file)))?;
         drawn = Some(format!("plots: {} files in {}", files.len(), dir.display()));
     }

@@ -1,10 +1,12 @@
 //! The command line of a compiled binary: `run`'s options, the engine's
-//! CSV through the compiled schedule, `run`'s manifest and its guard of
-//! earlier outputs, and its stop on SIGINT, SIGTERM and SIGHUP.
+//! CSV through the compiled schedule, `run`'s panels (`--plots`), its
+//! manifest and guard of earlier outputs, and its stop on SIGINT, SIGTERM
+//! and SIGHUP.
 
 use crate::engine::interrupt::{self, Stop};
 use crate::engine::manifest::{Manifest, guard, manifest_path, overrides, run_key};
 use crate::engine::{Graph, Kernel, LoadError, Simulation, StreamLog, round_time, run_summary};
+use crate::plot::{FORMATS, PlotSpec, prepare_panels};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -45,6 +47,9 @@ struct Args {
     /// Replace an earlier run's output made with other settings.
     #[arg(long)]
     overwrite: bool,
+    /// Also draw the graph's `plots` panels (PNG and SVG) in the output folder.
+    #[arg(long)]
+    plots: bool,
 }
 
 /// The `main` of a compiled binary: parses the command line (`args`
@@ -77,9 +82,13 @@ pub fn main<K: Kernel>(
     }
 }
 
-/// Loads the graph, applies the overrides and builds it with the engine;
-/// also the run's key ([`run_key`], the same as `fpiac run`'s: the rows are).
-fn load(args: &Args, file: &std::path::Path) -> Result<(Simulation, String), LoadError> {
+/// What [`load`] gives: the simulation, the run's key ([`run_key`], the
+/// same as `fpiac run`'s: the rows are) and the panels of `--plots`.
+type Loaded = (Simulation, String, Vec<PlotSpec>);
+
+/// Loads the graph, applies the overrides (and `--plots`' signals to
+/// record) and builds it with the engine.
+fn load(args: &Args, file: &std::path::Path) -> Result<Loaded, LoadError> {
     let mut g = Graph::load_with(file, &args.set, args.duration, args.dt)?;
     let log = match args.log.as_deref() {
         Some("none") => Some(0),
@@ -89,8 +98,13 @@ fn load(args: &Args, file: &std::path::Path) -> Result<(Simulation, String), Loa
     if log == Some(1) {
         g.log = None;
     }
+    let panels = if args.plots {
+        prepare_panels(&mut g)?
+    } else {
+        Vec::new()
+    };
     let key = run_key(file, &g, log, args.log_every);
-    Ok((g.build()?, key))
+    Ok((g.build()?, key, panels))
 }
 
 /// Runs the compiled graph: the exit code, or an exit code and the message.
@@ -105,8 +119,20 @@ fn run_compiled<K: Kernel>(
             "error: --log-every 0: keep one row in N needs N >= 1".into(),
         ));
     }
+    if args.plots && args.log.as_deref() == Some("none") {
+        return Err((
+            EXIT_INPUT,
+            "error: `--plots` needs recorded signals: drop `--log none`".into(),
+        ));
+    }
+    if args.plots && args.log_every != 1 {
+        return Err((
+            EXIT_INPUT,
+            "error: `--plots` draws every cycle: drop `--log-every`".into(),
+        ));
+    }
     let file = args.graph.clone().unwrap_or_else(|| PathBuf::from(graph));
-    let (mut sim, key) =
+    let (mut sim, key, panels) =
         load(args, &file).map_err(|e| (EXIT_INPUT, e.to_string().trim_end().to_string()))?;
     let mut kernel =
         make(&sim).map_err(|e| (EXIT_INPUT, format!("error: {}: {e}", file.display())))?;
@@ -139,6 +165,9 @@ fn run_compiled<K: Kernel>(
         manifest
             .write(&mpath)
             .map_err(|e| output("write into", e))?;
+    }
+    if recording && !args.plots {
+        // streamed; with `--plots` the signals stay in memory for the panels
         let columns = sim.recorder().columns().to_vec();
         let stream = StreamLog::create(&csv, columns, args.log_every)
             .map_err(|e| output("write into", e))?;
@@ -149,10 +178,20 @@ fn run_compiled<K: Kernel>(
     let result = interrupt::run_with(&mut sim, |_| {}, |s| s.step_kernel(&mut kernel));
     let wall = start.elapsed().as_secs_f64();
     if recording {
-        sim.recorder_mut()
-            .finish()
-            .map_err(|e| output("write into", e))?;
+        if args.plots {
+            sim.log().write_csv(&csv)
+        } else {
+            sim.recorder_mut().finish()
+        }
+        .map_err(|e| output("write into", e))?;
     }
+    let drawn = if args.plots {
+        let files = crate::plot::write_panels(&panels, sim.log(), &dir, &FORMATS, None)
+            .map_err(|e| (EXIT_OUTPUT, format!("error: {}: {e}", file.display())))?;
+        Some(format!("plots: {} files in {}", files.len(), dir.display()))
+    } else {
+        None
+    };
     let cycles = sim.cycle();
     let summary = format!(
         "{} (compiled): {}",
@@ -192,6 +231,9 @@ fn run_compiled<K: Kernel>(
             }
         }
     };
+    if let Some(d) = drawn {
+        crate::outln!("{d}");
+    }
     if recording {
         // as `fpiac run`: what was done, and how it ended
         manifest.done = cycles;

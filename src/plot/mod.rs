@@ -8,12 +8,14 @@ mod draw;
 mod font;
 mod legend;
 mod png;
+mod run_panels;
 mod spec;
 
 pub use bitmap::{Bitmap, rasterise};
 pub use draw::{Format, draw_rgb, write_panel, write_panels};
 pub use font::{FONT, ensure_font};
 pub use png::encode as encode_png;
+pub use run_panels::{FORMATS, prepare_panels};
 pub use spec::{DEFAULT_SIZE, Line, PlotSpec, matching_columns};
 
 crate::register_section!(

@@ -1,10 +1,10 @@
-//! `--plots`: checking a graph's `plots` section before a run and making
-//! sure its signals are recorded.
+//! `--plots` of `fpiac run` and of a compiled binary: checking a graph's
+//! `plots` section before a run and making sure its signals are recorded.
 
-use fpiac::engine::{Graph, LoadError, Problem};
-use fpiac::plot::{Format, PlotSpec};
+use crate::engine::{Graph, LoadError, Problem};
+use crate::plot::{Format, PlotSpec};
 
-/// The formats `fpiac run --plots` writes.
+/// The formats `fpiac run --plots` (and a compiled binary's) writes.
 pub const FORMATS: [Format; 2] = [Format::Png, Format::Svg];
 
 /// The line of the `nth` (from 0) `file: "<name>"` in the graph's `plots`
@@ -27,8 +27,8 @@ fn plot_line(graph: &Graph, name: &str, nth: usize) -> Option<usize> {
 /// Checks the `plots` section against every signal the graph has, adds
 /// the plotted signals to a restricted `log`, and returns the panels. Errors
 /// name the plot and list the graph's columns.
-pub fn prepare(graph: &mut Graph) -> Result<Vec<PlotSpec>, LoadError> {
-    let plots = fpiac::plot::plots_of(graph)?;
+pub fn prepare_panels(graph: &mut Graph) -> Result<Vec<PlotSpec>, LoadError> {
+    let plots = crate::plot::plots_of(graph)?;
     if plots.is_empty() {
         return Err(LoadError::single(
             Problem::new(&graph.source.file, "`--plots`: the graph has no `plots` section")
