@@ -13,7 +13,7 @@ use super::progress::RunProgress;
 use super::{GraphArgs, LogChoice, load};
 use fpiac::engine::interrupt::{self, Stop};
 use fpiac::engine::manifest::{Manifest, guard, manifest_path, overrides, run_key};
-use fpiac::engine::{Simulation, StreamLog, round_time, run_summary};
+use fpiac::engine::{Simulation, StreamLog, run_summary};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -56,8 +56,9 @@ pub fn run(args: &RunArgs) -> i32 {
 fn run_graph(args: &RunArgs) -> Result<(), CliError> {
     let log = args.log;
     let plots = args.plots;
-    if args.log_every == 0 {
-        return Err(input("--log-every 0: keep one row in N needs N >= 1"));
+    let log_none = matches!(log, Some(LogChoice::None));
+    if let Some(m) = interrupt::log_options_problem(log_none, args.log_every, plots) {
+        return Err(input(m));
     }
     let mut graph = load(&args.graph)?;
     if matches!(log, Some(LogChoice::All)) {
@@ -65,12 +66,6 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
     }
     let mut panels = Vec::new();
     if plots {
-        if matches!(log, Some(LogChoice::None)) {
-            return Err(input("`--plots` needs recorded signals: drop `--log none`"));
-        }
-        if args.log_every != 1 {
-            return Err(input("`--plots` draws every cycle: drop `--log-every`"));
-        }
         panels = fpiac::plot::prepare_panels(&mut graph)?;
     }
     let mut sim = graph.build()?;
@@ -154,27 +149,18 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
         Err(stop) => {
             outln!("{summary} (stopped)");
             let note = interrupt::written_note(written.as_deref(), rows, args.log_every, sim.dt());
-            match stop {
-                Stop::Fault(fault) => {
-                    let status = format!("fault: {fault}");
-                    let e = CliError::Fault {
-                        message: fault.to_string(),
-                        note,
-                    };
-                    (Err(e), status)
-                }
-                Stop::Interrupted(sig) => {
-                    let e = CliError::Interrupted {
-                        message: format!(
-                            "interrupted at cycle {cycles} (t = {} s) by {}{note}",
-                            round_time(cycles as f64 * sim.dt()),
-                            interrupt::name(sig)
-                        ),
-                        code: interrupt::exit_code(sig),
-                    };
-                    (Err(e), format!("interrupted by {}", interrupt::name(sig)))
-                }
-            }
+            let status = stop.status();
+            let e = match stop {
+                Stop::Fault(fault) => CliError::Fault {
+                    message: fault.to_string(),
+                    note,
+                },
+                Stop::Interrupted(sig) => CliError::Interrupted {
+                    message: interrupt::interrupted_message(sig, cycles, sim.dt(), &note),
+                    code: interrupt::exit_code(sig),
+                },
+            };
+            (Err(e), status)
         }
     };
     if !manifest.overrides.is_empty() {

@@ -5,7 +5,7 @@
 
 use crate::engine::interrupt::{self, Stop};
 use crate::engine::manifest::{Manifest, guard, manifest_path, overrides, run_key};
-use crate::engine::{Graph, Kernel, LoadError, Simulation, StreamLog, round_time, run_summary};
+use crate::engine::{Graph, Kernel, LoadError, Simulation, StreamLog, run_summary};
 use crate::plot::{FORMATS, PlotSpec, prepare_panels};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -113,23 +113,9 @@ fn run_compiled<K: Kernel>(
     graph: &str,
     make: fn(&Simulation) -> Result<K, String>,
 ) -> Result<i32, (i32, String)> {
-    if args.log_every == 0 {
-        return Err((
-            EXIT_INPUT,
-            "error: --log-every 0: keep one row in N needs N >= 1".into(),
-        ));
-    }
-    if args.plots && args.log.as_deref() == Some("none") {
-        return Err((
-            EXIT_INPUT,
-            "error: `--plots` needs recorded signals: drop `--log none`".into(),
-        ));
-    }
-    if args.plots && args.log_every != 1 {
-        return Err((
-            EXIT_INPUT,
-            "error: `--plots` draws every cycle: drop `--log-every`".into(),
-        ));
+    let log_none = args.log.as_deref() == Some("none");
+    if let Some(m) = interrupt::log_options_problem(log_none, args.log_every, args.plots) {
+        return Err((EXIT_INPUT, format!("error: {m}")));
     }
     let file = args.graph.clone().unwrap_or_else(|| PathBuf::from(graph));
     let (mut sim, key, panels) =
@@ -212,23 +198,15 @@ fn run_compiled<K: Kernel>(
             crate::outln!("{summary} (stopped)");
             let written = recording.then(|| csv.display().to_string());
             let note = interrupt::written_note(written.as_deref(), rows, args.log_every, sim.dt());
-            match stop {
-                Stop::Fault(fault) => (
-                    Err((EXIT_FAULT, format!("error: {fault}{note}"))),
-                    format!("fault: {fault}"),
-                ),
+            let status = stop.status();
+            let e = match stop {
+                Stop::Fault(fault) => (EXIT_FAULT, format!("error: {fault}{note}")),
                 Stop::Interrupted(sig) => (
-                    Err((
-                        interrupt::exit_code(sig),
-                        format!(
-                            "interrupted at cycle {cycles} (t = {} s) by {}{note}",
-                            round_time(cycles as f64 * sim.dt()),
-                            interrupt::name(sig)
-                        ),
-                    )),
-                    format!("interrupted by {}", interrupt::name(sig)),
+                    interrupt::exit_code(sig),
+                    interrupt::interrupted_message(sig, cycles, sim.dt(), &note),
                 ),
-            }
+            };
+            (Err(e), status)
         }
     };
     if let Some(d) = drawn {

@@ -76,6 +76,43 @@ pub enum Stop {
     Interrupted(i32),
 }
 
+impl Stop {
+    /// The status a manifest records for it: `fault: ...` or
+    /// `interrupted by SIGINT`.
+    pub fn status(&self) -> String {
+        match self {
+            Stop::Fault(fault) => format!("fault: {fault}"),
+            Stop::Interrupted(sig) => format!("interrupted by {}", name(*sig)),
+        }
+    }
+}
+
+/// The message of a run interrupted by `sig` after `cycles` cycles of
+/// `dt`, followed by `note` ([`written_note`]).
+pub fn interrupted_message(sig: i32, cycles: usize, dt: f64, note: &str) -> String {
+    format!(
+        "interrupted at cycle {cycles} (t = {} s) by {}{note}",
+        crate::engine::round_time(cycles as f64 * dt),
+        name(sig)
+    )
+}
+
+/// What is wrong with a run's log options, if anything (`fpiac run` and a
+/// compiled binary refuse them alike): `every` (one row in N) must be at
+/// least 1, and `--plots` needs recorded signals (`log_none` false) and
+/// every cycle (`every` 1).
+pub fn log_options_problem(log_none: bool, every: usize, plots: bool) -> Option<&'static str> {
+    if every == 0 {
+        Some("--log-every 0: keep one row in N needs N >= 1")
+    } else if plots && log_none {
+        Some("`--plots` needs recorded signals: drop `--log none`")
+    } else if plots && every != 1 {
+        Some("`--plots` draws every cycle: drop `--log-every`")
+    } else {
+        None
+    }
+}
+
 /// Runs `sim` to its end, a fault, or a signal, whichever comes first;
 /// `tick(cycle)` is called every 4096 cycles (a progress bar).
 pub fn run(sim: &mut Simulation, tick: impl FnMut(usize)) -> Result<(), Stop> {
