@@ -150,9 +150,11 @@ pub(crate) fn check_pivot(col: usize, best_abs: f64, threshold: f64) -> Result<(
 /// [`solve_in_place`]. Does not allocate.
 ///
 /// The elimination is the row-by-row formulation (a row whose multiplier
-/// is zero is left as it is) on column-major storage; the row operations
-/// run over the columns to the right of the pivot, whose entries of a row
-/// are `n` apart.
+/// is zero is left as it is) on column-major storage. Below
+/// [`BY_COLUMNS_FROM`] the row operations run row by row over the columns
+/// to the right of the pivot (whose entries of a row are `n` apart); from
+/// there on column by column, each column's entries contiguous: the same
+/// operation on each entry, in the same order, so the same bits.
 ///
 /// # Panics
 ///
@@ -184,15 +186,37 @@ pub fn eliminate<D: Dim>(n: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), S
             b.swap(best, col);
         }
         let p = a[col * n + col];
-        for r in col + 1..n {
-            let f = a[col * n + r] / p;
-            a[col * n + r] = 0.0;
-            if f != 0.0 {
-                for c in a[(col + 1) * n..].chunks_exact_mut(n) {
-                    c[r] -= f * c[col];
+        let (left, right) = a.split_at_mut((col + 1) * n);
+        // the pivot column below the diagonal: the entries to eliminate
+        let below = &mut left[col * n + col + 1..];
+        if n < BY_COLUMNS_FROM {
+            // by rows: each row's multiplier, then its operation
+            for (i, m) in below.iter_mut().enumerate() {
+                let r = col + 1 + i;
+                let f = *m / p;
+                *m = 0.0;
+                if f != 0.0 {
+                    for c in right.chunks_exact_mut(n) {
+                        c[r] -= f * c[col];
+                    }
+                    b[r] -= f * b[col];
                 }
-                b[r] -= f * b[col];
             }
+        } else {
+            // by columns: the multipliers, kept in the pivot column while
+            // the columns to the right (contiguous) take the operations
+            for m in below.iter_mut() {
+                *m /= p;
+            }
+            let mult = &*below;
+            let dense = mult.iter().fold(true, |ok, &f| ok & (f != 0.0));
+            for c in right.chunks_exact_mut(n) {
+                let (upper, lower) = c.split_at_mut(col + 1);
+                subtract_multiples(lower, mult, upper[col], dense);
+            }
+            let (upper, lower) = b.split_at_mut(col + 1);
+            subtract_multiples(lower, mult, upper[col], dense);
+            below.fill(0.0);
         }
     }
     for r in (0..n).rev() {
@@ -203,6 +227,33 @@ pub fn eliminate<D: Dim>(n: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), S
         b[r] = s / a[r * n + r];
     }
     Ok(())
+}
+
+/// Size from which [`eliminate`] runs its row operations column by column
+/// (contiguous in the column-major matrix, so the loops vectorise) rather
+/// than row by row (strided, but cheaper for small systems: measured
+/// crossover at about 13 on this machine, see `docs/PERFORMANCE.md`). Both
+/// orders make the same operations on every entry, so the same bits.
+pub const BY_COLUMNS_FROM: usize = 14;
+
+/// One row operation of the elimination on a column's entries below the
+/// pivot row: `v -= f * top` for each entry `v` and its row's multiplier
+/// `f`, an entry whose multiplier is zero left as it is (as the row-by-row
+/// form leaves its row). `dense`: no multiplier is zero, so the loop needs
+/// no test and vectorises.
+#[inline(always)]
+fn subtract_multiples(v: &mut [f64], mult: &[f64], top: f64, dense: bool) {
+    if dense {
+        for (v, &f) in v.iter_mut().zip(mult) {
+            *v -= f * top;
+        }
+    } else {
+        for (v, &f) in v.iter_mut().zip(mult) {
+            if f != 0.0 {
+                *v -= f * top;
+            }
+        }
+    }
 }
 
 /// Solves `A x = b` in place for a diagonal `A` (only the diagonal is
@@ -576,6 +627,88 @@ mod tests {
         let mut x = b0;
         eliminate::<Dyn>(3, a.clone().as_mut_slice(), &mut x).unwrap();
         assert_eq!(x, want);
+    }
+
+    /// The row-by-row elimination written plainly on rows (`a[r][c]`),
+    /// the reference of the order-independence test below.
+    fn by_rows_reference(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> (Vec<Vec<f64>>, Vec<f64>) {
+        let n = b.len();
+        for col in 0..n {
+            let best = (col..n).fold(col, |best, r| {
+                if a[r][col].abs() > a[best][col].abs() {
+                    r
+                } else {
+                    best
+                }
+            });
+            a.swap(best, col);
+            b.swap(best, col);
+            let (upper, lower) = a.split_at_mut(col + 1);
+            let pivot_row = &upper[col];
+            for (i, row) in lower.iter_mut().enumerate() {
+                let f = row[col] / pivot_row[col];
+                row[col] = 0.0;
+                if f != 0.0 {
+                    for (v, p) in row[col + 1..].iter_mut().zip(&pivot_row[col + 1..]) {
+                        *v -= f * p;
+                    }
+                    b[col + 1 + i] -= f * b[col];
+                }
+            }
+        }
+        for r in (0..n).rev() {
+            let mut s = b[r];
+            for c in r + 1..n {
+                s -= a[r][c] * b[c];
+            }
+            b[r] = s / a[r][r];
+        }
+        (a, b)
+    }
+
+    #[test]
+    fn both_orders_of_the_row_operations_give_the_same_bits() {
+        let mut s = 99_u64;
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in [3, BY_COLUMNS_FROM - 1, BY_COLUMNS_FROM, 20, 41] {
+            for banded in [false, true] {
+                // banded: below the diagonal only a band of 2, so that most
+                // multipliers are zero; above it mostly negative entries
+                // and some negative zeros (which `v - 0 * top` would turn
+                // into +0: a zero multiplier must leave its row as it is)
+                let rows: Vec<Vec<f64>> = (0..n)
+                    .map(|r| {
+                        (0..n)
+                            .map(|c| match (banded, r > c + 2, (r + c) % 4) {
+                                (true, true, _) => 0.0,
+                                (true, false, 0) if c > r => -0.0,
+                                _ => next() - if c > r { 0.7 } else { 0.0 },
+                            })
+                            .collect()
+                    })
+                    .collect();
+                let b0: Vec<f64> = (0..n).map(|_| next()).collect();
+                let (factor, want) = by_rows_reference(rows.clone(), b0.clone());
+                let a = DMatrix::from_fn(n, n, |r, c| rows[r][c]);
+                let mut m = a.clone();
+                let mut x = b0.clone();
+                eliminate::<Dyn>(n, m.as_mut_slice(), &mut x).unwrap();
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&x), bits(&want), "n = {n}, banded {banded}");
+                for (r, row) in factor.iter().enumerate() {
+                    let got: Vec<f64> = (0..n).map(|c| m[(r, c)]).collect();
+                    assert_eq!(bits(&got), bits(row), "n = {n}, row {r} of the factor");
+                }
+                let mut y = b0.clone();
+                LinearSolver::new(n).solve(&mut a.clone(), &mut y).unwrap();
+                assert_eq!(bits(&y), bits(&want), "n = {n}: LinearSolver");
+            }
+        }
     }
 
     #[test]
