@@ -548,16 +548,21 @@ mod tests {
         assert!((b[0] - 1.0).abs() < 1e-14 && (b[1] - 1.0).abs() < 1e-14);
     }
 
+    /// Values uniform in `[-0.5, 0.5)` from a linear congruential
+    /// generator seeded with `seed`.
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        }
+    }
+
     #[test]
     fn larger_random_system_has_small_residual() {
         let n = 7;
-        let mut s = 12345_u64;
-        let mut next = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = uniform(12345);
         let a = DMatrix::from_fn(n, n, |_, _| next());
         let b0: Vec<f64> = (0..n).map(|_| next()).collect();
         let mut b = b0.clone();
@@ -668,13 +673,7 @@ mod tests {
 
     #[test]
     fn both_orders_of_the_row_operations_give_the_same_bits() {
-        let mut s = 99_u64;
-        let mut next = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = uniform(99);
         for n in [3, BY_COLUMNS_FROM - 1, BY_COLUMNS_FROM, 20, 41] {
             for banded in [false, true] {
                 // banded: below the diagonal only a band of 2, so that most
