@@ -241,23 +241,29 @@ fn a_graph_of_another_structure_is_refused_by_the_compiled_binary() {
     );
     assert!(e.contains("regenerate with `fpiac compile`"), "{e}");
     // a rate is structure too
+    let e = refused_with("rates.filter=2");
+    assert!(
+        e.contains("compiled from `") && e.contains(": block `filter` (ChainFilter): its rate\n"),
+        "{e}"
+    );
+    // and so are a structural parameter's (the plant's substeps), while a
+    // parameter's value is not (`run_options_work_compiled` sets `desired.a`)
+    let e = refused_with("plant.substeps=3");
+    assert!(
+        e.contains(": block `plant` (Plant): its structural parameters are fpiac::blocks::PlantStructure { actuated: &[0], integrator: fpiac::blocks::Integrator::Euler, substeps: 3 }, compiled for fpiac::blocks::PlantStructure { actuated: &[0], integrator: fpiac::blocks::Integrator::Euler, substeps: 1 }\n"),
+        "{e}"
+    );
+}
+
+/// The compiled Fig. 13 run with `--set set`: its standard error, after
+/// checking that it exits 2 (a structure other than the compiled one).
+fn refused_with(set: &str) -> String {
     let out = Command::new(binary())
-        .args([
-            "fig13_springs_affine",
-            "--set",
-            "rates.filter=2",
-            "--log",
-            "none",
-        ])
+        .args(["fig13_springs_affine", "--set", set, "--log", "none"])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(
-        stderr(&out).contains("compiled from `")
-            && stderr(&out).contains(": block `filter` (ChainFilter): its rate\n"),
-        "{}",
-        stderr(&out)
-    );
+    stderr(&out)
 }
 
 #[test]

@@ -121,7 +121,7 @@ fn differs(change: impl FnOnce(&mut fpiac::engine::Layout)) -> String {
 #[test]
 fn every_difference_of_structure_is_named() {
     let lead = "the graph's structure differs from the one compiled from `g.ron`: ";
-    let help = "\n  help: parameters may change, the structure (blocks, wires, port sizes, rates) may not; regenerate with `fpiac compile`";
+    let help = "\n  help: parameters may change, the structure (blocks, wires, port sizes, rates, structural parameters such as index sets and integrators) may not; regenerate with `fpiac compile`";
     let cases: Vec<(String, &str)> = vec![
         (
             differs(|l| drop(l.blocks.pop())),
@@ -151,6 +151,14 @@ fn every_difference_of_structure_is_named() {
             differs(|l| l.blocks[8].reads_own = true),
             "block `delay` (Delay): its wiring to itself",
         ),
+        (
+            differs(|l| l.blocks[1].structure.as_mut().unwrap().value = "X".into()),
+            "block `plant` (Plant): its structural parameters are X, compiled for fpiac::blocks::PlantStructure { actuated: &[0], integrator: fpiac::blocks::Integrator::Euler, substeps: 1 }",
+        ),
+        (
+            differs(|l| l.blocks[6].structure = None),
+            "block `response` (InverseDynamics): its structural parameters are none, compiled for fpiac::blocks::InverseDynamicsStructure { prescribed: &[0], actuated: &[0], free: &[1], decoupled: true, recursive: false, constant_mass: true }",
+        ),
         (differs(|l| l.order.swap(0, 1)), "the schedule"),
         (
             differs(|l| l.signal_len += 1),
@@ -160,6 +168,67 @@ fn every_difference_of_structure_is_named() {
     for (message, what) in cases {
         assert_eq!(message, format!("{lead}{what}{help}"));
     }
+}
+
+/// `graph` with `set`, built.
+fn built_with(graph: &str, set: &str) -> Simulation {
+    let mut g = Graph::load(graph).unwrap();
+    g.set_all(&[set.to_string()]).unwrap();
+    g.build().unwrap()
+}
+
+#[test]
+fn a_module_refuses_other_structural_parameters() {
+    let lead = |graph: &str| {
+        format!("the graph's structure differs from the one compiled from `{graph}`: ")
+    };
+    // the plant's method, Fig. 13
+    let e = fig13::Compiled::new(&built_with(fig13::GRAPH, "plant.integrator=Rk4")).unwrap_err();
+    assert!(
+        e.starts_with(&format!(
+            "{}block `plant` (Plant): its structural parameters are fpiac::blocks::PlantStructure {{ actuated: &[0], integrator: fpiac::blocks::Integrator::Rk4, substeps: 1 }}, compiled for fpiac::blocks::PlantStructure {{ actuated: &[0], integrator: fpiac::blocks::Integrator::Euler, substeps: 1 }}\n",
+            lead(fig13::GRAPH)
+        )),
+        "{e}"
+    );
+    // an index set of the same size, Fig. 5
+    let e =
+        fig05::Compiled::new(&built_with(fig05::GRAPH, "response.prescribed=[0, 1]")).unwrap_err();
+    assert!(
+        e.starts_with(&format!(
+            "{}block `response` (InverseDynamics): its structural parameters are fpiac::blocks::InverseDynamicsStructure {{ prescribed: &[0, 1], actuated: &[0, 1], free: &[2], ",
+            lead(fig05::GRAPH)
+        )),
+        "{e}"
+    );
+    // a parameter's value is not structure
+    let sim = built_with(fig13::GRAPH, "plant.q0=[1.1, 2.4]");
+    assert!(fig13::Compiled::new(&sim).is_ok());
+}
+
+#[test]
+fn from_prepared_refuses_another_structure() {
+    use fpiac::blocks::{Plant, PlantStructure};
+    use fpiac::engine::FromPrepared;
+    let sim = built_with(fig13::GRAPH, "plant.substeps=4");
+    let plant: Plant = fpiac::codegen::take(&sim, 1).unwrap();
+    assert_eq!(
+        plant.structure(),
+        PlantStructure {
+            actuated: &[0],
+            integrator: fpiac::blocks::Integrator::Euler,
+            substeps: 4
+        }
+    );
+    let e =
+        <Plant<fpiac::models::CoupledSprings, fpiac::dims::Const<2>, fig13::S1> as FromPrepared<
+            Plant,
+        >>::from_prepared(plant)
+        .unwrap_err();
+    assert_eq!(
+        e,
+        "the plant's structure is PlantStructure { actuated: [0], integrator: Euler, substeps: 4 }, compiled for PlantStructure { actuated: [0], integrator: Euler, substeps: 1 }: regenerate with `fpiac compile`"
+    );
 }
 
 #[test]

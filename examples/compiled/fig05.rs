@@ -2,7 +2,7 @@
 // regenerate. The blocks are fpiac's own, called in the engine's schedule order.
 
 #[allow(unused_imports)]
-use fpiac::engine::{Block, BlockLayout, Cycle, FromPrepared, Inputs, Kernel, KernelFault, Layout, Outputs, Simulation};
+use fpiac::engine::{Block, BlockLayout, Cycle, FromPrepared, Inputs, Kernel, KernelFault, Layout, Outputs, Simulation, StructureSource};
 
 /// The graph file this module was compiled from.
 pub const GRAPH: &str = "graphs/fig05_corrupted_arm.ron";
@@ -24,6 +24,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: None,
+                structure: None,
             },
             BlockLayout {
                 name: "plant".into(),
@@ -34,6 +35,10 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::models::Arm3, fpiac::dims::Const<3>>".into()),
+                structure: Some(StructureSource {
+                    type_path: "fpiac::blocks::PlantStructure<'static>".into(),
+                    value: "fpiac::blocks::PlantStructure { actuated: &[0, 1], integrator: fpiac::blocks::Integrator::Euler, substeps: 1 }".into(),
+                }),
             },
             BlockLayout {
                 name: "noise".into(),
@@ -44,6 +49,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::dims::Const<3>>".into()),
+                structure: None,
             },
             BlockLayout {
                 name: "filter".into(),
@@ -54,6 +60,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::dims::Const<3>, fpiac::dims::Const<3>>".into()),
+                structure: None,
             },
             BlockLayout {
                 name: "kinematic_q1".into(),
@@ -64,6 +71,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::dims::Const<1>, fpiac::dims::Const<1>>".into()),
+                structure: None,
             },
             BlockLayout {
                 name: "kinematic_q3".into(),
@@ -74,6 +82,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::dims::Const<1>, fpiac::dims::Const<2>>".into()),
+                structure: None,
             },
             BlockLayout {
                 name: "prescribed".into(),
@@ -84,6 +93,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: None,
+                structure: None,
             },
             BlockLayout {
                 name: "desired".into(),
@@ -94,6 +104,10 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::models::Arm3, fpiac::dims::Const<3>>".into()),
+                structure: Some(StructureSource {
+                    type_path: "fpiac::blocks::InverseDynamicsStructure<'static>".into(),
+                    value: "fpiac::blocks::InverseDynamicsStructure { prescribed: &[0, 2], actuated: &[0, 1], free: &[1], decoupled: false, recursive: false, constant_mass: false }".into(),
+                }),
             },
             BlockLayout {
                 name: "realised".into(),
@@ -104,6 +118,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: None,
+                structure: None,
             },
             BlockLayout {
                 name: "response".into(),
@@ -114,6 +129,10 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::models::Arm3, fpiac::dims::Const<3>>".into()),
+                structure: Some(StructureSource {
+                    type_path: "fpiac::blocks::InverseDynamicsStructure<'static>".into(),
+                    value: "fpiac::blocks::InverseDynamicsStructure { prescribed: &[0, 2], actuated: &[0, 1], free: &[1], decoupled: false, recursive: false, constant_mass: false }".into(),
+                }),
             },
             BlockLayout {
                 name: "deformation".into(),
@@ -124,6 +143,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::dims::Const<2>>".into()),
+                structure: None,
             },
             BlockLayout {
                 name: "delay".into(),
@@ -134,6 +154,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: None,
+                structure: None,
             },
             BlockLayout {
                 name: "tracking_error_qd1".into(),
@@ -144,6 +165,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::dims::Const<2>, fpiac::dims::Const<1>>".into()),
+                structure: None,
             },
             BlockLayout {
                 name: "tracking_error_q3".into(),
@@ -154,11 +176,36 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::dims::Const<2>, fpiac::dims::Const<1>>".into()),
+                structure: None,
             },
         ],
         order: vec![0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 10, 12, 13],
         stateful: vec![1, 2, 3, 4, 5, 11],
     }
+}
+
+/// `plant`'s structural parameters, fixed.
+#[derive(Debug, Clone, Copy)]
+pub struct S1;
+
+impl fpiac::engine::Structure<fpiac::blocks::PlantStructure<'static>> for S1 {
+    const FIXED: Option<fpiac::blocks::PlantStructure<'static>> = Some(fpiac::blocks::PlantStructure { actuated: &[0, 1], integrator: fpiac::blocks::Integrator::Euler, substeps: 1 });
+}
+
+/// `desired`'s structural parameters, fixed.
+#[derive(Debug, Clone, Copy)]
+pub struct S7;
+
+impl fpiac::engine::Structure<fpiac::blocks::InverseDynamicsStructure<'static>> for S7 {
+    const FIXED: Option<fpiac::blocks::InverseDynamicsStructure<'static>> = Some(fpiac::blocks::InverseDynamicsStructure { prescribed: &[0, 2], actuated: &[0, 1], free: &[1], decoupled: false, recursive: false, constant_mass: false });
+}
+
+/// `response`'s structural parameters, fixed.
+#[derive(Debug, Clone, Copy)]
+pub struct S9;
+
+impl fpiac::engine::Structure<fpiac::blocks::InverseDynamicsStructure<'static>> for S9 {
+    const FIXED: Option<fpiac::blocks::InverseDynamicsStructure<'static>> = Some(fpiac::blocks::InverseDynamicsStructure { prescribed: &[0, 2], actuated: &[0, 1], free: &[1], decoupled: false, recursive: false, constant_mass: false });
 }
 
 /// The graph's blocks by type, and the buffers of those that read their own outputs.
@@ -167,7 +214,7 @@ pub struct Compiled {
     /// `nominal`
     b0: fpiac::blocks::Ramp,
     /// `plant`
-    b1: fpiac::blocks::Plant<fpiac::models::Arm3, fpiac::dims::Const<3>>,
+    b1: fpiac::blocks::Plant<fpiac::models::Arm3, fpiac::dims::Const<3>, S1>,
     /// `noise`
     b2: fpiac::blocks::GaussianNoise<fpiac::dims::Const<3>>,
     /// `filter`
@@ -179,11 +226,11 @@ pub struct Compiled {
     /// `prescribed`
     b6: fpiac::blocks::Mux,
     /// `desired`
-    b7: fpiac::blocks::InverseDynamics<fpiac::models::Arm3, fpiac::dims::Const<3>>,
+    b7: fpiac::blocks::InverseDynamics<fpiac::models::Arm3, fpiac::dims::Const<3>, S7>,
     /// `realised`
     b8: fpiac::blocks::Select,
     /// `response`
-    b9: fpiac::blocks::InverseDynamics<fpiac::models::Arm3, fpiac::dims::Const<3>>,
+    b9: fpiac::blocks::InverseDynamics<fpiac::models::Arm3, fpiac::dims::Const<3>, S9>,
     /// `deformation`
     b10: fpiac::blocks::AbstractRotation<fpiac::dims::Const<2>>,
     /// `delay`
@@ -201,15 +248,15 @@ impl Compiled {
         fpiac::codegen::check_layout(&layout(), &sim.layout(), GRAPH)?;
         Ok(Compiled {
             b0: fpiac::codegen::take(sim, 0)?,
-            b1: <fpiac::blocks::Plant<fpiac::models::Arm3, fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::Plant>>::from_prepared(fpiac::codegen::take(sim, 1)?)?,
+            b1: <fpiac::blocks::Plant<fpiac::models::Arm3, fpiac::dims::Const<3>, S1> as FromPrepared<fpiac::blocks::Plant>>::from_prepared(fpiac::codegen::take(sim, 1)?)?,
             b2: <fpiac::blocks::GaussianNoise<fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::GaussianNoise>>::from_prepared(fpiac::codegen::take(sim, 2)?)?,
             b3: <fpiac::blocks::ChainFilter<fpiac::dims::Const<3>, fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::ChainFilter>>::from_prepared(fpiac::codegen::take(sim, 3)?)?,
             b4: <fpiac::blocks::Kinematic<fpiac::dims::Const<1>, fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::Kinematic>>::from_prepared(fpiac::codegen::take(sim, 4)?)?,
             b5: <fpiac::blocks::Kinematic<fpiac::dims::Const<1>, fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::Kinematic>>::from_prepared(fpiac::codegen::take(sim, 5)?)?,
             b6: fpiac::codegen::take(sim, 6)?,
-            b7: <fpiac::blocks::InverseDynamics<fpiac::models::Arm3, fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::InverseDynamics>>::from_prepared(fpiac::codegen::take(sim, 7)?)?,
+            b7: <fpiac::blocks::InverseDynamics<fpiac::models::Arm3, fpiac::dims::Const<3>, S7> as FromPrepared<fpiac::blocks::InverseDynamics>>::from_prepared(fpiac::codegen::take(sim, 7)?)?,
             b8: fpiac::codegen::take(sim, 8)?,
-            b9: <fpiac::blocks::InverseDynamics<fpiac::models::Arm3, fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::InverseDynamics>>::from_prepared(fpiac::codegen::take(sim, 9)?)?,
+            b9: <fpiac::blocks::InverseDynamics<fpiac::models::Arm3, fpiac::dims::Const<3>, S9> as FromPrepared<fpiac::blocks::InverseDynamics>>::from_prepared(fpiac::codegen::take(sim, 9)?)?,
             b10: <fpiac::blocks::AbstractRotation<fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::AbstractRotation>>::from_prepared(fpiac::codegen::take(sim, 10)?)?,
             b11: fpiac::codegen::take(sim, 11)?,
             b12: <fpiac::blocks::Sum<fpiac::dims::Const<2>, fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::Sum>>::from_prepared(fpiac::codegen::take(sim, 12)?)?,

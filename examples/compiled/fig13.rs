@@ -2,7 +2,7 @@
 // regenerate. The blocks are fpiac's own, called in the engine's schedule order.
 
 #[allow(unused_imports)]
-use fpiac::engine::{Block, BlockLayout, Cycle, FromPrepared, Inputs, Kernel, KernelFault, Layout, Outputs, Simulation};
+use fpiac::engine::{Block, BlockLayout, Cycle, FromPrepared, Inputs, Kernel, KernelFault, Layout, Outputs, Simulation, StructureSource};
 
 /// The graph file this module was compiled from.
 pub const GRAPH: &str = "graphs/fig13_springs_affine.ron";
@@ -24,6 +24,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: None,
+                structure: None,
             },
             BlockLayout {
                 name: "plant".into(),
@@ -34,6 +35,10 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::models::CoupledSprings, fpiac::dims::Const<2>>".into()),
+                structure: Some(StructureSource {
+                    type_path: "fpiac::blocks::PlantStructure<'static>".into(),
+                    value: "fpiac::blocks::PlantStructure { actuated: &[0], integrator: fpiac::blocks::Integrator::Euler, substeps: 1 }".into(),
+                }),
             },
             BlockLayout {
                 name: "noise".into(),
@@ -44,6 +49,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::dims::Const<2>>".into()),
+                structure: None,
             },
             BlockLayout {
                 name: "filter".into(),
@@ -54,6 +60,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::dims::Const<2>, fpiac::dims::Const<4>>".into()),
+                structure: None,
             },
             BlockLayout {
                 name: "kinematic".into(),
@@ -64,6 +71,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::dims::Const<1>, fpiac::dims::Const<3>>".into()),
+                structure: None,
             },
             BlockLayout {
                 name: "desired".into(),
@@ -74,6 +82,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: None,
+                structure: None,
             },
             BlockLayout {
                 name: "response".into(),
@@ -84,6 +93,10 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::models::CoupledSprings, fpiac::dims::Const<2>>".into()),
+                structure: Some(StructureSource {
+                    type_path: "fpiac::blocks::InverseDynamicsStructure<'static>".into(),
+                    value: "fpiac::blocks::InverseDynamicsStructure { prescribed: &[0], actuated: &[0], free: &[1], decoupled: true, recursive: false, constant_mass: true }".into(),
+                }),
             },
             BlockLayout {
                 name: "deformation".into(),
@@ -94,6 +107,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::dims::Const<1>>".into()),
+                structure: None,
             },
             BlockLayout {
                 name: "delay".into(),
@@ -104,6 +118,7 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: None,
+                structure: None,
             },
             BlockLayout {
                 name: "tracking_error".into(),
@@ -114,11 +129,28 @@ pub fn layout() -> Layout {
                 rate: 1,
                 reads_own: false,
                 type_args: Some("<fpiac::dims::Const<2>, fpiac::dims::Const<1>>".into()),
+                structure: None,
             },
         ],
         order: vec![0, 1, 2, 3, 4, 5, 6, 8, 7, 9],
         stateful: vec![1, 2, 3, 4, 8],
     }
+}
+
+/// `plant`'s structural parameters, fixed.
+#[derive(Debug, Clone, Copy)]
+pub struct S1;
+
+impl fpiac::engine::Structure<fpiac::blocks::PlantStructure<'static>> for S1 {
+    const FIXED: Option<fpiac::blocks::PlantStructure<'static>> = Some(fpiac::blocks::PlantStructure { actuated: &[0], integrator: fpiac::blocks::Integrator::Euler, substeps: 1 });
+}
+
+/// `response`'s structural parameters, fixed.
+#[derive(Debug, Clone, Copy)]
+pub struct S6;
+
+impl fpiac::engine::Structure<fpiac::blocks::InverseDynamicsStructure<'static>> for S6 {
+    const FIXED: Option<fpiac::blocks::InverseDynamicsStructure<'static>> = Some(fpiac::blocks::InverseDynamicsStructure { prescribed: &[0], actuated: &[0], free: &[1], decoupled: true, recursive: false, constant_mass: true });
 }
 
 /// The graph's blocks by type, and the buffers of those that read their own outputs.
@@ -127,7 +159,7 @@ pub struct Compiled {
     /// `nominal`
     b0: fpiac::blocks::TanhSine,
     /// `plant`
-    b1: fpiac::blocks::Plant<fpiac::models::CoupledSprings, fpiac::dims::Const<2>>,
+    b1: fpiac::blocks::Plant<fpiac::models::CoupledSprings, fpiac::dims::Const<2>, S1>,
     /// `noise`
     b2: fpiac::blocks::GaussianNoise<fpiac::dims::Const<2>>,
     /// `filter`
@@ -137,7 +169,7 @@ pub struct Compiled {
     /// `desired`
     b5: fpiac::blocks::AffineModel,
     /// `response`
-    b6: fpiac::blocks::InverseDynamics<fpiac::models::CoupledSprings, fpiac::dims::Const<2>>,
+    b6: fpiac::blocks::InverseDynamics<fpiac::models::CoupledSprings, fpiac::dims::Const<2>, S6>,
     /// `deformation`
     b7: fpiac::blocks::AbstractRotation<fpiac::dims::Const<1>>,
     /// `delay`
@@ -153,12 +185,12 @@ impl Compiled {
         fpiac::codegen::check_layout(&layout(), &sim.layout(), GRAPH)?;
         Ok(Compiled {
             b0: fpiac::codegen::take(sim, 0)?,
-            b1: <fpiac::blocks::Plant<fpiac::models::CoupledSprings, fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::Plant>>::from_prepared(fpiac::codegen::take(sim, 1)?)?,
+            b1: <fpiac::blocks::Plant<fpiac::models::CoupledSprings, fpiac::dims::Const<2>, S1> as FromPrepared<fpiac::blocks::Plant>>::from_prepared(fpiac::codegen::take(sim, 1)?)?,
             b2: <fpiac::blocks::GaussianNoise<fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::GaussianNoise>>::from_prepared(fpiac::codegen::take(sim, 2)?)?,
             b3: <fpiac::blocks::ChainFilter<fpiac::dims::Const<2>, fpiac::dims::Const<4>> as FromPrepared<fpiac::blocks::ChainFilter>>::from_prepared(fpiac::codegen::take(sim, 3)?)?,
             b4: <fpiac::blocks::Kinematic<fpiac::dims::Const<1>, fpiac::dims::Const<3>> as FromPrepared<fpiac::blocks::Kinematic>>::from_prepared(fpiac::codegen::take(sim, 4)?)?,
             b5: fpiac::codegen::take(sim, 5)?,
-            b6: <fpiac::blocks::InverseDynamics<fpiac::models::CoupledSprings, fpiac::dims::Const<2>> as FromPrepared<fpiac::blocks::InverseDynamics>>::from_prepared(fpiac::codegen::take(sim, 6)?)?,
+            b6: <fpiac::blocks::InverseDynamics<fpiac::models::CoupledSprings, fpiac::dims::Const<2>, S6> as FromPrepared<fpiac::blocks::InverseDynamics>>::from_prepared(fpiac::codegen::take(sim, 6)?)?,
             b7: <fpiac::blocks::AbstractRotation<fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::AbstractRotation>>::from_prepared(fpiac::codegen::take(sim, 7)?)?,
             b8: fpiac::codegen::take(sim, 8)?,
             b9: <fpiac::blocks::Sum<fpiac::dims::Const<2>, fpiac::dims::Const<1>> as FromPrepared<fpiac::blocks::Sum>>::from_prepared(fpiac::codegen::take(sim, 9)?)?,

@@ -51,7 +51,7 @@ impl Codegen {
         );
         let _ = writeln!(
             w,
-            "\n#[allow(unused_imports)]\nuse fpiac::engine::{{Block, BlockLayout, Cycle, FromPrepared, Inputs, Kernel, KernelFault, Layout, Outputs, Simulation}};"
+            "\n#[allow(unused_imports)]\nuse fpiac::engine::{{Block, BlockLayout, Cycle, FromPrepared, Inputs, Kernel, KernelFault, Layout, Outputs, Simulation, StructureSource}};"
         );
         let _ = writeln!(
             w,
@@ -63,6 +63,7 @@ impl Codegen {
             layout.signal_len
         );
         self.layout_fn(w, layout);
+        structures(w, layout);
         let _ = writeln!(
             w,
             "\n/// The graph's blocks by type, and the buffers of those that read their own outputs."
@@ -74,7 +75,7 @@ impl Codegen {
                 "    /// `{}`\n    b{b}: {}{},",
                 bl.name,
                 self.path_of(&bl.type_name),
-                bl.type_args.as_deref().unwrap_or("")
+                type_args(b, bl)
             );
             if bl.reads_own {
                 let _ = writeln!(w, "    own{b}: [f64; {}],", bl.out.1 - bl.out.0);
@@ -87,16 +88,14 @@ impl Codegen {
         );
         for (b, bl) in layout.blocks.iter().enumerate() {
             let path = self.path_of(&bl.type_name);
-            match &bl.type_args {
-                None => {
-                    let _ = writeln!(w, "            b{b}: fpiac::codegen::take(sim, {b})?,");
-                }
-                Some(args) => {
-                    let _ = writeln!(
-                        w,
-                        "            b{b}: <{path}{args} as FromPrepared<{path}>>::from_prepared(fpiac::codegen::take(sim, {b})?)?,"
-                    );
-                }
+            let args = type_args(b, bl);
+            if args.is_empty() {
+                let _ = writeln!(w, "            b{b}: fpiac::codegen::take(sim, {b})?,");
+            } else {
+                let _ = writeln!(
+                    w,
+                    "            b{b}: <{path}{args} as FromPrepared<{path}>>::from_prepared(fpiac::codegen::take(sim, {b})?)?,"
+                );
             }
             if bl.reads_own {
                 let _ = writeln!(w, "            own{b}: [0.0; {}],", bl.out.1 - bl.out.0);
@@ -146,7 +145,7 @@ impl Codegen {
         for bl in &layout.blocks {
             let _ = writeln!(
                 w,
-                "            BlockLayout {{\n                name: {:?}.into(),\n                type_name: {:?}.into(),\n                inputs: vec!{},\n                out: {:?},\n                outputs: vec!{},\n                rate: {},\n                reads_own: {},\n                type_args: {},\n            }},",
+                "            BlockLayout {{\n                name: {:?}.into(),\n                type_name: {:?}.into(),\n                inputs: vec!{},\n                out: {:?},\n                outputs: vec!{},\n                rate: {},\n                reads_own: {},\n                type_args: {},\n                structure: {},\n            }},",
                 bl.name,
                 bl.type_name,
                 ranges(&bl.inputs),
@@ -157,6 +156,13 @@ impl Codegen {
                 match &bl.type_args {
                     None => "None".to_string(),
                     Some(a) => format!("Some({a:?}.into())"),
+                },
+                match &bl.structure {
+                    None => "None".to_string(),
+                    Some(st) => format!(
+                        "Some(StructureSource {{\n                    type_path: {:?}.into(),\n                    value: {:?}.into(),\n                }})",
+                        st.type_path, st.value
+                    ),
                 }
             );
         }
@@ -165,6 +171,35 @@ impl Codegen {
             "        ],\n        order: vec!{:?},\n        stateful: vec!{:?},\n    }}\n}}",
             layout.order, layout.stateful
         );
+    }
+}
+
+/// The types that fix the blocks' structural parameters
+/// ([`Block::structure_source`](crate::engine::Block::structure_source)):
+/// `S{b}` for block `b`.
+fn structures(w: &mut String, layout: &Layout) {
+    for (b, bl) in layout.blocks.iter().enumerate() {
+        if let Some(st) = &bl.structure {
+            let _ = writeln!(
+                w,
+                "\n/// `{}`'s structural parameters, fixed.\n#[derive(Debug, Clone, Copy)]\npub struct S{b};\n\nimpl fpiac::engine::Structure<{ty}> for S{b} {{\n    const FIXED: Option<{ty}> = Some({});\n}}",
+                bl.name,
+                st.value,
+                ty = st.type_path
+            );
+        }
+    }
+}
+
+/// The generic arguments of block `b`'s type: its
+/// [`type_args`](BlockLayout::type_args), with its structure type `S{b}`
+/// last if it has structural parameters (`""` if neither).
+fn type_args(b: usize, bl: &BlockLayout) -> String {
+    let args = bl.type_args.as_deref().unwrap_or("");
+    match (&bl.structure, args.strip_suffix('>')) {
+        (None, _) => args.to_string(),
+        (Some(_), Some(open)) => format!("{open}, S{b}>"),
+        (Some(_), None) => format!("<S{b}>"),
     }
 }
 

@@ -2,7 +2,7 @@
 //! has the structure it was compiled for, and that each block has the type
 //! it holds.
 
-use crate::engine::{Block, Layout, Simulation};
+use crate::engine::{Block, Layout, Simulation, StructureSource};
 
 /// Checks that `actual` (the loaded graph's [`Layout`]) is the `expected`
 /// one a module was compiled for; the error names the first difference and
@@ -10,7 +10,7 @@ use crate::engine::{Block, Layout, Simulation};
 pub fn check_layout(expected: &Layout, actual: &Layout, graph: &str) -> Result<(), String> {
     let differs = |what: String| {
         Err(format!(
-            "the graph's structure differs from the one compiled from `{graph}`: {what}\n  help: parameters may change, the structure (blocks, wires, port sizes, rates) may not; regenerate with `fpiac compile`"
+            "the graph's structure differs from the one compiled from `{graph}`: {what}\n  help: parameters may change, the structure (blocks, wires, port sizes, rates, structural parameters such as index sets and integrators) may not; regenerate with `fpiac compile`"
         ))
     };
     if expected.blocks.len() != actual.blocks.len() {
@@ -42,6 +42,19 @@ pub fn check_layout(expected: &Layout, actual: &Layout, graph: &str) -> Result<(
         };
         if let Some(what) = what {
             return differs(format!("block `{}` ({}): {what}", a.name, a.type_name));
+        }
+        if e.structure != a.structure {
+            let value = |s: &Option<StructureSource>| {
+                s.as_ref()
+                    .map_or_else(|| "none".to_string(), |s| s.value.clone())
+            };
+            return differs(format!(
+                "block `{}` ({}): its structural parameters are {}, compiled for {}",
+                a.name,
+                a.type_name,
+                value(&a.structure),
+                value(&e.structure)
+            ));
         }
     }
     if expected.order != actual.order || expected.stateful != actual.stateful {

@@ -168,6 +168,19 @@ pub trait Block: BlockClone + fmt::Debug + Send + Sync {
     fn type_args(&self) -> Option<String> {
         None
     }
+
+    /// This prepared block's structural parameters as Rust source, for a
+    /// compiled graph: the parameters that shape its equations rather than
+    /// set their values (index sets, the integration method), and what its
+    /// `prepare` derived from them. A compiled graph fixes them in a type
+    /// of its own, the last generic argument of the block's type
+    /// ([`Structure`](super::Structure)), and refuses to start when the
+    /// graph's differ. `None`, the default: none (every parameter stays a
+    /// run-time value). Asked once, when a graph is compiled and when a
+    /// compiled graph starts.
+    fn structure_source(&self) -> Option<super::StructureSource> {
+        None
+    }
 }
 
 /// A problem with the type of one of a block's input ports.

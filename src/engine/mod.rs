@@ -121,7 +121,9 @@ pub use block::{
 };
 pub use error::{LoadError, Problem, closest, count};
 pub use graph::{Graph, NamedBlock, Node, Wire};
-pub use kernel::{BlockLayout, FromPrepared, Kernel, KernelFault, Layout};
+pub use kernel::{
+    BlockLayout, FromPrepared, Kernel, KernelFault, Layout, RunTime, Structure, StructureSource,
+};
 pub use log::{Recorder, SignalLog, write_atomically, write_number};
 pub use port::{InputPort, Inputs, OutputPort, Outputs};
 pub use probe::Probe;

@@ -452,6 +452,7 @@ impl Simulation {
                         rate: io.rate,
                         reads_own: !io.out_buf.is_empty(),
                         type_args: self.blocks[b].type_args(),
+                        structure: self.blocks[b].structure_source(),
                     }
                 })
                 .collect(),

@@ -175,3 +175,61 @@ fn a_prepared_block_names_the_sizes_it_compiles_to() {
         Some("<fpiac::dims::Const<2>, fpiac::dims::Const<4>>")
     );
 }
+
+#[test]
+fn a_prepared_block_names_the_structure_it_compiles_to() {
+    use fpiac::blocks::{Integrator, InverseDynamics, InverseDynamicsStructure, Plant};
+    use fpiac::models::{Arm3, CoupledSprings};
+    // Fig. 5's approximate model: P, A, F and the general solve
+    let id = Probe::new(
+        InverseDynamics::new(Box::new(Arm3::approximate()), vec![0, 2], vec![0, 1]),
+        &[
+            Signal::new(3, Kind::Position),
+            Signal::new(3, Kind::Velocity),
+            Signal::new(2, Kind::Acceleration),
+        ],
+        DT,
+    )
+    .unwrap();
+    assert_eq!(
+        id.block.structure(),
+        InverseDynamicsStructure {
+            prescribed: &[0, 2],
+            actuated: &[0, 1],
+            free: &[1],
+            decoupled: false,
+            recursive: false,
+            constant_mass: false,
+        }
+    );
+    let source = id.block.structure_source().unwrap();
+    assert_eq!(
+        source.type_path,
+        "fpiac::blocks::InverseDynamicsStructure<'static>"
+    );
+    assert_eq!(
+        source.value,
+        "fpiac::blocks::InverseDynamicsStructure { prescribed: &[0, 2], actuated: &[0, 1], free: &[1], decoupled: false, recursive: false, constant_mass: false }"
+    );
+    // a plant integrated by RK4 in substeps
+    let plant = Plant::new(
+        Box::new(CoupledSprings::exact()),
+        vec![0],
+        vec![1.0, 2.5],
+        vec![0.0, 0.0],
+    )
+    .with_integrator(Integrator::Rk4, 4);
+    let p = Probe::new(plant, &[Signal::new(1, Kind::Force)], DT).unwrap();
+    assert_eq!(
+        p.block.structure_source().unwrap().value,
+        "fpiac::blocks::PlantStructure { actuated: &[0], integrator: fpiac::blocks::Integrator::Rk4, substeps: 4 }"
+    );
+    // blocks without structural parameters have none
+    let f = Probe::new(
+        ChainFilter::new(4, 1000.0, vec![1.0, 2.5]),
+        &[Signal::new(2, Kind::Position)],
+        DT,
+    )
+    .unwrap();
+    assert_eq!(f.block.structure_source(), None);
+}

@@ -5,7 +5,7 @@ use crate::blocks::{all_finite, copy_values};
 use crate::dims::{self, KernelSize, Vectors, size};
 use crate::engine::{
     Block, Cycle, Fault, FromPrepared, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem,
-    PortProblem, Setup, Signal,
+    PortProblem, RunTime, Setup, Signal, Structure, StructureSource,
 };
 use crate::linalg::{
     LinearSolver, Singular, check_pivot, pivot_threshold, pivots_pass, solve_in_place,
@@ -13,6 +13,7 @@ use crate::linalg::{
 use crate::models::{Model, Workspace, check_indices, check_model, constant_mass_into};
 use nalgebra::{DMatrix, Dim, Dyn};
 use serde::{Deserialize, Serialize};
+use std::marker::PhantomData;
 
 /// Inverse dynamics with prescribed and actuated sets (SPEC §4.6; the
 /// paper's "Approximate Model" and "Approximate Reference Model" boxes).
@@ -65,11 +66,14 @@ use serde::{Deserialize, Serialize};
 /// - State: none (scratch space only).
 ///
 /// `InverseDynamics` alone is the engine's form, `InverseDynamics<dyn
-/// Model, Dyn>`: any model, sizes known at run time. A compiled graph holds
-/// `InverseDynamics<M, Const<n>>` ([`Block::type_args`], [`FromPrepared`]):
-/// the model's type and dimension fixed, so that the model's methods and
-/// the solve are called statically, with loops of a known length; the
-/// same code, so the same values bit for bit.
+/// Model, Dyn, RunTime>`: any model, sizes and index sets known at run
+/// time. A compiled graph holds `InverseDynamics<M, Const<n>, S>`
+/// ([`Block::type_args`], [`FromPrepared`]): the model's type and dimension
+/// fixed, so that the model's methods and the solve are called statically,
+/// with loops of a known length, and its structure `S` fixed (an
+/// [`InverseDynamicsStructure`]: `P`, `A`, `F` and the form of the solve),
+/// so that those loops have known indices; the same code, so the same
+/// values bit for bit.
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(
     deny_unknown_fields,
@@ -78,7 +82,11 @@ use serde::{Deserialize, Serialize};
         deserialize = "Box<M>: Deserialize<'de>"
     )
 )]
-pub struct InverseDynamics<M: Model + ?Sized = dyn Model, D: Vectors = Dyn> {
+pub struct InverseDynamics<
+    M: Model + ?Sized = dyn Model,
+    D: Vectors = Dyn,
+    S: Structure<InverseDynamicsStructure<'static>> = RunTime,
+> {
     /// The model, usually with approximate parameters.
     pub model: Box<M>,
     /// Indices `P` (0-based) of the prescribed accelerations.
@@ -118,9 +126,32 @@ pub struct InverseDynamics<M: Model + ?Sized = dyn Model, D: Vectors = Dyn> {
     /// cycle divides without them (they cannot fail).
     #[serde(skip)]
     checked_pivots: bool,
+    #[serde(skip)]
+    fixed: PhantomData<S>,
 }
 
-impl<M: Model + ?Sized, D: Vectors> Clone for InverseDynamics<M, D>
+/// The structure of an [`InverseDynamics`]: its index sets and the form of
+/// the solve that its `prepare` derives from them and from its model. The
+/// engine's block reads it from its parameters; a compiled graph fixes it
+/// ([`Structure`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct InverseDynamicsStructure<'a> {
+    /// `P`, the prescribed coordinates, in the order of the `qdd` input.
+    pub prescribed: &'a [usize],
+    /// `A`, the actuated coordinates, in the order of `u`.
+    pub actuated: &'a [usize],
+    /// `F`, the free coordinates (not in `P`), in increasing order.
+    pub free: &'a [usize],
+    /// Diagonal mass matrix and `P = A` as sets: the rows decouple.
+    pub decoupled: bool,
+    /// Every coordinate prescribed and a recursive inverse dynamics.
+    pub recursive: bool,
+    /// The model's mass matrix is constant (evaluated in `prepare`).
+    pub constant_mass: bool,
+}
+
+impl<M: Model + ?Sized, D: Vectors, S: Structure<InverseDynamicsStructure<'static>>> Clone
+    for InverseDynamics<M, D, S>
 where
     Box<M>: Clone,
 {
@@ -141,6 +172,7 @@ where
             size: self.size,
             constant_mass: self.constant_mass,
             checked_pivots: self.checked_pivots,
+            fixed: PhantomData,
         }
     }
 }
@@ -165,11 +197,56 @@ impl InverseDynamics {
             size: KernelSize::Own,
             constant_mass: false,
             checked_pivots: false,
+            fixed: PhantomData,
         }
     }
 }
 
-impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
+/// [`InverseDynamics::structure`] of block `$b`, borrowing only the fields
+/// it reads (so that a method can hold it while it writes the others).
+macro_rules! structure {
+    ($b:expr) => {
+        structure_of::<S>(
+            &$b.prescribed,
+            &$b.actuated,
+            &$b.free,
+            [$b.decoupled, $b.recursive, $b.constant_mass],
+        )
+    };
+}
+
+/// `S`'s structure when it fixes one, else the one of these fields
+/// (`flags`: decoupled, recursive, constant mass).
+#[inline(always)]
+fn structure_of<'a, S: Structure<InverseDynamicsStructure<'static>>>(
+    prescribed: &'a [usize],
+    actuated: &'a [usize],
+    free: &'a [usize],
+    [decoupled, recursive, constant_mass]: [bool; 3],
+) -> InverseDynamicsStructure<'a> {
+    match S::FIXED {
+        Some(fixed) => fixed,
+        None => InverseDynamicsStructure {
+            prescribed,
+            actuated,
+            free,
+            decoupled,
+            recursive,
+            constant_mass,
+        },
+    }
+}
+
+impl<M: Model + ?Sized, D: Vectors, S: Structure<InverseDynamicsStructure<'static>>>
+    InverseDynamics<M, D, S>
+{
+    /// The block's structure: `S`'s when fixed, else read from its
+    /// parameters and what `prepare` derived from them.
+    #[inline(always)]
+    pub fn structure(&self) -> InverseDynamicsStructure<'_> {
+        structure!(self)
+    }
+
     /// The free coordinates `F` (not prescribed), in increasing order.
     pub fn free_coordinates(&self) -> Vec<usize> {
         (0..self.model.dof())
@@ -188,15 +265,16 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
         qdd_p: &[f64],
         y: &mut Outputs<'_>,
     ) -> Result<(), Fault> {
+        let st = structure!(self);
         let x = self.x.as_mut();
-        for (&c, &v) in self.prescribed.iter().zip(qdd_p) {
+        for (&c, &v) in st.prescribed.iter().zip(qdd_p) {
             x[c] = v;
         }
         let h = self.h.as_mut();
         self.model
             .inverse_dynamics(&mut self.workspace, q, qd, x, h)
             .map_err(|e| Fault::new(e.message))?;
-        for (u, &a) in y.get_mut(0).iter_mut().zip(&self.actuated) {
+        for (u, &a) in y.get_mut(0).iter_mut().zip(st.actuated) {
             *u = h[a];
         }
         Ok(())
@@ -206,28 +284,33 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
     /// `qdd_f = x[f] / M[f, f]`, with the pivot test of the elimination
     /// (the system matrix's entries are the `M[f, f]` and the `-1` of `B`).
     #[inline(always)]
-    fn decoupled_output(&mut self, q: &[f64], y: &mut Outputs<'_>) -> Result<(), Fault> {
+    fn decoupled_output(
+        &self,
+        st: InverseDynamicsStructure<'_>,
+        q: &[f64],
+        y: &mut Outputs<'_>,
+    ) -> Result<(), Fault> {
         let x = self.x.as_ref();
-        for (y, &a) in y.get_mut(0).iter_mut().zip(&self.actuated) {
+        for (y, &a) in y.get_mut(0).iter_mut().zip(st.actuated) {
             *y = -x[a];
         }
-        if self.free.is_empty() {
+        if st.free.is_empty() {
             return Ok(());
         }
         let m = &self.m;
         let out = y.get_mut(1);
         if self.checked_pivots {
-            for (y, &f) in out.iter_mut().zip(&self.free) {
+            for (y, &f) in out.iter_mut().zip(st.free) {
                 *y = x[f] / m[(f, f)];
             }
             return Ok(());
         }
-        let diagonal = self.free.iter().map(|&f| m[(f, f)]);
+        let diagonal = st.free.iter().map(|&f| m[(f, f)]);
         let threshold = match pivot_threshold(std::iter::once(-1.0).chain(diagonal)) {
             Ok(t) => t,
             Err(e) => return Err(self.unsolvable(q, e)),
         };
-        for (j, (y, &f)) in out.iter_mut().zip(&self.free).enumerate() {
+        for (j, (y, &f)) in out.iter_mut().zip(st.free).enumerate() {
             let d = m[(f, f)];
             if let Err(e) = check_pivot(j, d.abs(), threshold) {
                 return Err(self.unsolvable(q, e));
@@ -250,7 +333,7 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
             check_inputs("qd", qd)?;
             check_inputs("qdd", qdd_p)?;
         }
-        if self.recursive {
+        if structure!(self).recursive {
             return self.recursive_output(q, qd, qdd_p, y);
         }
         if D::try_to_usize().is_some() {
@@ -270,7 +353,8 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
         qdd_p: &[f64],
         y: &mut Outputs<'_>,
     ) -> Result<(), Fault> {
-        if self.constant_mass {
+        let st = structure!(self);
+        if st.constant_mass {
             self.model.bias(q, qd, self.h.as_mut())
         } else {
             self.model
@@ -278,7 +362,7 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
         }
         .map_err(|e| Fault::new(e.message))?;
         let n = size::<E>(self.h.as_ref().len());
-        let nf = self.free.len();
+        let nf = st.free.len();
         // right-hand side: -h - M[:, P] qdd_P
         let m = &self.m.as_slice()[..n * n];
         let (h, x) = (&self.h.as_ref()[..n], &mut self.x.as_mut()[..n]);
@@ -286,7 +370,7 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
             *x = -h;
         }
         // column by column: each row gets its terms in the order of P
-        for (&c, &v) in self.prescribed.iter().zip(qdd_p) {
+        for (&c, &v) in st.prescribed.iter().zip(qdd_p) {
             for (x, m) in x.iter_mut().zip(&m[c * n..(c + 1) * n]) {
                 *x -= m * v;
             }
@@ -294,15 +378,15 @@ impl<M: Model + ?Sized, D: Vectors> InverseDynamics<M, D> {
         if nf == 0 {
             // fully actuated (|A| = |P| = n): the matrix is -B, a signed
             // permutation, and elimination gives u_j = -x[A_j] exactly
-            for (y, &a) in y.get_mut(0).iter_mut().zip(&self.actuated) {
+            for (y, &a) in y.get_mut(0).iter_mut().zip(st.actuated) {
                 *y = -x[a];
             }
             return Ok(());
         }
-        if self.decoupled {
-            return self.decoupled_output(q, y);
+        if st.decoupled {
+            return self.decoupled_output(st, q, y);
         }
-        system_matrix::<E>(n, &self.m, &self.free, &self.actuated, &mut self.a);
+        system_matrix::<E>(n, &self.m, st.free, st.actuated, &mut self.a);
         if let Err(e) = self.solver.solve(&mut self.a, self.x.as_mut()) {
             return Err(self.unsolvable(q, e));
         }
@@ -487,12 +571,36 @@ impl Block for InverseDynamics {
         let model = crate::models::type_path(self.model.as_ref())?;
         Some(format!("<{model}, {}>", dims::fixed(self.model.dof())))
     }
+
+    /// [`InverseDynamicsStructure`]: `P`, `A`, `F` and the form of the
+    /// solve (with [`Block::type_args`]: a model of fpiac's own).
+    fn structure_source(&self) -> Option<StructureSource> {
+        self.type_args()?;
+        let st = self.structure();
+        Some(StructureSource {
+            type_path: "fpiac::blocks::InverseDynamicsStructure<'static>".into(),
+            value: format!(
+                "fpiac::blocks::InverseDynamicsStructure {{ prescribed: &{:?}, actuated: &{:?}, free: &{:?}, decoupled: {}, recursive: {}, constant_mass: {} }}",
+                st.prescribed, st.actuated, st.free, st.decoupled, st.recursive, st.constant_mass
+            ),
+        })
+    }
 }
 
-impl<M: Model + 'static, D: Vectors> FromPrepared<InverseDynamics> for InverseDynamics<M, D> {
+impl<M: Model + 'static, D: Vectors, S: Structure<InverseDynamicsStructure<'static>>>
+    FromPrepared<InverseDynamics> for InverseDynamics<M, D, S>
+{
     fn from_prepared(b: InverseDynamics) -> Result<Self, String> {
         let n = b.model.dof();
         dims::check::<D>("the inverse dynamics' dimension (its model's dof)", n)?;
+        if let Some(fixed) = S::FIXED
+            && fixed != b.structure()
+        {
+            return Err(format!(
+                "the inverse dynamics' structure is {:?}, compiled for {fixed:?}: regenerate with `fpiac compile`",
+                b.structure()
+            ));
+        }
         let model = crate::models::downcast::<M>(b.model)?;
         Ok(InverseDynamics {
             model,
@@ -510,6 +618,7 @@ impl<M: Model + 'static, D: Vectors> FromPrepared<InverseDynamics> for InverseDy
             size: KernelSize::of::<D>(n),
             constant_mass: b.constant_mass,
             checked_pivots: b.checked_pivots,
+            fixed: PhantomData,
         })
     }
 }

@@ -11,5 +11,5 @@ mod inverse_dynamics;
 mod springs_jerk_inverse;
 
 pub use affine_model::AffineModel;
-pub use inverse_dynamics::InverseDynamics;
+pub use inverse_dynamics::{InverseDynamics, InverseDynamicsStructure};
 pub use springs_jerk_inverse::SpringsJerkInverse;

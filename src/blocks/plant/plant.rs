@@ -6,11 +6,12 @@ use crate::blocks::{all_finite, copy_values};
 use crate::dims::{self, Vectors};
 use crate::engine::{
     Block, Cycle, Fault, FromPrepared, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem,
-    PortProblem, Setup, Signal,
+    PortProblem, RunTime, Setup, Signal, Structure, StructureSource,
 };
 use crate::models::{Model, check_indices, check_model};
 use nalgebra::Dyn;
 use serde::{Deserialize, Serialize};
+use std::marker::PhantomData;
 
 /// The plant (SPEC §4.5): a [`Model`] `M(q) qdd + h(q, qd) = B u` with its
 /// *exact* parameters. `B` puts component `i` of `u` on coordinate
@@ -53,12 +54,15 @@ use serde::{Deserialize, Serialize};
 ///   the model's dimension `n`, none feedthrough.
 /// - State: `q`, `qd`, and `qdd` of the previous period.
 ///
-/// `Plant` alone is the engine's form, `Plant<dyn Model, Dyn>`: any model,
-/// sizes known at run time. A compiled graph holds `Plant<M, Const<n>>`
-/// ([`Block::type_args`], [`FromPrepared`]): the model's type `M` and its
-/// dimension fixed, so that the model's methods and the solve are called
-/// statically and the state is on the stack; the same code, so the same
-/// values bit for bit.
+/// `Plant` alone is the engine's form, `Plant<dyn Model, Dyn, RunTime>`:
+/// any model, sizes and method known at run time. A compiled graph holds
+/// `Plant<M, Const<n>, S>` ([`Block::type_args`], [`FromPrepared`]): the
+/// model's type `M` and its dimension fixed, so that the model's methods
+/// and the solve are called statically and the state is on the stack, and
+/// its structure `S` fixed (a [`PlantStructure`]: `actuated`, the method
+/// and the substeps), so that the loop over `actuated` has known indices and
+/// the method's branches are decided by the compiler; the same code, so the
+/// same values bit for bit.
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(
     deny_unknown_fields,
@@ -67,7 +71,11 @@ use serde::{Deserialize, Serialize};
         deserialize = "Box<M>: Deserialize<'de>"
     )
 )]
-pub struct Plant<M: Model + ?Sized = dyn Model, D: Vectors = Dyn> {
+pub struct Plant<
+    M: Model + ?Sized = dyn Model,
+    D: Vectors = Dyn,
+    S: Structure<PlantStructure<'static>> = RunTime,
+> {
     /// The model, with its exact parameters.
     pub model: Box<M>,
     /// Indices (0-based) of the actuated coordinates, in the order of `u`.
@@ -103,6 +111,38 @@ pub struct Plant<M: Model + ?Sized = dyn Model, D: Vectors = Dyn> {
     /// The length of one substep, `period / substeps` (set with `period`).
     #[serde(skip)]
     step: f64,
+    #[serde(skip)]
+    fixed: PhantomData<S>,
+}
+
+/// The structure of a [`Plant`]: its actuated coordinates, its integration
+/// method and its substeps per period. The engine's plant reads it from
+/// its parameters; a compiled graph fixes it ([`Structure`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlantStructure<'a> {
+    /// The actuated coordinates, in the order of `u`.
+    pub actuated: &'a [usize],
+    /// The integration method.
+    pub integrator: Integrator,
+    /// Steps of the method per period.
+    pub substeps: usize,
+}
+
+/// `S`'s structure when it fixes one, else the one of these parameters.
+#[inline(always)]
+fn structure_of<S: Structure<PlantStructure<'static>>>(
+    actuated: &[usize],
+    integrator: Integrator,
+    substeps: usize,
+) -> PlantStructure<'_> {
+    match S::FIXED {
+        Some(fixed) => fixed,
+        None => PlantStructure {
+            actuated,
+            integrator,
+            substeps,
+        },
+    }
 }
 
 /// The unprepared `next` buffers.
@@ -113,7 +153,7 @@ fn empty_pairs<D: Vectors>() -> [(D::Vector, D::Vector); 2] {
     ]
 }
 
-impl<M: Model + ?Sized, D: Vectors> Clone for Plant<M, D>
+impl<M: Model + ?Sized, D: Vectors, S: Structure<PlantStructure<'static>>> Clone for Plant<M, D, S>
 where
     Box<M>: Clone,
 {
@@ -133,6 +173,7 @@ where
             next: self.next.clone(),
             period: self.period,
             step: self.step,
+            fixed: PhantomData,
         }
     }
 }
@@ -160,6 +201,7 @@ impl Plant {
             next: Default::default(),
             period: 0.0,
             step: 0.0,
+            fixed: PhantomData,
         }
     }
 
@@ -172,15 +214,23 @@ impl Plant {
     }
 }
 
-impl<M: Model + ?Sized, D: Vectors> Plant<M, D> {
+impl<M: Model + ?Sized, D: Vectors, S: Structure<PlantStructure<'static>>> Plant<M, D, S> {
+    /// The plant's structure: `S`'s when fixed, else read from its
+    /// parameters.
+    #[inline(always)]
+    pub fn structure(&self) -> PlantStructure<'_> {
+        structure_of::<S>(&self.actuated, self.integrator, self.substeps)
+    }
+
     /// Several steps of the method over one period with `u` held; the
     /// result in `self.next[last]`, which is returned.
     #[inline(always)]
     fn substeps(&mut self, u: &[f64]) -> Result<usize, Fault> {
-        let (n, h) = (self.substeps, self.step);
+        let st = structure_of::<S>(&self.actuated, self.integrator, self.substeps);
+        let (n, h) = (st.substeps, self.step);
         let mut step = Step {
             model: self.model.as_ref(),
-            actuated: &self.actuated,
+            actuated: st.actuated,
             u,
             dynamics: &mut self.dynamics,
             stages: &mut self.stages,
@@ -196,7 +246,7 @@ impl<M: Model + ?Sized, D: Vectors> Plant<M, D> {
             }
         };
         step.take(
-            self.integrator,
+            st.integrator,
             h,
             self.q.as_ref(),
             self.qd.as_ref(),
@@ -211,7 +261,7 @@ impl<M: Model + ?Sized, D: Vectors> Plant<M, D> {
                 (&*b, &mut *a)
             };
             step.take(
-                self.integrator,
+                st.integrator,
                 h,
                 from.0.as_ref(),
                 from.1.as_ref(),
@@ -243,7 +293,9 @@ impl<M: Model + ?Sized, D: Vectors> Plant<M, D> {
     /// Advances the state over one period ([`Block::update`]).
     #[inline(always)]
     pub fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        let u = if self.actuated.is_empty() {
+        let st = self.structure();
+        let one_euler_step = st.integrator == Integrator::Euler && st.substeps == 1;
+        let u = if st.actuated.is_empty() {
             &[][..]
         } else {
             u.get(0)
@@ -253,7 +305,7 @@ impl<M: Model + ?Sized, D: Vectors> Plant<M, D> {
         }
         let last = self.substeps(u)?;
         let (q, qd) = &mut self.next[last];
-        if self.integrator == Integrator::Euler && self.substeps == 1 {
+        if one_euler_step {
             // the paper's: the acceleration of the one Euler step
             std::mem::swap(&mut self.qdd, &mut self.stages.a1);
         } else {
@@ -269,10 +321,20 @@ impl<M: Model + ?Sized, D: Vectors> Plant<M, D> {
     }
 }
 
-impl<M: Model + 'static, D: Vectors> FromPrepared<Plant> for Plant<M, D> {
+impl<M: Model + 'static, D: Vectors, S: Structure<PlantStructure<'static>>> FromPrepared<Plant>
+    for Plant<M, D, S>
+{
     fn from_prepared(p: Plant) -> Result<Self, String> {
         let n = p.model.dof();
         dims::check::<D>("the plant's dimension (its model's dof)", n)?;
+        if let Some(fixed) = S::FIXED
+            && fixed != p.structure()
+        {
+            return Err(format!(
+                "the plant's structure is {:?}, compiled for {fixed:?}: regenerate with `fpiac compile`",
+                p.structure()
+            ));
+        }
         let model = crate::models::downcast::<M>(p.model)?;
         let v = |what: &str, x: &[f64]| D::from_slice(&format!("the plant's {what}"), x);
         Ok(Plant {
@@ -294,6 +356,7 @@ impl<M: Model + 'static, D: Vectors> FromPrepared<Plant> for Plant<M, D> {
             period: p.period,
             step: p.step,
             model,
+            fixed: PhantomData,
         })
     }
 }
@@ -385,6 +448,20 @@ impl Block for Plant {
     fn type_args(&self) -> Option<String> {
         let model = crate::models::type_path(self.model.as_ref())?;
         Some(format!("<{model}, {}>", dims::fixed(self.model.dof())))
+    }
+
+    /// [`PlantStructure`]: `actuated`, the method and the substeps (with
+    /// [`Block::type_args`]: a model of fpiac's own).
+    fn structure_source(&self) -> Option<StructureSource> {
+        self.type_args()?;
+        let st = self.structure();
+        Some(StructureSource {
+            type_path: "fpiac::blocks::PlantStructure<'static>".into(),
+            value: format!(
+                "fpiac::blocks::PlantStructure {{ actuated: &{:?}, integrator: fpiac::blocks::Integrator::{:?}, substeps: {} }}",
+                st.actuated, st.integrator, st.substeps
+            ),
+        })
     }
 }
 
