@@ -353,8 +353,7 @@ impl<M: Model + ?Sized, D: Vectors, S: Structure<InverseDynamicsStructure<'stati
         qdd_p: &[f64],
         y: &mut Outputs<'_>,
     ) -> Result<(), Fault> {
-        let st = structure!(self);
-        if st.constant_mass {
+        if structure!(self).constant_mass {
             self.model.bias(q, qd, self.h.as_mut())
         } else {
             self.model
@@ -362,7 +361,7 @@ impl<M: Model + ?Sized, D: Vectors, S: Structure<InverseDynamicsStructure<'stati
         }
         .map_err(|e| Fault::new(e.message))?;
         let n = size::<E>(self.h.as_ref().len());
-        let nf = st.free.len();
+        let nf = structure!(self).free.len();
         // right-hand side: -h - M[:, P] qdd_P
         let m = &self.m.as_slice()[..n * n];
         let (h, x) = (&self.h.as_ref()[..n], &mut self.x.as_mut()[..n]);
@@ -370,7 +369,7 @@ impl<M: Model + ?Sized, D: Vectors, S: Structure<InverseDynamicsStructure<'stati
             *x = -h;
         }
         // column by column: each row gets its terms in the order of P
-        for (&c, &v) in st.prescribed.iter().zip(qdd_p) {
+        for (&c, &v) in structure!(self).prescribed.iter().zip(qdd_p) {
             for (x, m) in x.iter_mut().zip(&m[c * n..(c + 1) * n]) {
                 *x -= m * v;
             }
@@ -378,15 +377,21 @@ impl<M: Model + ?Sized, D: Vectors, S: Structure<InverseDynamicsStructure<'stati
         if nf == 0 {
             // fully actuated (|A| = |P| = n): the matrix is -B, a signed
             // permutation, and elimination gives u_j = -x[A_j] exactly
-            for (y, &a) in y.get_mut(0).iter_mut().zip(st.actuated) {
+            for (y, &a) in y.get_mut(0).iter_mut().zip(structure!(self).actuated) {
                 *y = -x[a];
             }
             return Ok(());
         }
-        if st.decoupled {
-            return self.decoupled_output(st, q, y);
+        if structure!(self).decoupled {
+            return self.decoupled_output(structure!(self), q, y);
         }
-        system_matrix::<E>(n, &self.m, st.free, st.actuated, &mut self.a);
+        system_matrix::<E>(
+            n,
+            &self.m,
+            structure!(self).free,
+            structure!(self).actuated,
+            &mut self.a,
+        );
         if let Err(e) = self.solver.solve(&mut self.a, self.x.as_mut()) {
             return Err(self.unsolvable(q, e));
         }

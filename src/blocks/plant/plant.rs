@@ -293,9 +293,7 @@ impl<M: Model + ?Sized, D: Vectors, S: Structure<PlantStructure<'static>>> Plant
     /// Advances the state over one period ([`Block::update`]).
     #[inline(always)]
     pub fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        let st = self.structure();
-        let one_euler_step = st.integrator == Integrator::Euler && st.substeps == 1;
-        let u = if st.actuated.is_empty() {
+        let u = if self.structure().actuated.is_empty() {
             &[][..]
         } else {
             u.get(0)
@@ -305,7 +303,8 @@ impl<M: Model + ?Sized, D: Vectors, S: Structure<PlantStructure<'static>>> Plant
         }
         let last = self.substeps(u)?;
         let (q, qd) = &mut self.next[last];
-        if one_euler_step {
+        let st = structure_of::<S>(&self.actuated, self.integrator, self.substeps);
+        if st.integrator == Integrator::Euler && st.substeps == 1 {
             // the paper's: the acceleration of the one Euler step
             std::mem::swap(&mut self.qdd, &mut self.stages.a1);
         } else {
