@@ -29,6 +29,7 @@ pub mod engine;
 pub mod linalg;
 pub mod models;
 pub mod plot;
+pub mod progress;
 pub mod rng;
 pub mod sweep;
 

@@ -447,8 +447,18 @@ fn each_termination_signal_stops_a_compiled_run_and_keeps_its_rows() {
             .unwrap();
         assert!(sent.success());
         let o = child.wait_with_output().unwrap();
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(code), "{name}: {err}");
+        let all = stderr(&o);
+        assert_eq!(o.status.code(), Some(code), "{name}: {all}");
+        // first the warning of `fpiac run` before a big log (58 GB here)
+        let (warning, err) = all
+            .split_once("with `--log none`\n")
+            .unwrap_or_else(|| panic!("{name}: no big-log warning: {all}"));
+        assert!(
+            warning.starts_with(
+                "warning: the log will be about 58.0 GB (100000000 rows of 29 columns, ~20 bytes a value)\n  help: keep one row in N with `--log-every 58` (or more)"
+            ),
+            "{name}: {all}"
+        );
         assert!(err.starts_with("interrupted at cycle "), "{name}: {err}");
         assert!(err.contains(&format!(") by {name}\n")), "{name}: {err}");
         let last: usize = err

@@ -6,7 +6,6 @@ mod dynamics;
 mod error;
 mod figures;
 mod models;
-mod progress;
 mod resume;
 mod run;
 mod sweep;

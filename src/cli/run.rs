@@ -9,18 +9,13 @@
 //! panels need them), and written at the end.
 
 use super::error::{CliError, finish};
-use super::progress::RunProgress;
 use super::{GraphArgs, LogChoice, load};
 use fpiac::engine::interrupt::{self, Stop};
 use fpiac::engine::manifest::{Manifest, guard, manifest_path, overrides, run_key};
-use fpiac::engine::{Simulation, StreamLog, run_summary};
+use fpiac::engine::{StreamLog, run_summary};
+use fpiac::progress::RunProgress;
 use std::path::PathBuf;
 use std::time::Instant;
-
-/// A log larger than this (estimated) is announced before the run.
-const BIG_LOG_BYTES: f64 = 1e9;
-/// Estimated bytes of one value in the CSV (digits, sign, exponent, comma).
-const BYTES_PER_VALUE: f64 = 20.0;
 
 /// `fpiac run` arguments.
 #[derive(clap::Args)]
@@ -105,7 +100,9 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
             .map_err(|e| CliError::write(&mpath, e))?;
     }
     if recording && !plots {
-        warn_if_big(&sim, args.log_every);
+        if let Some(w) = interrupt::big_log_warning(&sim, args.log_every) {
+            errln!("{w}");
+        }
         let columns = sim.recorder().columns().to_vec();
         let stream = StreamLog::create(&csv, columns, args.log_every)
             .map_err(|e| CliError::write(&csv, e))?;
@@ -170,11 +167,8 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
         outln!("{d}");
     }
     if recording {
-        manifest.done = cycles;
-        manifest.wall_s = wall;
-        manifest.status = status;
-        manifest.exit_code = Some(outcome.as_ref().map_or_else(CliError::exit_code, |_| 0));
-        if let Err(e) = manifest.write(&mpath) {
+        let code = outcome.as_ref().map_or_else(CliError::exit_code, |_| 0);
+        if let Err(e) = manifest.finish(&mpath, cycles, wall, status, code) {
             // the run's own error first; then this one
             if let Err(first) = outcome {
                 errln!("{first}");
@@ -188,18 +182,4 @@ fn run_graph(args: &RunArgs) -> Result<(), CliError> {
 
 fn input(m: &str) -> CliError {
     CliError::Input(m.to_string())
-}
-
-/// Warns before a run whose log would exceed [`BIG_LOG_BYTES`].
-fn warn_if_big(sim: &Simulation, every: usize) {
-    let rows = sim.cycles().div_ceil(every);
-    let width = sim.recorder().columns().len() + 1;
-    let bytes = rows as f64 * width as f64 * BYTES_PER_VALUE;
-    if bytes > BIG_LOG_BYTES {
-        let keep = (bytes / BIG_LOG_BYTES).ceil() as usize * every;
-        errln!(
-            "warning: the log will be about {:.1} GB ({rows} rows of {width} columns, ~{BYTES_PER_VALUE} bytes a value)\n  help: keep one row in N with `--log-every {keep}` (or more), record fewer signals with the graph's `log` list, or none with `--log none`",
-            bytes / 1e9
-        );
-    }
 }

@@ -3,7 +3,6 @@
 //! outputs of shards.
 
 use super::error::{CliError, finish};
-use super::progress::sweep_bar;
 use super::resume::{Resume, open_journal, resume_command, sweep_key};
 use super::{GraphArgs, count, load_with};
 use clap::Subcommand;
@@ -11,6 +10,7 @@ use clap::builder::PossibleValuesParser;
 use fpiac::engine::interrupt;
 use fpiac::engine::manifest::{Manifest, guard, manifest_path, overrides};
 use fpiac::plot::Format;
+use fpiac::progress::sweep_bar;
 use fpiac::sweep::{
     Axis, Checked, Ended, Grid, METRIC_NAMES, MapSpec, Shard, SweepOptions, SweepTable,
     check_points, header, journal_path, render_map, run_points, shard_len,

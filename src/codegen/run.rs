@@ -1,7 +1,7 @@
 //! The command line of a compiled binary: `run`'s options, the engine's
 //! CSV through the compiled schedule, `run`'s panels (`--plots`), its
-//! manifest and guard of earlier outputs, and its stop on SIGINT, SIGTERM
-//! and SIGHUP.
+//! manifest and guard of earlier outputs, its warning before a big log,
+//! its progress bar and its stop on SIGINT, SIGTERM and SIGHUP.
 
 use crate::engine::interrupt::{self, Stop};
 use crate::engine::manifest::{Manifest, guard, manifest_path, overrides, run_key};
@@ -153,6 +153,9 @@ fn run_compiled<K: Kernel>(
             .map_err(|e| output("write into", e))?;
     }
     if recording && !args.plots {
+        if let Some(w) = interrupt::big_log_warning(&sim, args.log_every) {
+            crate::errln!("{w}");
+        }
         // streamed; with `--plots` the signals stay in memory for the panels
         let columns = sim.recorder().columns().to_vec();
         let stream = StreamLog::create(&csv, columns, args.log_every)
@@ -160,8 +163,15 @@ fn run_compiled<K: Kernel>(
         drop(sim.set_recorder(Box::new(stream)));
     }
     let start = Instant::now();
-    // stops at a cycle boundary on SIGINT, SIGTERM or SIGHUP, as `fpiac run`
-    let result = interrupt::run_with(&mut sim, |_| {}, |s| s.step_kernel(&mut kernel));
+    // stops at a cycle boundary on SIGINT, SIGTERM or SIGHUP, as `fpiac run`,
+    // with its progress bar on a terminal
+    let mut progress = crate::progress::RunProgress::new(sim.cycles(), sim.dt());
+    let result = interrupt::run_with(
+        &mut sim,
+        |k| progress.tick(k),
+        |s| s.step_kernel(&mut kernel),
+    );
+    progress.finish();
     let wall = start.elapsed().as_secs_f64();
     if recording {
         if args.plots {
@@ -214,13 +224,8 @@ fn run_compiled<K: Kernel>(
     }
     if recording {
         // as `fpiac run`: what was done, and how it ended
-        manifest.done = cycles;
-        manifest.wall_s = wall;
-        manifest.status = status;
-        manifest.exit_code = Some(match &outcome {
-            Ok(code) | Err((code, _)) => *code,
-        });
-        if let Err(e) = manifest.write(&mpath) {
+        let (Ok(code) | Err((code, _))) = &outcome;
+        if let Err(e) = manifest.finish(&mpath, cycles, wall, status, *code) {
             // the run's own error first; then this one
             if let Err((_, first)) = &outcome {
                 crate::errln!("{first}");

@@ -113,6 +113,28 @@ pub fn log_options_problem(log_none: bool, every: usize, plots: bool) -> Option<
     }
 }
 
+/// A log larger than this (estimated) is announced before the run.
+pub const BIG_LOG_BYTES: f64 = 1e9;
+/// Estimated bytes of one value in the CSV (digits, sign, exponent, comma).
+const BYTES_PER_VALUE: f64 = 20.0;
+
+/// The warning a run (`fpiac run`, a compiled binary) prints before it
+/// starts when its log, one row in `every`, would exceed
+/// [`BIG_LOG_BYTES`] (estimated), with how to keep it smaller; `None`
+/// otherwise.
+pub fn big_log_warning(sim: &Simulation, every: usize) -> Option<String> {
+    let rows = sim.cycles().div_ceil(every.max(1));
+    let width = sim.recorder().columns().len() + 1;
+    let bytes = rows as f64 * width as f64 * BYTES_PER_VALUE;
+    (bytes > BIG_LOG_BYTES).then(|| {
+        let keep = (bytes / BIG_LOG_BYTES).ceil() as usize * every;
+        format!(
+            "warning: the log will be about {:.1} GB ({rows} rows of {width} columns, ~{BYTES_PER_VALUE} bytes a value)\n  help: keep one row in N with `--log-every {keep}` (or more), record fewer signals with the graph's `log` list, or none with `--log none`",
+            bytes / 1e9
+        )
+    })
+}
+
 /// Runs `sim` to its end, a fault, or a signal, whichever comes first;
 /// `tick(cycle)` is called every 4096 cycles (a progress bar).
 pub fn run(sim: &mut Simulation, tick: impl FnMut(usize)) -> Result<(), Stop> {

@@ -73,6 +73,24 @@ impl Manifest {
         }
     }
 
+    /// Records how the run ended (`done` cycles in `wall_s` seconds, its
+    /// `status` and `exit_code`) and writes it to `path`, as `fpiac run`
+    /// and a compiled binary do at the end of every run that recorded.
+    pub fn finish(
+        &mut self,
+        path: &Path,
+        done: usize,
+        wall_s: f64,
+        status: String,
+        exit_code: i32,
+    ) -> std::io::Result<()> {
+        self.done = done;
+        self.wall_s = wall_s;
+        self.status = status;
+        self.exit_code = Some(exit_code);
+        self.write(path)
+    }
+
     /// Writes it (atomically) to `path`.
     pub fn write(&self, path: &Path) -> std::io::Result<()> {
         let text = ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default())

@@ -1,5 +1,6 @@
-//! Progress bars on stderr, only when stderr is a terminal (in a batch job
-//! or a pipe: nothing), and for a run only once it has lasted a second.
+//! Progress bars on stderr for the command lines (`fpiac` and compiled
+//! binaries), only when stderr is a terminal (in a batch job or a pipe:
+//! nothing), and for a run only once it has lasted a second.
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -8,7 +9,8 @@ use std::time::{Duration, Instant};
 /// A run shows its bar after this long.
 const DELAY: Duration = Duration::from_secs(1);
 
-/// The progress of `fpiac run`: cycles, simulated time, rate, ETA.
+/// The progress of a run (`fpiac run`, a compiled binary): cycles,
+/// simulated time, rate, ETA.
 pub struct RunProgress {
     start: Instant,
     dt: f64,
