@@ -5,8 +5,8 @@
 //! `common/fused.rs`; the engine's graph against the same loop for
 //! reference, and the floor of the graph's semantics (the fused loops doing
 //! the graph's work besides: every signal in the buffer and checked,
-//! `run_as_graph`) against the fused loops. Medians of `FPIAC_ROUNDS`
-//! (default 21) alternating rounds.
+//! `run_as_graph`) against the fused loops and against the compiled
+//! graphs. Medians of `FPIAC_ROUNDS` (default 21) alternating rounds.
 //!
 //! `cargo bench --bench compiled`
 
@@ -106,6 +106,25 @@ fn main() {
     let (g, h, r) = alternate(rounds(21), n05, as_graph!(g05), fused_time!(f05));
     println!(
         "fig05: hand-fused as the graph {g:.1} ns/cycle, hand-fused {h:.1} ns/cycle, ratio {r:.3}"
+    );
+    // the compiled graphs against that floor directly
+    let (c, g, r) = alternate(
+        rounds(21),
+        n13,
+        || compiled(&mut s13, &mut k13),
+        as_graph!(g13),
+    );
+    println!(
+        "fig13: compiled {c:.1} ns/cycle, hand-fused as the graph {g:.1} ns/cycle, ratio {r:.3}"
+    );
+    let (c, g, r) = alternate(
+        rounds(21),
+        n05,
+        || compiled(&mut s05, &mut k05),
+        as_graph!(g05),
+    );
+    println!(
+        "fig05: compiled {c:.1} ns/cycle, hand-fused as the graph {g:.1} ns/cycle, ratio {r:.3}"
     );
     for (name, fig) in [
         ("fig13", "fig13_springs_affine"),
