@@ -15,6 +15,8 @@ use nalgebra::{DMatrix, Dim, Dyn};
 use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
 
+use super::structure::{InverseDynamicsStructure, structure};
+
 /// Inverse dynamics with prescribed and actuated sets (SPEC §4.6; the
 /// paper's "Approximate Model" and "Approximate Reference Model" boxes).
 ///
@@ -130,26 +132,6 @@ pub struct InverseDynamics<
     fixed: PhantomData<S>,
 }
 
-/// The structure of an [`InverseDynamics`]: its index sets and the form of
-/// the solve that its `prepare` derives from them and from its model. The
-/// engine's block reads it from its parameters; a compiled graph fixes it
-/// ([`Structure`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct InverseDynamicsStructure<'a> {
-    /// `P`, the prescribed coordinates, in the order of the `qdd` input.
-    pub prescribed: &'a [usize],
-    /// `A`, the actuated coordinates, in the order of `u`.
-    pub actuated: &'a [usize],
-    /// `F`, the free coordinates (not in `P`), in increasing order.
-    pub free: &'a [usize],
-    /// Diagonal mass matrix and `P = A` as sets: the rows decouple.
-    pub decoupled: bool,
-    /// Every coordinate prescribed and a recursive inverse dynamics.
-    pub recursive: bool,
-    /// The model's mass matrix is constant (evaluated in `prepare`).
-    pub constant_mass: bool,
-}
-
 impl<M: Model + ?Sized, D: Vectors, S: Structure<InverseDynamicsStructure<'static>>> Clone
     for InverseDynamics<M, D, S>
 where
@@ -199,41 +181,6 @@ impl InverseDynamics {
             checked_pivots: false,
             fixed: PhantomData,
         }
-    }
-}
-
-/// [`InverseDynamics::structure`] of block `$b`, borrowing only the fields
-/// it reads (so that a method can hold it while it writes the others).
-macro_rules! structure {
-    ($b:expr) => {
-        structure_of::<S>(
-            &$b.prescribed,
-            &$b.actuated,
-            &$b.free,
-            [$b.decoupled, $b.recursive, $b.constant_mass],
-        )
-    };
-}
-
-/// `S`'s structure when it fixes one, else the one of these fields
-/// (`flags`: decoupled, recursive, constant mass).
-#[inline(always)]
-fn structure_of<'a, S: Structure<InverseDynamicsStructure<'static>>>(
-    prescribed: &'a [usize],
-    actuated: &'a [usize],
-    free: &'a [usize],
-    [decoupled, recursive, constant_mass]: [bool; 3],
-) -> InverseDynamicsStructure<'a> {
-    match S::FIXED {
-        Some(fixed) => fixed,
-        None => InverseDynamicsStructure {
-            prescribed,
-            actuated,
-            free,
-            decoupled,
-            recursive,
-            constant_mass,
-        },
     }
 }
 

@@ -9,7 +9,9 @@
 mod affine_model;
 mod inverse_dynamics;
 mod springs_jerk_inverse;
+mod structure;
 
 pub use affine_model::AffineModel;
-pub use inverse_dynamics::{InverseDynamics, InverseDynamicsStructure};
+pub use inverse_dynamics::InverseDynamics;
 pub use springs_jerk_inverse::SpringsJerkInverse;
+pub use structure::InverseDynamicsStructure;
