@@ -14,6 +14,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
+#[path = "common/files.rs"]
+mod files;
 #[path = "robots/configs.rs"]
 mod robot_configs;
 
@@ -475,11 +477,7 @@ fn each_termination_signal_stops_a_compiled_run_and_keeps_its_rows() {
         for (k, (a, b)) in rows.iter().zip(reference.lines()).enumerate() {
             assert_eq!(*a, b, "{name}: line {k}");
         }
-        let mut names: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
-        names.sort();
+        let names = files::file_names(&dir);
         assert_eq!(
             names,
             ["signals.csv", "signals.manifest.ron"],
@@ -591,19 +589,16 @@ fn plots_compiled_are_the_engines() {
         "{}",
         String::from_utf8_lossy(&out.stdout)
     );
-    let files = |d: &Path| {
-        let mut v: Vec<String> = std::fs::read_dir(d)
-            .unwrap()
-            .map(|f| f.unwrap().file_name().to_string_lossy().into_owned())
-            .filter(|f| f != "signals.manifest.ron")
-            .collect();
-        v.sort();
+    // the outputs but the manifest (whose wall time and command differ)
+    let outputs = |d: &Path| {
+        let mut v = files::file_names(d);
+        v.retain(|f| f != "signals.manifest.ron");
         v
     };
-    let names = files(&e);
+    let names = outputs(&e);
     assert!(names.iter().any(|f| f.ends_with(".png")), "{names:?}");
     assert!(names.iter().any(|f| f.ends_with(".svg")), "{names:?}");
-    assert_eq!(files(&c), names);
+    assert_eq!(outputs(&c), names);
     for f in &names {
         assert!(
             std::fs::read(e.join(f)).unwrap() == std::fs::read(c.join(f)).unwrap(),

@@ -3,6 +3,9 @@
 //! leaves every complete row up to the last flush, `--log-every` thins the
 //! rows, and the in-memory recorder and the stream write the same CSV.
 
+#[path = "common/files.rs"]
+mod files;
+
 use fpiac::engine::{Graph, StreamLog, partial_path};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -77,11 +80,7 @@ fn each_termination_signal_stops_flushes_and_renames() {
             .and_then(|s| s.parse().ok())
             .unwrap_or_else(|| panic!("{stderr}"));
         assert_eq!(rows, k + 1);
-        let mut names: Vec<_> = std::fs::read_dir(&out)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
-        names.sort();
+        let names = files::file_names(&out);
         assert_eq!(
             names,
             ["signals.csv", "signals.manifest.ron"],

@@ -6,6 +6,9 @@
 //! `UPDATE_EXPECTED=1 cargo test --test bad_inputs` rewrites the expected
 //! files; read the diff before committing.
 
+#[path = "../common/files.rs"]
+mod files;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -133,11 +136,7 @@ fn every_fault_exits_3_and_keeps_the_signals() {
             l.split(',')
                 .all(|v| v.parse::<f64>().is_ok_and(f64::is_finite))
         }));
-        let mut names: Vec<_> = std::fs::read_dir(&out)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
-        names.sort();
+        let names = files::file_names(&out);
         assert_eq!(
             names,
             ["signals.csv", "signals.manifest.ron"],
@@ -184,11 +183,7 @@ fn ctrl_c_keeps_the_signals_and_leaves_no_partial_file() {
     let csv = std::fs::read_to_string(out.join("signals.csv")).unwrap();
     assert!(csv.lines().count() > 2);
     assert!(csv.ends_with('\n'));
-    let mut names: Vec<_> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
-    names.sort();
+    let names = files::file_names(&out);
     assert_eq!(names, ["signals.csv", "signals.manifest.ron"]);
     let manifest = std::fs::read_to_string(out.join("signals.manifest.ron")).unwrap();
     assert!(
