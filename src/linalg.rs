@@ -1,7 +1,7 @@
 //! Small dense linear algebra on preallocated buffers.
 //!
 //! The blocks solve a few small systems per cycle (the plant's `M qdd = B u -
-//! h`, the inverse dynamics' mixed system of SPEC §4.6). The routines here
+//! h`, the inverse dynamics' mixed system of docs/SPECIFICATION.md §4.6). The routines here
 //! work in place on buffers allocated once in `prepare`, so that a cycle does
 //! not allocate.
 

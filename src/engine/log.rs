@@ -1,6 +1,6 @@
 //! Recording the signals of a run: the [`Recorder`] interface, the
 //! in-memory [`SignalLog`] (tests, examples, sweeps) and the CSV form of
-//! both (SPEC §8). [`StreamLog`](super::StreamLog) writes the same CSV to
+//! both (docs/SPECIFICATION.md §8). [`StreamLog`](super::StreamLog) writes the same CSV to
 //! disk as the run goes.
 
 use std::fmt::Write as _;

@@ -5,7 +5,7 @@ use super::signal::{Kind, Signal};
 /// An input port as a block declares it.
 ///
 /// `dim` and `kind` are `None` for generic ports that take the dimension or
-/// kind of whatever feeds them (SPEC §3).
+/// kind of whatever feeds them (docs/SPECIFICATION.md §3).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct InputPort {
     /// Port name, unique among the block's inputs.
@@ -57,7 +57,7 @@ pub struct OutputPort {
     /// depends on inputs whose types are still unknown).
     pub signal: Option<Signal>,
     /// Whether the output at cycle `k` depends on the inputs of cycle `k`
-    /// (SPEC §2). Non-feedthrough outputs depend on the state only and break
+    /// (docs/SPECIFICATION.md §2). Non-feedthrough outputs depend on the state only and break
     /// feedback loops.
     pub feedthrough: bool,
 }

@@ -1,4 +1,4 @@
-//! Signal types: the kind and dimension every port carries (SPEC §3).
+//! Signal types: the kind and dimension every port carries (docs/SPECIFICATION.md §3).
 
 use serde::{Deserialize, Serialize};
 use std::fmt;

@@ -5,7 +5,7 @@ use crate::engine::ParamProblem;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-/// The 3-DOF arm (Eq. 8, SPEC §4.4; parameters of Table 1): a base rotating
+/// The 3-DOF arm (Eq. 8, docs/SPECIFICATION.md §4.4; parameters of Table 1): a base rotating
 /// about the vertical axis (`q1`, moment of inertia `Theta`) carrying two
 /// links of lengths `L2`, `L3` and masses `m2`, `m3` (`q2`, `q3`, in the
 /// vertical plane). With `c2 = cos q2`, `s2 = sin q2`, `c3`, `s3` likewise,

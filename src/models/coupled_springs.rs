@@ -36,7 +36,7 @@ pub fn spring_stiffness(k: f64, rest: f64, x: f64) -> f64 {
     if x >= rest { -k } else { -k * rest / x }
 }
 
-/// Two masses hanging on two springs (Eqs. 11-14, SPEC §4.4; parameters of
+/// Two masses hanging on two springs (Eqs. 11-14, docs/SPECIFICATION.md §4.4; parameters of
 /// Table 3). Coordinates `q1`, `q2` are the positions of the masses,
 /// measured downwards (gravity is `+g`); spring 1 (length `q1`) holds mass 1
 /// from the ceiling, spring 2 (length `q2 - q1`) holds mass 2 from mass 1.

@@ -19,7 +19,7 @@ fn default_link_mass() -> LinkMass {
     LinkMass::Point
 }
 
-/// A serial planar arm of `N` revolute joints in a vertical plane (SPEC
+/// A serial planar arm of `N` revolute joints in a vertical plane (docs/SPECIFICATION.md
 /// §4.4 extended; used to measure how the cost grows with the degrees of
 /// freedom). `q_i` is the angle of link `i` relative to link `i - 1` (link
 /// 0 relative to the horizontal), so the absolute angle of link `i` is
@@ -123,7 +123,7 @@ impl PlanarArm {
 
 crate::register_model!(
     PlanarArm,
-    summary: "a serial arm of N revolute joints in a vertical plane (SPEC 4.4 extended): M(q) qdd + h(q, qd) = tau, N = lengths.len()",
+    summary: "a serial arm of N revolute joints in a vertical plane (docs/SPECIFICATION.md §4.4 extended): M(q) qdd + h(q, qd) = tau, N = lengths.len()",
     coordinates: "q_i (rad, i = 0..N-1) the angle of link i relative to link i-1, q_0 relative to the horizontal, counter-clockwise positive; the absolute angle of link i is phi_i = q_0 + ... + q_i; q = 0 is the arm stretched horizontally; forces are joint torques (N m)",
     gravity: "downwards in the plane, towards phi = -pi/2 (q_0 = pi/2 with the other q_i = 0 is the arm pointing straight up)",
     domain: "no restriction",

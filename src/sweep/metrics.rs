@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 /// ),
 /// ```
 ///
-/// Without the section, the defaults are the SPEC §8 names
+/// Without the section, the defaults are the docs/SPECIFICATION.md §8 names
 /// `tracking_error.y`, `deformation.deformed` and `deformation.angle`, each
 /// used only if the graph has it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -359,7 +359,7 @@ fn registered_examples_are_valid() {
         let example = (info.example)();
         assert!(example.check_parameters().is_empty(), "{name}");
         assert!(
-            info.summary.contains("Eq.") || info.summary.contains("SPEC"),
+            info.summary.contains("Eq.") || info.summary.contains("SPECIFICATION.md"),
             "{name}"
         );
     }

@@ -1,4 +1,4 @@
-//! The CSV form of the log (SPEC §8) and its atomic write.
+//! The CSV form of the log (docs/SPECIFICATION.md §8) and its atomic write.
 
 use fpiac::engine::Graph;
 

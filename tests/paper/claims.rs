@@ -1,4 +1,4 @@
-//! The paper's claims (SPEC §6) as assertions on measured signals. The
+//! The paper's claims (docs/SPECIFICATION.md §6) as assertions on measured signals. The
 //! measured numbers are in `docs/REPRODUCTION.md`; the bounds here are the
 //! paper's ("about") ranges with the slack stated at each assertion.
 
@@ -287,7 +287,7 @@ fn fig05_fast_rotation_diverges_without_adaptivity_and_holds_with_it() {
 
 #[test]
 fn fig05_paper_default_rate_stays_bounded_without_adaptivity() {
-    // the boundary of the claim: at SPEC §5's qd1_N = 1 rad/s the
+    // the boundary of the claim: at qd1_N = 1 rad/s (docs/SPECIFICATION.md §5) the
     // non-adaptive run does not diverge in 20 s (docs/REPRODUCTION.md)
     let (without, fault) = run(FIG05_GENERAL, &[OFF]);
     assert!(fault.is_none(), "{fault:?}");
@@ -363,7 +363,7 @@ fn fig30_measured_jerk_makes_the_complex_model_the_noise_sensitive_one() {
         "measured [{lm}, {hm}], affine [{la}, {ha}]"
     );
     // at one lambda_a for both the complex model's applied force is the
-    // noisier one by far; with SPEC's exact jerk it is the calmer one
+    // noisier one by far; with the exact jerk of docs/SPECIFICATION.md §5 it is the calmer one
     let l02 = "deformation.lambda_a=0.2";
     let (affine, _) = run(FIG13, &[NOISE, l02]);
     let (measured, fault) = run(FIG26_MEASURED_JERK, &[NOISE, l02]);

@@ -16,7 +16,7 @@ use crate::golden_table::{Table, from_csv, to_csv};
 use fpiac::engine::SignalLog;
 
 /// The recorded signals of a golden file, by the block and port names of
-/// SPEC §8 (those the graph has).
+/// docs/SPECIFICATION.md §8 (those the graph has).
 const SIGNALS: &[&str] = &[
     "nominal.q",
     "plant.q",

@@ -11,7 +11,7 @@ use nalgebra::{Dim, Dyn};
 use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
 
-/// Abstract rotation (the paper's method, Figure 2; SPEC §4.7), parameters
+/// Abstract rotation (the paper's method, Figure 2; docs/SPECIFICATION.md §4.7), parameters
 /// `R_a > 0` and `lambda_a in [0, 1]`.
 ///
 /// For a vector `v` of dimension `n` let
@@ -448,7 +448,7 @@ impl<D: Dim> FromPrepared<AbstractRotation> for AbstractRotation<D> {
 
 crate::register_block!(
     AbstractRotation,
-    "Fig. 2: abstract rotation of aug(previous) by lambda_a times the angle from aug(response) to aug(desired) (SPEC 4.7)",
+    "Fig. 2: abstract rotation of aug(previous) by lambda_a times the angle from aug(response) to aug(desired) (docs/SPECIFICATION.md §4.7)",
     || Box::new(AbstractRotation::new(1e6, 0.9)),
     params: [
         crate::engine::ParamInfo::new("r_a", "units of the signal", "> 0 (finite), above the norms of `desired`, `previous` and `response` at run time", "`R_a`, the radius of the augmentation"),

@@ -8,7 +8,7 @@ use crate::engine::{
 };
 use serde::{Deserialize, Serialize};
 
-/// Linear iteration (Eq. 5, SPEC §4.7):
+/// Linear iteration (Eq. 5, docs/SPECIFICATION.md §4.7):
 ///
 /// ```text
 /// deformed = previous + alpha (desired - response)
@@ -87,7 +87,7 @@ impl Block for LinearIteration {
 
 crate::register_block!(
     LinearIteration,
-    "Eq. 5: deformed = previous + alpha (desired - response) (SPEC 4.7)",
+    "Eq. 5: deformed = previous + alpha (desired - response) (docs/SPECIFICATION.md §4.7)",
     || Box::new(LinearIteration::new(0.9)),
     params: [
         crate::engine::ParamInfo::new("alpha", "", "finite", "step `alpha` of `previous + alpha (desired - response)` (Eq. 5)"),

@@ -1,4 +1,4 @@
-//! Adaptive deformation laws (SPEC §4.7): one step of a fixed point
+//! Adaptive deformation laws (docs/SPECIFICATION.md §4.7): one step of a fixed point
 //! iteration per digital cycle.
 //!
 //! Every law has the same ports and switches:

@@ -10,7 +10,7 @@ use crate::engine::{
 use serde::{Deserialize, Serialize};
 
 /// Robust fixed point transformation (the original 2009 FPIAC, the paper's
-/// ref. \[16\]; SPEC §4.7), parameters `K_c`, `B_c`, `A_c`. With
+/// ref. \[16\]; docs/SPECIFICATION.md §4.7), parameters `K_c`, `B_c`, `A_c`. With
 /// `x = previous`:
 ///
 /// - dimension 1 (SISO):
@@ -123,7 +123,7 @@ impl Block for Rfpt {
 
 crate::register_block!(
     Rfpt,
-    "robust fixed point transformation of the 2009 FPIAC, ref. [16] (SPEC 4.7)",
+    "robust fixed point transformation of the 2009 FPIAC, ref. [16] (docs/SPECIFICATION.md §4.7)",
     || Box::new(Rfpt::new(-1e4, 1.0, 1e-4)),
     params: [
         crate::engine::ParamInfo::new("k_c", "units of the signal", "finite", "`K_c`"),

@@ -7,7 +7,7 @@ use crate::engine::{
 };
 use serde::{Deserialize, Serialize};
 
-/// Affine model (Eq. 15, SPEC §4.6): `u = a * desired + b`, per component.
+/// Affine model (Eq. 15, docs/SPECIFICATION.md §4.6): `u = a * desired + b`, per component.
 /// Fig. 13 uses it as the rough model of the springs, `Q1 = A qddd2_des + B`
 /// with `B = -15 N` and `A in {7, 5, 0.4}`.
 ///
@@ -65,7 +65,7 @@ impl Block for AffineModel {
 
 crate::register_block!(
     AffineModel,
-    "Eq. 15: u = a * desired + b (SPEC 4.6; Fig. 13)",
+    "Eq. 15: u = a * desired + b (docs/SPECIFICATION.md §4.6; Fig. 13)",
     || Box::new(AffineModel::new(7.0, -15.0)),
     params: [
         crate::engine::ParamInfo::new("a", "N per unit of `desired`", "finite", "slope `A` (Fig. 13: 7, 5 or 0.4)"),

@@ -17,7 +17,7 @@ use std::marker::PhantomData;
 
 use super::structure::{InverseDynamicsStructure, structure};
 
-/// Inverse dynamics with prescribed and actuated sets (SPEC §4.6; the
+/// Inverse dynamics with prescribed and actuated sets (docs/SPECIFICATION.md §4.6; the
 /// paper's "Approximate Model" and "Approximate Reference Model" boxes).
 ///
 /// With a model `M(q) qdd + h(q, qd) = B u` of `n` coordinates (usually with
@@ -577,7 +577,7 @@ impl<M: Model + 'static, D: Vectors, S: Structure<InverseDynamicsStructure<'stat
 
 crate::register_block!(
     InverseDynamics,
-    "M qdd + h = B u solved for u and the free accelerations, given qdd of P (SPEC 4.6; Figs. 3, 5, 13)",
+    "M qdd + h = B u solved for u and the free accelerations, given qdd of P (docs/SPECIFICATION.md §4.6; Figs. 3, 5, 13)",
     || Box::new(InverseDynamics::new(
         Box::new(crate::models::Arm3::approximate()),
         vec![0, 2],

@@ -1,4 +1,4 @@
-//! The controller's model boxes (SPEC §4.6): they turn a desired motion into
+//! The controller's model boxes (docs/SPECIFICATION.md §4.6): they turn a desired motion into
 //! a generalised force with an (approximate) model.
 //!
 //! - [`InverseDynamics`]: `M qdd + h = B u` solved for the forces and the free

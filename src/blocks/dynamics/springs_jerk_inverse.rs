@@ -7,7 +7,7 @@ use crate::engine::{
 use crate::models::{CoupledSprings, DomainError, check_model};
 use serde::{Deserialize, Serialize};
 
-/// The complex order-3 model of the springs (Eq. 19, SPEC §4.6; Fig. 26):
+/// The complex order-3 model of the springs (Eq. 19, docs/SPECIFICATION.md §4.6; Fig. 26):
 /// the force `Q1` that gives the task coordinate `q2` the jerk `q2'''`.
 /// Eq. 13 (`m2 q2''' = F2x (qd2 - qd1) + F2y (qdd2 - qdd1)`) gives `qdd1`,
 /// and Eq. 14a solved for `Q1` gives
@@ -108,7 +108,7 @@ impl Block for SpringsJerkInverse {
 
 crate::register_block!(
     SpringsJerkInverse,
-    "Eq. 19: Q1 from the jerk of q2 with the springs model (SPEC 4.6; Fig. 26)",
+    "Eq. 19: Q1 from the jerk of q2 with the springs model (docs/SPECIFICATION.md §4.6; Fig. 26)",
     || Box::new(SpringsJerkInverse::new(CoupledSprings::approximate())),
     params: [
         crate::engine::ParamInfo::new("model", "", "valid CoupledSprings parameters without a type tag (see `fpiac models`), with b2 != 0", "the springs' approximate parameters: `model: (l1: 0.8, l2: 1.3, ...)`"),

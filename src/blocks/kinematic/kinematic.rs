@@ -34,7 +34,7 @@ impl Base {
     }
 }
 
-/// Kinematic block (SPEC §4.3): prescribes the error dynamics
+/// Kinematic block (docs/SPECIFICATION.md §4.3): prescribes the error dynamics
 /// `prod_i (lambda_i + d/dt) base = 0` with `base` one of `e_int`, `e`, `e'`
 /// and `e = q_N - q` (nominal minus measured, per component).
 ///
@@ -376,7 +376,7 @@ impl<D: Dim, T: Vectors> FromPrepared<Kinematic> for Kinematic<D, T> {
 
 crate::register_block!(
     Kinematic,
-    "Eqs. 9a, 9b, 16: desired = q_N^(r) + sum_i c_i e^(b+i) from prod_i (s + lambda_i) (SPEC 4.3)",
+    "Eqs. 9a, 9b, 16: desired = q_N^(r) + sum_i c_i e^(b+i) from prod_i (s + lambda_i) (docs/SPECIFICATION.md §4.3)",
     || Box::new(Kinematic::eq9b(6.0)),
     params: [
         crate::engine::ParamInfo::new("poles", "1/s", "at least one, each > 0 (finite); 2 to 4 poles for base Integral, 1 to 3 for Error, 1 or 2 for Derivative (r = b + m in 1..=3)", "the poles `lambda_i` of `prod_i (lambda_i + d/dt) base = 0`"),

@@ -6,7 +6,7 @@ use crate::engine::{
 };
 use serde::{Deserialize, Serialize};
 
-/// Backward difference (SPEC §4.2): `y(k) = (u(k) - u(k-1))/dt`, `y(0) = 0`.
+/// Backward difference (docs/SPECIFICATION.md §4.2): `y(k) = (u(k) - u(k-1))/dt`, `y(0) = 0`.
 /// Its output kind is the derivative of its input's (an `acceleration` in
 /// gives a `jerk`: Fig. 26 takes the realised jerk from `plant.qdd` this way).
 ///
@@ -70,7 +70,7 @@ impl Block for BackwardDifference {
 
 crate::register_block!(
     BackwardDifference,
-    "y(k) = (u(k) - u(k-1))/dt, y(0) = 0 (SPEC 4.2)",
+    "y(k) = (u(k) - u(k-1))/dt, y(0) = 0 (docs/SPECIFICATION.md §4.2)",
     || Box::new(BackwardDifference::default()),
     params: [
     ]

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
 
 /// Chain low-pass filter (Eq. 10 with `order = 3`, Eq. 17 with `order = 4`;
-/// SPEC §4.2): `(lambda + d/dt)^n q_s = lambda^n q_o`, discretised with
+/// docs/SPECIFICATION.md §4.2): `(lambda + d/dt)^n q_s = lambda^n q_o`, discretised with
 /// explicit Euler. Per component, with state `z = [z_0 .. z_{n-1}]`
 /// estimating `q, qd, ..., q^(n-1)` and input `u = q_o(k)`:
 ///
@@ -23,7 +23,7 @@ use std::marker::PhantomData;
 /// The outputs at cycle `k` are `z+` (they already use `q_o(k)`: the block
 /// is feedthrough) and the update stores `z+`. With `lambda*dt = 1` the
 /// update matrix is nilpotent: the filter is a finite impulse response that
-/// settles exactly in `n` cycles (SPEC §7), a property of the paper's
+/// settles exactly in `n` cycles (docs/SPECIFICATION.md §7), a property of the paper's
 /// settings.
 ///
 /// - Parameters: `order` (`n >= 1`), `lambda` (1/s, > 0), `initial`
@@ -328,7 +328,7 @@ impl Block for ChainFilter {
 
 crate::register_block!(
     ChainFilter,
-    "Eqs. 10, 17: (lambda + d/dt)^n q_s = lambda^n q_o, Euler-discretised (SPEC 4.2)",
+    "Eqs. 10, 17: (lambda + d/dt)^n q_s = lambda^n q_o, Euler-discretised (docs/SPECIFICATION.md §4.2)",
     || Box::new(ChainFilter::new(4, 1000.0, vec![1.0, 2.5])),
     params: [
         crate::engine::ParamInfo::new("order", "", "in 1..=16", "order `n` of the chain (the paper: 3 for the arm, Eq. 10; 4 for the springs, Eq. 17)"),

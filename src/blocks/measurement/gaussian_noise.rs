@@ -11,7 +11,7 @@ use nalgebra::{Dim, Dyn};
 use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
 
-/// Additive Gaussian noise (SPEC §4.2): `y = u + N(0, sigma^2)`, one
+/// Additive Gaussian noise (docs/SPECIFICATION.md §4.2): `y = u + N(0, sigma^2)`, one
 /// independent deviate per component per cycle, drawn component by
 /// component from a seeded portable generator ([`GaussianRng`]).
 /// `sigma = 0` is an exact pass-through. In the paper `q^o = q + N(t)`.
@@ -151,7 +151,7 @@ impl<D: Dim> FromPrepared<GaussianNoise> for GaussianNoise<D> {
 
 crate::register_block!(
     GaussianNoise,
-    "measurement noise y = u + N(0, sigma^2), seeded and portable (SPEC 4.2)",
+    "measurement noise y = u + N(0, sigma^2), seeded and portable (docs/SPECIFICATION.md §4.2)",
     || Box::new(GaussianNoise::new(1e-5, 1)),
     params: [
         crate::engine::ParamInfo::new("sigma", "units of the signal", ">= 0 (finite)", "standard deviation; 0 passes `u` through exactly"),

@@ -1,4 +1,4 @@
-//! Measurement (SPEC §4.2): what stands between the plant and the
+//! Measurement (docs/SPECIFICATION.md §4.2): what stands between the plant and the
 //! controller: noise, the chain low-pass filter, and differences.
 
 mod backward_difference;

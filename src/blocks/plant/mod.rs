@@ -1,4 +1,4 @@
-//! The plant (SPEC §4.5): the controlled system, a [`crate::models::Model`]
+//! The plant (docs/SPECIFICATION.md §4.5): the controlled system, a [`crate::models::Model`]
 //! with its exact parameters, integrated by Euler (the paper's),
 //! semi-implicit Euler or RK4 ([`Integrator`]) in substeps of its period.
 

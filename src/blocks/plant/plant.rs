@@ -13,7 +13,7 @@ use nalgebra::Dyn;
 use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
 
-/// The plant (SPEC §4.5): a [`Model`] `M(q) qdd + h(q, qd) = B u` with its
+/// The plant (docs/SPECIFICATION.md §4.5): a [`Model`] `M(q) qdd + h(q, qd) = B u` with its
 /// *exact* parameters. `B` puts component `i` of `u` on coordinate
 /// `actuated[i]`; the other coordinates get no force.
 ///
@@ -30,7 +30,7 @@ use std::marker::PhantomData;
 ///
 /// and the `qdd` output shows `qdd(k)` at cycle `k + 1`: the acceleration
 /// produced by the previous cycle's input (zeros at `k = 0`). This is what
-/// the adaptive deformation compares with the desired value (SPEC §7). With
+/// the adaptive deformation compares with the desired value (docs/SPECIFICATION.md §7). With
 /// any other method or more substeps, `qdd` shows the mean acceleration over
 /// the last period, `(qd(k) - qd(k-1)) / T` (zeros at `k = 0`). `M^-1` is
 /// applied by [`crate::linalg::LinearSolver`], or by a division when the
@@ -466,7 +466,7 @@ impl Block for Plant {
 
 crate::register_block!(
     Plant,
-    "M(q) qdd + h(q, qd) = B u, integrated by Euler (default, as the paper), semi-implicit Euler or RK4 in substeps; qdd is the previous period's (SPEC 4.5)",
+    "M(q) qdd + h(q, qd) = B u, integrated by Euler (default, as the paper), semi-implicit Euler or RK4 in substeps; qdd is the previous period's (docs/SPECIFICATION.md §4.5)",
     || Box::new(Plant::new(
         Box::new(crate::models::CoupledSprings::exact()),
         vec![0],

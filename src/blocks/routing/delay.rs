@@ -7,7 +7,7 @@ use crate::engine::{
 };
 use serde::{Deserialize, Serialize};
 
-/// Unit delay `z^-1` (SPEC §4.8): `y(k) = u(k-1)`, `y(0) = initial`. Its
+/// Unit delay `z^-1` (docs/SPECIFICATION.md §4.8): `y(k) = u(k-1)`, `y(0) = initial`. Its
 /// output is not feedthrough, so it breaks feedback loops: the paper's
 /// "delay" boxes that feed the previous deformed value back to the
 /// adaptive deformation.
@@ -93,7 +93,7 @@ impl Block for Delay {
 
 crate::register_block!(
     Delay,
-    "unit delay y(k) = u(k-1), y(0) = initial (SPEC 4.8)",
+    "unit delay y(k) = u(k-1), y(0) = initial (docs/SPECIFICATION.md §4.8)",
     || {
         Box::new(Delay {
             kind: Some(Kind::Force),

@@ -7,7 +7,7 @@ use crate::engine::{
 };
 use serde::{Deserialize, Serialize};
 
-/// Gain (SPEC §4.8): `y = k u`.
+/// Gain (docs/SPECIFICATION.md §4.8): `y = k u`.
 ///
 /// - Parameters: `k` (scalar).
 /// - Inputs: `u` (any). Outputs: `y` (type of `u`, feedthrough).
@@ -54,7 +54,7 @@ impl Block for Gain {
     }
 }
 
-crate::register_block!(Gain, "y = k u (SPEC 4.8)", || Box::new(Gain::new(2.0)),
+crate::register_block!(Gain, "y = k u (docs/SPECIFICATION.md §4.8)", || Box::new(Gain::new(2.0)),
     params: [
         crate::engine::ParamInfo::new("k", "", "finite", "the factor"),
     ]

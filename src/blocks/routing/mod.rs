@@ -1,4 +1,4 @@
-//! Routing and arithmetic (SPEC §4.8): what the paper's figures draw as
+//! Routing and arithmetic (docs/SPECIFICATION.md §4.8): what the paper's figures draw as
 //! arrows, forks and delay boxes. All of them take the kind and dimension of
 //! what feeds them.
 

@@ -6,7 +6,7 @@ use crate::engine::{
 };
 use serde::{Deserialize, Serialize};
 
-/// Mux (SPEC §4.8): `y = [u0; u1; ...]`. The inputs must share one kind.
+/// Mux (docs/SPECIFICATION.md §4.8): `y = [u0; u1; ...]`. The inputs must share one kind.
 ///
 /// - Parameters: `inputs` (number of inputs, >= 1).
 /// - Inputs: `u0`, `u1`, ... (any dimension, one kind).
@@ -85,7 +85,7 @@ impl Block for Mux {
     }
 }
 
-crate::register_block!(Mux, "y = [u0; u1; ...] (SPEC 4.8)", || Box::new(Mux::new(
+crate::register_block!(Mux, "y = [u0; u1; ...] (docs/SPECIFICATION.md §4.8)", || Box::new(Mux::new(
     2
 )),
     params: [

@@ -6,7 +6,7 @@ use crate::engine::{
 };
 use serde::{Deserialize, Serialize};
 
-/// Select (SPEC §4.8): `y_j = u_{indices[j]}` (indices from 0, repeats
+/// Select (docs/SPECIFICATION.md §4.8): `y_j = u_{indices[j]}` (indices from 0, repeats
 /// allowed). For one component or a contiguous range a wire can select
 /// directly: `("plant.qdd[1]", "x.u")`.
 ///
@@ -75,7 +75,7 @@ impl Block for Select {
     }
 }
 
-crate::register_block!(Select, "y_j = u[indices[j]] (SPEC 4.8)", || Box::new(
+crate::register_block!(Select, "y_j = u[indices[j]] (docs/SPECIFICATION.md §4.8)", || Box::new(
     Select::new(vec![0, 2])
 ),
     params: [

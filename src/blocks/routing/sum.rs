@@ -9,7 +9,7 @@ use nalgebra::{Dim, Dyn};
 use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
 
-/// Sum (SPEC §4.8): `y = sum_i signs[i] * u_i`. The inputs must share one
+/// Sum (docs/SPECIFICATION.md §4.8): `y = sum_i signs[i] * u_i`. The inputs must share one
 /// dimension and one kind.
 ///
 /// - Parameters: `signs` (one factor per input, usually `1.0` or `-1.0`).
@@ -144,7 +144,7 @@ impl<N: Dim, D: Dim> FromPrepared<Sum> for Sum<N, D> {
     }
 }
 
-crate::register_block!(Sum, "y = sum_i signs[i] u_i (SPEC 4.8)", || Box::new(
+crate::register_block!(Sum, "y = sum_i signs[i] u_i (docs/SPECIFICATION.md §4.8)", || Box::new(
     Sum::new(vec![1.0, -1.0])
 ),
     params: [

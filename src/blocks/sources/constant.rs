@@ -8,7 +8,7 @@ use crate::engine::{
 };
 use serde::{Deserialize, Serialize};
 
-/// Constant trajectory (SPEC §4.1): `q(t) = value`, derivatives 0.
+/// Constant trajectory (docs/SPECIFICATION.md §4.1): `q(t) = value`, derivatives 0.
 ///
 /// - Parameters: `value` (vector), `kind` (default `Position`).
 /// - Inputs: none. Outputs: `q`, `qd`, `qdd`, `qddd` (dimension of `value`).
@@ -61,7 +61,7 @@ impl Block for Constant {
     }
 }
 
-crate::register_block!(Constant, "constant trajectory q = value (SPEC 4.1)", || {
+crate::register_block!(Constant, "constant trajectory q = value (docs/SPECIFICATION.md §4.1)", || {
     Box::new(Constant::new(vec![0.0, -0.3]))
 },
     params: [

@@ -1,4 +1,4 @@
-//! Trajectory sources (SPEC §4.1): nominal motions with exact derivatives up
+//! Trajectory sources (docs/SPECIFICATION.md §4.1): nominal motions with exact derivatives up
 //! to order 3. Every source has no inputs and the outputs `q`, `qd`, `qdd`,
 //! `qddd` (not feedthrough: they depend on time only), of the kind set by the
 //! optional parameter `kind` (default `Position`) and its derivatives.

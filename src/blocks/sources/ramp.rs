@@ -8,7 +8,7 @@ use crate::engine::{
 };
 use serde::{Deserialize, Serialize};
 
-/// Ramp trajectory (SPEC §4.1): `q(t) = offset + rate*t`, `qd = rate`,
+/// Ramp trajectory (docs/SPECIFICATION.md §4.1): `q(t) = offset + rate*t`, `qd = rate`,
 /// higher derivatives 0. The corrupted arm's nominal `q1_N = t` is a ramp.
 ///
 /// - Parameters: `rate` (vector), `offset` (vector, default zeros), `kind`
@@ -86,7 +86,7 @@ impl Block for Ramp {
 
 crate::register_block!(
     Ramp,
-    "ramp trajectory q = offset + rate t (SPEC 4.1)",
+    "ramp trajectory q = offset + rate t (docs/SPECIFICATION.md §4.1)",
     || Box::new(Ramp::new(vec![1.0, 0.0], vec![0.0, -0.3])),
     params: [
         crate::engine::ParamInfo::new("rate", "units of the kind per s", "at least one component, each finite", "rate of change; its dimension is the outputs'"),

@@ -8,7 +8,7 @@ use crate::engine::{
 };
 use serde::{Deserialize, Serialize};
 
-/// Sine trajectory (SPEC §4.1), per component `i`:
+/// Sine trajectory (docs/SPECIFICATION.md §4.1), per component `i`:
 /// `q(t) = offset + amplitude*sin(omega*t + phase)`, with the exact
 /// derivatives `qd = a w cos(.)`, `qdd = -a w^2 sin(.)`, `qddd = -a w^3 cos(.)`.
 /// The fully actuated arm's nominal motion (Figs. 1, 3) is a `Sine`.
@@ -107,7 +107,7 @@ impl Block for Sine {
 
 crate::register_block!(
     Sine,
-    "sine trajectory q = offset + amplitude sin(omega t + phase) (SPEC 4.1)",
+    "sine trajectory q = offset + amplitude sin(omega t + phase) (docs/SPECIFICATION.md §4.1)",
     || Box::new(Sine::new(vec![0.5, 0.4, 0.6], vec![1.0, 1.3, 0.7])),
     params: [
         crate::engine::ParamInfo::new("amplitude", "units of the kind", "at least one component, each finite", "amplitudes; their number is the outputs' dimension"),

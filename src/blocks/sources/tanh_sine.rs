@@ -8,7 +8,7 @@ use crate::engine::{
 };
 use serde::{Deserialize, Serialize};
 
-/// The springs' nominal trajectory, Eq. 18 (SPEC §4.1):
+/// The springs' nominal trajectory, Eq. 18 (docs/SPECIFICATION.md §4.1):
 /// `q(t) = tanh(t/T) * A_o * tanh(A_i*sin(Omega*t)) + S`,
 /// with exact derivatives to order 3 (chain and Leibniz rules on the jets of
 /// `tanh`, no finite differences).

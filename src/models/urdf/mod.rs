@@ -13,7 +13,7 @@ use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// A fixed-base robot from a URDF file (SPEC §4.4 extended): `M(q)` by
+/// A fixed-base robot from a URDF file (docs/SPECIFICATION.md §4.4 extended): `M(q)` by
 /// the composite-rigid-body algorithm and `h(q, qd)` (Coriolis,
 /// centrifugal and gravity terms) by recursive Newton-Euler, in
 /// spatial-vector form (Featherstone; [`crate::models::rigid_body`]), with
