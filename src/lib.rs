@@ -14,6 +14,19 @@
 //! - [`plot`]: figure panels (PNG, SVG) from recorded signals.
 //! - [`sweep`]: parameter sweeps, their metrics, shards and stability maps.
 //! - [`codegen`]: compiled graphs, the structure of a graph as Rust code.
+//! - [`run`]: one run from options to finished manifest, for every front
+//!   end (`fpiac run`, a compiled binary, a program that embeds fpiac).
+//!
+//! # Features
+//!
+//! - `cli` (default): the `fpiac` binary and a compiled graph's command
+//!   line (clap, indicatif); turns on the three below.
+//! - `plot`: figure panels ([`plot`]; plotters).
+//! - `sweep`: parameter sweeps on all cores ([`sweep`]; rayon).
+//! - `urdf`: robots described in URDF files ([`models::Urdf`]; urdf-rs).
+//!
+//! `cargo build --lib --no-default-features` builds the engine, the
+//! blocks, the models, the compiled-graph runtime and [`run`] alone.
 #![deny(missing_docs)]
 #![cfg_attr(
     not(test),
@@ -28,9 +41,13 @@ pub mod dims;
 pub mod engine;
 pub mod linalg;
 pub mod models;
+#[cfg(feature = "plot")]
 pub mod plot;
+#[cfg(feature = "cli")]
 pub mod progress;
 pub mod rng;
+pub mod run;
+#[cfg(feature = "sweep")]
 pub mod sweep;
 
 #[doc(hidden)]

@@ -7,19 +7,16 @@
 //! | loading a graph (file, syntax, parameters, wiring) | [`CliError::Load`] | 2 |
 //! | checking the command line (flags, grid, map, earlier output) | [`CliError::Input`] | 2 |
 //! | a run-time fault | [`CliError::Fault`] | 3 |
-//! | writing or reading the output (not the user's input) | [`CliError::Io`], [`CliError::Output`] | 4 |
+//! | writing or reading the output (not the user's input) | [`CliError::Output`], [`RunError::Io`] | 4 |
 //! | SIGINT / SIGTERM / SIGHUP | [`CliError::Interrupted`] | 130 / 143 / 129 |
+//! | a run | [`CliError::Run`] | [`fpiac::run::RunError::exit_code`] |
+//!
+//! The codes themselves are the library's one table ([`fpiac::run`]).
 
 use fpiac::engine::LoadError;
-use std::path::{Path, PathBuf};
-
-/// Exit code of invalid input (graph file, parameters, flags).
-pub const EXIT_INPUT: i32 = 2;
-/// Exit code of a run-time fault (the signals so far are written).
-pub const EXIT_FAULT: i32 = 3;
-/// Exit code of a failure to read or write the output (disk full, no
-/// permission, a file where a folder should be).
-pub const EXIT_IO: i32 = 4;
+use fpiac::run::RunError;
+pub use fpiac::run::{EXIT_FAULT, EXIT_INPUT, EXIT_IO};
+use std::path::Path;
 
 /// An error of the command line.
 #[derive(Debug, thiserror::Error)]
@@ -38,18 +35,6 @@ pub enum CliError {
         /// What follows it (`\n  note: ...`), or nothing.
         note: String,
     },
-    /// Reading or writing the output failed.
-    #[error("error: cannot {action} `{}`: {source}{help}", path.display())]
-    Io {
-        /// `write`, `create the output folder`, `read`.
-        action: &'static str,
-        /// The file or folder.
-        path: PathBuf,
-        /// Why.
-        source: std::io::Error,
-        /// `\n  help: ...`, or nothing.
-        help: String,
-    },
     /// Writing the output failed, as a layer that reports it as text
     /// (the plots) tells it.
     #[error("error: {0}")]
@@ -58,6 +43,9 @@ pub enum CliError {
     /// exit 2) or a project that cannot be written (exit 4).
     #[error("{0}")]
     Compile(fpiac::codegen::ProjectError),
+    /// A run ([`fpiac::run::run`]) did not finish: its own exit code.
+    #[error("{0}")]
+    Run(RunError),
     /// Stopped by a signal: the message and the exit code of the signal.
     #[error("{message}")]
     Interrupted {
@@ -74,21 +62,28 @@ impl CliError {
         match self {
             CliError::Load(_) | CliError::Input(_) => EXIT_INPUT,
             CliError::Fault { .. } => EXIT_FAULT,
-            CliError::Io { .. } | CliError::Output(_) => EXIT_IO,
+            CliError::Output(_) => EXIT_IO,
             CliError::Compile(fpiac::codegen::ProjectError::Graph(_)) => EXIT_INPUT,
             CliError::Compile(fpiac::codegen::ProjectError::Io(_)) => EXIT_IO,
             CliError::Interrupted { code, .. } => *code,
+            CliError::Run(e) => e.exit_code(),
         }
     }
 
     /// A failure to write `path`.
     pub fn write(path: &Path, source: std::io::Error) -> CliError {
-        CliError::Io {
-            action: "write",
+        CliError::Run(RunError::write(path, source))
+    }
+
+    /// A failure to `action` (`read`, `create the output folder`) `path`:
+    /// the run's [`RunError::Io`], exit 4.
+    pub fn io(action: &'static str, path: &Path, source: std::io::Error) -> CliError {
+        CliError::Run(RunError::Io {
+            action,
             path: path.to_path_buf(),
             source,
             help: String::new(),
-        }
+        })
     }
 }
 

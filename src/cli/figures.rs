@@ -199,12 +199,8 @@ fn panels(out: &std::path::Path, v: &Variant) -> Result<usize, CliError> {
         });
     }
     let dir = out.join(v.dir);
-    std::fs::create_dir_all(&dir).map_err(|source| CliError::Io {
-        action: "create the output folder",
-        path: dir.clone(),
-        source,
-        help: String::new(),
-    })?;
+    std::fs::create_dir_all(&dir)
+        .map_err(|source| CliError::io("create the output folder", &dir, source))?;
     let plots = fpiac::plot::plots_of(&graph)?;
     let mut n = 0;
     for p in &plots {

@@ -10,7 +10,7 @@ mod resume;
 mod run;
 mod sweep;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Parser, Subcommand};
 use fpiac::engine::{Graph, LoadError};
 use std::path::PathBuf;
 
@@ -42,14 +42,6 @@ struct GraphArgs {
     /// Override the cycle time (s).
     #[arg(long)]
     dt: Option<f64>,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum LogChoice {
-    /// Record nothing (fastest).
-    None,
-    /// Record every output of every block.
-    All,
 }
 
 #[derive(Subcommand)]

@@ -5,7 +5,7 @@
 use super::error::CliError;
 use super::sweep::Job;
 use fpiac::engine::Graph;
-use fpiac::engine::manifest::describe;
+use fpiac::run::manifest::describe;
 use fpiac::sweep::{Journal, fingerprint};
 use std::path::Path;
 
@@ -14,12 +14,7 @@ use std::path::Path;
 /// wires and settings) and of every option that changes the rows.
 pub fn sweep_key(job: &Job<'_>, graph: &Graph) -> Result<String, CliError> {
     let g = &job.graph;
-    let bytes = std::fs::read(&g.graph).map_err(|source| CliError::Io {
-        action: "read",
-        path: g.graph.clone(),
-        source,
-        help: String::new(),
-    })?;
+    let bytes = std::fs::read(&g.graph).map_err(|source| CliError::io("read", &g.graph, source))?;
     let mut loaded = String::new();
     describe(graph, &mut loaded);
     let mut parts: Vec<Vec<u8>> = vec![env!("CARGO_PKG_VERSION").into(), bytes, loaded.into()];

@@ -7,10 +7,10 @@ use super::resume::{Resume, open_journal, resume_command, sweep_key};
 use super::{GraphArgs, count, load_with};
 use clap::Subcommand;
 use clap::builder::PossibleValuesParser;
-use fpiac::engine::interrupt;
-use fpiac::engine::manifest::{Manifest, guard, manifest_path, overrides};
 use fpiac::plot::Format;
 use fpiac::progress::sweep_bar;
+use fpiac::run::manifest::{Manifest, guard, manifest_path, overrides};
+use fpiac::run::{signal_exit_code, signal_name, signals};
 use fpiac::sweep::{
     Axis, Checked, Ended, Grid, METRIC_NAMES, MapSpec, Shard, SweepOptions, SweepTable,
     check_points, header, journal_path, render_map, run_points, shard_len,
@@ -152,7 +152,7 @@ pub fn run_job(job: &Job<'_>) -> i32 {
 fn sweep(job: &Job<'_>) -> Result<(), CliError> {
     // from the start: a signal during the checks stops the sweep before its
     // first run, with the sweep's own exit code and message
-    interrupt::install();
+    signals::install();
     let axes: Vec<Axis> = job
         .grid
         .iter()
@@ -179,12 +179,8 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&graph.name).join("sweep"));
-    std::fs::create_dir_all(&dir).map_err(|source| CliError::Io {
-        action: "create the output folder",
-        path: dir.clone(),
-        source,
-        help: String::new(),
-    })?;
+    std::fs::create_dir_all(&dir)
+        .map_err(|source| CliError::io("create the output folder", &dir, source))?;
     let file = match job.opts.shard {
         Some(s) => format!("sweep-shard-{}-of-{}.csv", s.index, s.count),
         None => "sweep.csv".to_string(),
@@ -228,7 +224,7 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
         &job.opts,
         threads,
         &|i| done.contains(&i),
-        &|| interrupt::received().is_some(),
+        &|| signals::FLAG.requested().is_some(),
         |_, row| {
             if write_error.is_none()
                 && let Err(e) = journal.append(&row)
@@ -253,12 +249,12 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
     }
     let wall = start.elapsed().as_secs_f64();
     if ended == Ended::Stopped {
-        let sig = interrupt::received().unwrap_or(libc::SIGINT);
+        let sig = signals::FLAG.requested().unwrap_or(libc::SIGINT);
         let rows = journal.rows().map_or(0, |r| r.len());
         manifest.done = rows;
         manifest.wall_s = wall;
-        manifest.status = format!("interrupted by {}", interrupt::name(sig));
-        manifest.exit_code = Some(interrupt::exit_code(sig));
+        manifest.status = format!("interrupted by {}", signal_name(sig));
+        manifest.exit_code = Some(signal_exit_code(sig));
         let unsaved = match manifest.write(&mpath) {
             Ok(()) => String::new(),
             Err(e) => format!("\n  {}", CliError::write(&mpath, e)),
@@ -266,12 +262,12 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
         return Err(CliError::Interrupted {
             message: format!(
                 "interrupted by {} after {wall:.2} s: {rows} of {} are done, kept in `{}`\n  resume with: {}{unsaved}",
-                interrupt::name(sig),
+                signal_name(sig),
                 count(total, "run"),
                 jpath.display(),
                 resume_command()
             ),
-            code: interrupt::exit_code(sig),
+            code: signal_exit_code(sig),
         });
     }
     let mut rows = journal.rows()?;

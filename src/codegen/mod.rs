@@ -54,9 +54,11 @@
 mod generate;
 mod layout;
 mod project;
+#[cfg(feature = "cli")]
 mod run;
 
 pub use generate::{Codegen, module_source};
 pub use layout::{check_layout, take, wrong_length};
 pub use project::{ProjectError, ProjectOptions, write_project};
+#[cfg(feature = "cli")]
 pub use run::main;

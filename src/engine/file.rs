@@ -55,9 +55,19 @@ fn load_file(path: &Path, chain: &[Including]) -> Result<Graph, LoadError> {
             Problem::new(&file, format!("cannot read the graph file: {e}")).with_help(hint),
         )
     })?;
-    // URDF paths in the file are relative to its folder
-    let dir = path.parent().unwrap_or(Path::new(""));
-    crate::models::with_base_dir(dir, || from_text(&text, &file, chain))
+    from_file_text(&text, path, chain)
+}
+
+/// [`from_text`] for the text of the file at `path`: the paths that the
+/// file's models name (URDF files) are relative to its folder.
+fn from_file_text(text: &str, path: &Path, chain: &[Including]) -> Result<Graph, LoadError> {
+    let file = path.display().to_string();
+    #[cfg(feature = "urdf")]
+    return crate::models::with_base_dir(path.parent().unwrap_or(Path::new("")), || {
+        from_text(text, &file, chain)
+    });
+    #[cfg(not(feature = "urdf"))]
+    from_text(text, &file, chain)
 }
 
 fn from_text(text: &str, file: &str, chain: &[Including]) -> Result<Graph, LoadError> {
@@ -198,7 +208,7 @@ fn include(
             ));
         }
     };
-    let mut graph = from_text(&text, &path.display().to_string(), chain).map_err(within)?;
+    let mut graph = from_file_text(&text, &path, chain).map_err(within)?;
     let mut problems = Vec::new();
     for (param, value) in &spec.set.0 {
         if let Err(e) = graph.set(param, value.trim().get_ron()) {

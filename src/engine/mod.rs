@@ -2,7 +2,7 @@
 //! running the cycles and logging the signals. It knows nothing about any
 //! particular block: blocks come in through the [`Block`] trait.
 //!
-//! # Discrete-time semantics (SPEC §2)
+//! # Discrete-time semantics (docs/SPECIFICATION.md §2)
 //!
 //! Time advances in digital cycles of length `dt`; cycle `k` has time
 //! `t_k = k*dt`, `k = 0, 1, ..., N-1`. A block has parameters (fixed after
@@ -96,10 +96,8 @@ mod error;
 mod file;
 mod flatten;
 mod graph;
-pub mod interrupt;
 mod kernel;
 mod log;
-pub mod manifest;
 mod overrides;
 mod parse;
 mod port;

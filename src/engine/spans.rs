@@ -297,6 +297,7 @@ impl<'de> Visitor<'de> for KeySeed<'_> {
 /// One level of a RON value: its entries or elements, each as raw text.
 enum Level<'de> {
     Entries(Vec<(String, &'de RawValue)>),
+    #[cfg_attr(not(feature = "sweep"), allow(dead_code))]
     Elements(Vec<&'de RawValue>),
     Scalar,
 }
@@ -404,6 +405,7 @@ pub fn value_span(text: &str, path: &str) -> Result<Range<usize>, (String, Vec<S
 
 /// The elements of the RON list `text` (`[a, b, ...]`), each as its text;
 /// the parser's message when `text` is not one.
+#[cfg_attr(not(feature = "sweep"), allow(dead_code))]
 pub fn list_items(text: &str) -> Result<Vec<String>, String> {
     let options = super::file::ron_options();
     match options.from_str::<Level<'_>>(text) {

@@ -166,16 +166,18 @@ impl Recorder for StreamLog {
         self.flushed_rows = 0;
         self.buf.clear();
         let restart = (|| {
-            if let Some(mut writer) = self.writer.take() {
-                writer.finish()?;
-            }
+            // every row sent so far is in the file before it is emptied:
+            // the same writer goes on from its start
+            self.writer
+                .as_mut()
+                .ok_or_else(|| std::io::Error::other("the log file is closed"))?
+                .sync()?;
             let file = self
                 .file
                 .as_mut()
                 .ok_or_else(|| std::io::Error::other("the log file is closed"))?;
             file.set_len(0)?;
             file.rewind()?;
-            self.writer = Some(RowWriter::spawn(file)?);
             self.start()
         })();
         if let Err(e) = restart {

@@ -1,4 +1,4 @@
-//! Mechanical models (SPEC §4.4), shared by plants and by the controller's
+//! Mechanical models (docs/SPECIFICATION.md §4.4), shared by plants and by the controller's
 //! model blocks.
 //!
 //! A model of `n` degrees of freedom gives the mass matrix `M(q)` (symmetric
@@ -29,6 +29,7 @@ mod coupled_springs;
 mod planar_arm;
 mod registry;
 pub mod rigid_body;
+#[cfg(feature = "urdf")]
 pub mod urdf;
 mod workspace;
 
@@ -36,6 +37,7 @@ pub use arm3::Arm3;
 pub use coupled_springs::{CoupledSprings, spring_force, spring_stiffness};
 pub use planar_arm::{LinkMass, PlanarArm};
 pub use registry::{ModelInfo, registered_models};
+#[cfg(feature = "urdf")]
 pub use urdf::{LinkOverride, Urdf, with_base_dir};
 pub use workspace::{MassAndBias, Workspace, WorkspaceData};
 
@@ -264,9 +266,11 @@ pub fn type_path(model: &dyn Model) -> Option<&'static str> {
         Some("fpiac::models::CoupledSprings")
     } else if any.is::<PlanarArm>() {
         Some("fpiac::models::PlanarArm")
-    } else if any.is::<Urdf>() {
-        Some("fpiac::models::Urdf")
     } else {
+        #[cfg(feature = "urdf")]
+        if any.is::<Urdf>() {
+            return Some("fpiac::models::Urdf");
+        }
         None
     }
 }

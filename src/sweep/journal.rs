@@ -23,23 +23,6 @@ pub fn journal_path(output: &Path) -> PathBuf {
     PathBuf::from(name)
 }
 
-/// A 64-bit FNV-1a hash of `parts` (each length-prefixed), as 16 hex
-/// digits: the same on every machine and every build.
-pub fn fingerprint<'a>(parts: impl IntoIterator<Item = &'a [u8]>) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut eat = |bytes: &[u8]| {
-        for &b in bytes {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    };
-    for p in parts {
-        eat(&(p.len() as u64).to_le_bytes());
-        eat(p);
-    }
-    format!("{h:016x}")
-}
-
 /// An open journal, appending.
 #[derive(Debug)]
 pub struct Journal {

@@ -12,8 +12,9 @@ mod precheck;
 mod run;
 mod table;
 
+pub use crate::run::manifest::fingerprint;
 pub use grid::{Axis, Grid, Shard, Values, format_number};
-pub use journal::{Journal, fingerprint, journal_path};
+pub use journal::{Journal, journal_path};
 pub use map::{MapSpec, render_map};
 pub use metrics::{METRIC_NAMES, MetricSignals, Metrics, MetricsSpec, metrics_of};
 pub use precheck::{

@@ -263,3 +263,15 @@ fn dot_draws_subsystems_as_nested_clusters() {
         "{dot}"
     );
 }
+
+/// A relative URDF path inside a subsystem file resolves against that
+/// file's folder (`urdf/ctl/model.ron` names `robots/two_link.urdf`, which
+/// is `urdf/ctl/robots/`), not against the including file's: the
+/// subsystem gives the flat graph's signals, which names the same URDF
+/// from `urdf/`.
+#[test]
+fn a_urdf_path_in_a_subsystem_is_relative_to_the_subsystem_file() {
+    let nested = run_file(&format!("{DIR}/urdf/top.ron"), &[]);
+    let flat = run_file(&format!("{DIR}/urdf/flat.ron"), &[]);
+    same_signals(&flat, &nested, prefixed("ctl", &["m"]));
+}
