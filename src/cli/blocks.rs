@@ -15,8 +15,7 @@ pub(super) fn one_line<T: serde::Serialize + ?Sized>(v: &T) -> String {
         .compact_maps(true);
     // `Some(Force)` written `Force`, as graph files (which enable
     // implicit_some) write it, without the `#![enable(..)]` attribute
-    ron::Options::default()
-        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+    fpiac::engine::ron_options()
         .to_string_pretty(v, config)
         .unwrap_or_default()
 }

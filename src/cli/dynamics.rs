@@ -2,8 +2,8 @@
 //! `h(q, qd)` at one state, as JSON.
 
 use super::EXIT_INPUT;
-use fpiac::engine::{Problem, Source};
-use fpiac::models::{Model, with_base_dir};
+use fpiac::engine::{Problem, Source, Spans};
+use fpiac::models::Model;
 use nalgebra::DMatrix;
 use std::path::{Path, PathBuf};
 
@@ -75,14 +75,12 @@ fn load_model(path: &Path, file: &str) -> Result<Box<dyn Model>, Box<Problem>> {
         )
     })?;
     let dir = path.parent().unwrap_or(Path::new(""));
-    let parsed = with_base_dir(dir, || {
-        ron::Options::default()
-            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
-            .from_str::<Box<dyn Model>>(&text)
-    });
+    let resolved = fpiac::engine::resolve_paths(&text, &Spans::of(&text), dir);
+    let parsed = fpiac::engine::ron_options().from_str::<Box<dyn Model>>(&resolved.text);
     parsed.map_err(|e| {
         let source = Source::new(file, Some(text.clone()));
-        Box::new(source.at(e.span.start.line, e.span.start.col, e.code.to_string()))
+        let (line, col) = resolved.original_position(e.span.start.line, e.span.start.col);
+        Box::new(source.at(line, col, e.code.to_string()))
     })
 }
 

@@ -1,29 +1,10 @@
-//! `fpiac sweep --resume`: the key of a sweep in its journal, the journal
+//! `fpiac sweep --resume`: the journal
 //! to append to (new, or the one an interrupted run left), and the command
 //! line that resumes.
 
 use super::error::CliError;
-use super::sweep::Job;
-use fpiac::engine::Graph;
-use fpiac::run::manifest::describe;
-use fpiac::sweep::{Journal, fingerprint};
+use fpiac::sweep::Journal;
 use std::path::Path;
-
-/// The key of a sweep in its journal: a hash of the graph file's bytes, of
-/// the loaded graph (every block's parameters, subsystems' included, the
-/// wires and settings) and of every option that changes the rows.
-pub fn sweep_key(job: &Job<'_>, graph: &Graph) -> Result<String, CliError> {
-    let g = &job.graph;
-    let bytes = std::fs::read(&g.graph).map_err(|source| CliError::io("read", &g.graph, source))?;
-    let mut loaded = String::new();
-    describe(graph, &mut loaded);
-    let mut parts: Vec<Vec<u8>> = vec![env!("CARGO_PKG_VERSION").into(), bytes, loaded.into()];
-    parts.extend(job.grid.iter().map(|a| format!("grid {a}").into_bytes()));
-    parts.extend(g.set.iter().map(|a| format!("set {a}").into_bytes()));
-    parts.push(format!("duration {:?} dt {:?}", g.duration, g.dt).into_bytes());
-    parts.push(format!("settle {:?} shard {:?}", job.opts.settle, job.opts.shard).into_bytes());
-    Ok(fingerprint(parts.iter().map(Vec::as_slice)))
-}
 
 /// What to do with the journal of an interrupted run.
 #[derive(Clone, Copy, PartialEq, Eq)]

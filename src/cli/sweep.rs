@@ -3,13 +3,14 @@
 //! outputs of shards.
 
 use super::error::{CliError, finish};
-use super::resume::{Resume, open_journal, resume_command, sweep_key};
+use super::resume::{Resume, open_journal, resume_command};
 use super::{GraphArgs, count, load_with};
 use clap::Subcommand;
 use clap::builder::PossibleValuesParser;
+use fpiac::engine::Graph;
 use fpiac::plot::Format;
 use fpiac::progress::sweep_bar;
-use fpiac::run::manifest::{Manifest, guard, manifest_path, overrides};
+use fpiac::run::manifest::{Manifest, describe, fingerprint, guard, manifest_path, overrides};
 use fpiac::run::{signal_exit_code, signal_name, signals};
 use fpiac::sweep::{
     Axis, Checked, Ended, Grid, METRIC_NAMES, MapSpec, Shard, SweepOptions, SweepTable,
@@ -132,6 +133,22 @@ pub struct Job<'a> {
     pub allow_invalid: bool,
     /// Replace an earlier sweep's CSV even if it came from another sweep.
     pub overwrite: bool,
+}
+
+/// The key of a sweep in its journal: a hash of the graph file's bytes, of
+/// the loaded graph (every block's parameters, subsystems' included, the
+/// wires and settings) and of every option that changes the rows.
+fn sweep_key(job: &Job<'_>, graph: &Graph) -> Result<String, CliError> {
+    let g = &job.graph;
+    let bytes = std::fs::read(&g.graph).map_err(|source| CliError::io("read", &g.graph, source))?;
+    let mut loaded = String::new();
+    describe(graph, &mut loaded);
+    let mut parts: Vec<Vec<u8>> = vec![env!("CARGO_PKG_VERSION").into(), bytes, loaded.into()];
+    parts.extend(job.grid.iter().map(|a| format!("grid {a}").into_bytes()));
+    parts.extend(g.set.iter().map(|a| format!("set {a}").into_bytes()));
+    parts.push(format!("duration {:?} dt {:?}", g.duration, g.dt).into_bytes());
+    parts.push(format!("settle {:?} shard {:?}", job.opts.settle, job.opts.shard).into_bytes());
+    Ok(fingerprint(parts.iter().map(Vec::as_slice)))
 }
 
 fn parse_map(text: &str, metric: &str) -> Result<(String, String, String), String> {

@@ -87,56 +87,50 @@
 //! with [`crate::register_block!`] so that `fpiac blocks` lists it. A crate
 //! outside fpiac does the same.
 
-mod block;
-mod build;
-mod compile;
-mod dot;
-mod endpoint;
-mod error;
-mod file;
-mod flatten;
-mod graph;
-mod kernel;
-mod log;
-mod overrides;
-mod parse;
-mod port;
-mod probe;
-mod row_writer;
-mod schedule;
-mod section;
-mod signal;
-mod simulation;
-mod source;
-pub(crate) mod spans;
-mod stream;
-mod subsystem;
-mod tree;
+// The layers, each importing only those before it in this list (no file
+// imports one of a later layer, and no two files import each other):
+// - text: RON's options, positions in a file's text, problems found in it;
+// - system: signals, ports, the Block trait, graphs and subsystems;
+// - load: reading graph files, their paths, sections and overrides;
+// - record: the in-memory log and the streamed CSV;
+// - run: the simulation, compiled kernels, one block alone, faults;
+// - check: flattening, wiring, types, loops, schedule, compiling;
+// - export: Graphviz.
+mod check;
+mod export;
+mod load;
+mod record;
+mod run;
+mod system;
+mod text;
 
-pub use block::{
+pub use load::paths::{PathField, Resolved, normalize, relative_to, resolve_paths};
+pub use load::section::{SectionInfo, parse_section, registered_sections};
+pub use record::log::{Recorder, SignalLog, write_atomically, write_number};
+pub use record::stream::{FLUSH_BYTES, FLUSH_INTERVAL, StreamLog, partial_path};
+pub use run::fault::{RunFault, all_below, round_time};
+pub use run::kernel::{BlockLayout, Kernel, KernelFault, Layout};
+pub use run::probe::Probe;
+pub use run::simulation::{Simulation, run_summary};
+pub use system::block::{
     Block, BlockClone, BlockInfo, Cycle, Fault, ParamInfo, ParamProblem, PortProblem, Setup,
     registered_blocks,
 };
-pub use error::{LoadError, Problem, closest, count};
-pub use graph::{Graph, NamedBlock, Node, Wire};
-pub use kernel::{
-    BlockLayout, FromPrepared, Kernel, KernelFault, Layout, RunTime, Structure, StructureSource,
-};
-pub use log::{Recorder, SignalLog, write_atomically, write_number};
-pub use port::{InputPort, Inputs, OutputPort, Outputs};
-pub use probe::Probe;
-pub use section::{SectionInfo, parse_section, registered_sections};
-pub use signal::{Kind, Signal};
-pub use simulation::{RunFault, Simulation, all_below, round_time, run_summary};
-pub use source::Source;
-pub use spans::{Part, Spans};
-pub use stream::{FLUSH_BYTES, FLUSH_INTERVAL, StreamLog, partial_path};
-pub use subsystem::Subsystem;
+pub use system::graph::{Graph, NamedBlock, Node, Subsystem, Wire};
+pub use system::port::{InputPort, Inputs, OutputPort, Outputs};
+pub use system::signal::{Kind, Signal};
+pub use system::structure::{FromPrepared, RunTime, Structure, StructureSource};
+pub use text::error::{LoadError, Problem, closest, count};
+pub use text::ron::ron_options;
+pub use text::source::Source;
+#[cfg(feature = "sweep")]
+pub(crate) use text::spans;
+pub use text::spans::{Part, Spans};
 
 impl Graph {
     /// Checks the graph and compiles it into a runnable [`Simulation`].
     /// Every problem found is reported, not only the first.
     pub fn build(&self) -> Result<Simulation, LoadError> {
-        build::build(self)
+        check::build::build(self)
     }
 }

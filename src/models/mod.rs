@@ -38,7 +38,7 @@ pub use coupled_springs::{CoupledSprings, spring_force, spring_stiffness};
 pub use planar_arm::{LinkMass, PlanarArm};
 pub use registry::{ModelInfo, registered_models};
 #[cfg(feature = "urdf")]
-pub use urdf::{LinkOverride, Urdf, with_base_dir};
+pub use urdf::{LinkOverride, Urdf};
 pub use workspace::{MassAndBias, Workspace, WorkspaceData};
 
 use crate::engine::ParamProblem;

@@ -45,7 +45,7 @@ mod stop;
 mod terminal;
 
 pub use error::{EXIT_FAULT, EXIT_INPUT, EXIT_IO, RunError};
-pub use options::{LogChoice, RunOptions, big_log_warning};
+pub use options::{BIG_LOG_BYTES, LogChoice, RunOptions, big_log_warning};
 pub use stop::{
     EngineStep, KernelStep, Stepper, Stop, StopFlag, TICK_EVERY, interrupted_message,
     run_until_stop, signal_exit_code, signal_name, written_note,

@@ -9,9 +9,8 @@ use super::{DomainError, Model, Workspace, check_finite, check_positive};
 use crate::engine::ParamProblem;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
-use std::cell::RefCell;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A fixed-base robot from a URDF file (docs/SPECIFICATION.md §4.4 extended): `M(q)` by
 /// the composite-rigid-body algorithm and `h(q, qd)` (Coriolis,
@@ -35,7 +34,7 @@ use std::path::{Path, PathBuf};
 ///   the child of two joints), several root links, undefined links.
 ///
 /// Parameters (`{"Urdf": (file: "robots/ur5.urdf")}`): `file` (relative to
-/// the graph or model file that names it; see [`with_base_dir`]),
+/// the graph or model file that names it; see [`crate::engine::PathField`]),
 /// `gravity` (m/s^2 in the base frame, default `[0.0, 0.0, -9.81]`), and
 /// for an approximate model `mass_scale` (every link's mass and inertia
 /// tensor times this factor, default 1) and `links` (per link,
@@ -83,57 +82,16 @@ fn one() -> f64 {
     1.0
 }
 
-thread_local! {
-    static BASE_DIR: RefCell<Option<PathBuf>> = const { RefCell::new(None) };
-}
-
-/// Runs `f` (which deserialises a graph or a model) with relative URDF
-/// paths resolved against `dir`, the folder of the file being read;
-/// outside it they are relative to the working directory.
-pub fn with_base_dir<R>(dir: &Path, f: impl FnOnce() -> R) -> R {
-    let old = BASE_DIR.with(|b| b.replace(Some(dir.to_path_buf())));
-    struct Restore(Option<PathBuf>);
-    impl Drop for Restore {
-        fn drop(&mut self) {
-            let old = self.0.take();
-            BASE_DIR.with(|b| *b.borrow_mut() = old);
-        }
-    }
-    let _restore = Restore(old);
-    f()
-}
+// `file` is relative to the file that names it: the loader resolves it
+// (fpiac::engine::PathField) before the model is read
+crate::register_path_field!("Urdf", "file");
 
 impl TryFrom<UrdfSpec> for Urdf {
     type Error = String;
 
-    fn try_from(mut spec: UrdfSpec) -> Result<Self, String> {
-        let base = BASE_DIR.with(|b| b.borrow().clone());
-        let path = match base {
-            Some(dir) if Path::new(&spec.file).is_relative() => tidy(&dir.join(&spec.file)),
-            _ => PathBuf::from(&spec.file),
-        };
-        spec.file = path.display().to_string();
+    fn try_from(spec: UrdfSpec) -> Result<Self, String> {
         Urdf::load(spec)
     }
-}
-
-/// `path` with `.` and `dir/..` steps removed (lexically), for readable
-/// messages: `graphs/../robots/ur5.urdf` is `robots/ur5.urdf`.
-fn tidy(path: &Path) -> PathBuf {
-    use std::path::Component;
-    let mut out = PathBuf::new();
-    for c in path.components() {
-        match c {
-            Component::CurDir => {}
-            Component::ParentDir
-                if matches!(out.components().next_back(), Some(Component::Normal(_))) =>
-            {
-                out.pop();
-            }
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 impl From<Urdf> for UrdfSpec {

@@ -2,11 +2,13 @@
 //! used as subsystems are loaded here too, relative to the including file,
 //! with their `set` overrides applied and include cycles refused.
 
-use super::block::Block;
-use super::error::{LoadError, Problem};
-use super::graph::{Graph, NamedBlock, Node, Wire};
-use super::source::Source;
-use super::subsystem::Subsystem;
+use crate::engine::load::paths::{normalize, resolve_paths};
+use crate::engine::system::block::Block;
+use crate::engine::system::graph::Subsystem;
+use crate::engine::system::graph::{Graph, NamedBlock, Node, Wire};
+use crate::engine::text::error::{LoadError, Problem};
+use crate::engine::text::source::Source;
+use crate::engine::text::spans::Spans;
 use ron::value::RawValue;
 use serde::Deserialize;
 use serde::de::{self, DeserializeSeed, IntoDeserializer, MapAccess, Visitor};
@@ -24,13 +26,8 @@ impl Graph {
     /// Parses a graph from RON text; `file` names it in error messages and
     /// subsystem files are found relative to it.
     pub fn from_ron(text: &str, file: &str) -> Result<Graph, LoadError> {
-        from_text(text, file, &[])
+        from_text(text, file, Path::new(""), &[])
     }
-}
-
-/// The RON options of graph files (and of `--set` values).
-pub(crate) fn ron_options() -> ron::Options {
-    ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
 }
 
 /// A file being loaded, and the files that include it (outermost first):
@@ -59,25 +56,29 @@ fn load_file(path: &Path, chain: &[Including]) -> Result<Graph, LoadError> {
 }
 
 /// [`from_text`] for the text of the file at `path`: the paths that the
-/// file's models name (URDF files) are relative to its folder.
+/// file names are relative to its folder.
 fn from_file_text(text: &str, path: &Path, chain: &[Including]) -> Result<Graph, LoadError> {
-    let file = path.display().to_string();
-    #[cfg(feature = "urdf")]
-    return crate::models::with_base_dir(path.parent().unwrap_or(Path::new("")), || {
-        from_text(text, &file, chain)
-    });
-    #[cfg(not(feature = "urdf"))]
-    from_text(text, &file, chain)
+    let dir = path.parent().unwrap_or(Path::new(""));
+    from_text(text, &path.display().to_string(), dir, chain)
 }
 
-fn from_text(text: &str, file: &str, chain: &[Including]) -> Result<Graph, LoadError> {
+/// The graph of `text`, the file `file` in folder `dir` (relative paths in
+/// it are relative to `dir`), included through `chain`.
+fn from_text(text: &str, file: &str, dir: &Path, chain: &[Including]) -> Result<Graph, LoadError> {
     let source = Source::new(file, Some(text.to_string()));
     // parsed for its positions once, before the graph is cloned (a sweep
     // builds a clone for every grid point)
-    let _ = source.spans();
-    let raw: GraphFile = ron_options()
-        .from_str(text)
-        .map_err(|e| LoadError::single(super::parse::syntax_problem(&source, &e)))?;
+    let spans = source.spans();
+    let resolved = resolve_paths(text, &spans, dir);
+    let raw: GraphFile = crate::engine::text::ron::ron_options()
+        .from_str(&resolved.text)
+        .map_err(|mut e| {
+            let (l, c) = resolved.original_position(e.span.start.line, e.span.start.col);
+            (e.span.start.line, e.span.start.col) = (l, c);
+            let (l, c) = resolved.original_position(e.span.end.line, e.span.end.col);
+            (e.span.end.line, e.span.end.col) = (l, c);
+            LoadError::single(crate::engine::load::parse::syntax_problem(&source, &e))
+        })?;
     let mut graph = Graph {
         name: raw.name.unwrap_or_else(|| {
             Path::new(file)
@@ -211,7 +212,11 @@ fn include(
     let mut graph = from_file_text(&text, &path, chain).map_err(within)?;
     let mut problems = Vec::new();
     for (param, value) in &spec.set.0 {
-        if let Err(e) = graph.set(param, value.trim().get_ron()) {
+        // a path in the value is relative to the including file's folder
+        let value = value.trim().get_ron();
+        let outer_dir = Path::new(&outer.file).parent().unwrap_or(Path::new(""));
+        let value = resolve_paths(value, &Spans::of(value), outer_dir).text;
+        if let Err(e) = graph.set(param, &value) {
             for mut p in e.problems {
                 p.file = outer.file.clone();
                 p.line = line;
@@ -224,38 +229,12 @@ fn include(
     if !problems.is_empty() {
         return Err(LoadError { problems });
     }
-    Ok(Subsystem {
-        file: Some(spec.file),
-        set: spec
-            .set
-            .0
-            .into_iter()
-            .map(|(p, v)| (p, v.trim().get_ron().to_string()))
-            .collect(),
-        graph,
-    })
-}
-
-/// `path` with `a/../` and `./` removed, as the user would write it (the
-/// file system is not asked: this is for showing and joining paths).
-fn normalize(path: &Path) -> PathBuf {
-    use std::path::Component;
-    let mut out: Vec<Component<'_>> = Vec::new();
-    for c in path.components() {
-        match c {
-            Component::CurDir => {}
-            Component::ParentDir if matches!(out.last(), Some(Component::Normal(_))) => {
-                out.pop();
-            }
-            c => out.push(c),
-        }
-    }
-    out.iter().collect()
+    Ok(Subsystem::new(graph))
 }
 
 /// The serde form of a graph file. Sections that other layers own (the
 /// figure panels, the sweep metrics) are kept as RON text for them
-/// ([`super::section`]); any other name is an unknown section.
+/// ([`crate::engine::load::section`]); any other name is an unknown section.
 #[derive(Default)]
 struct GraphFile {
     name: Option<String>,
@@ -291,7 +270,11 @@ fn all_fields() -> &'static [&'static str] {
     static ALL: std::sync::OnceLock<&'static [&'static str]> = std::sync::OnceLock::new();
     ALL.get_or_init(|| {
         let mut v: Vec<&'static str> = FIELDS.to_vec();
-        v.extend(super::section::registered_sections().iter().map(|s| s.name));
+        v.extend(
+            crate::engine::load::section::registered_sections()
+                .iter()
+                .map(|s| s.name),
+        );
         Box::leak(v.into_boxed_slice())
     })
 }

@@ -2,12 +2,12 @@
 //! layout, every block prepared for its resolved input types and its own
 //! period, the schedule and the recorded columns.
 
-use super::block::Setup;
-use super::build::{Checker, LogSpec};
-use super::error::LoadError;
-use super::schedule;
-use super::signal::Signal;
-use super::simulation::{BlockIo, Parts, Simulation};
+use crate::engine::check::checker::{Checker, LogSpec};
+use crate::engine::check::schedule;
+use crate::engine::run::simulation::{BlockIo, Parts, Simulation};
+use crate::engine::system::block::Setup;
+use crate::engine::system::signal::Signal;
+use crate::engine::text::error::LoadError;
 
 pub(crate) fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadError> {
     let g = c.graph;
@@ -47,7 +47,7 @@ pub(crate) fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadEr
         }
         let rate = flat.blocks[b].rate;
         let setup = Setup {
-            dt: period(g.dt, rate),
+            dt: crate::engine::system::block::period(g.dt, rate),
             inputs: &types,
         };
         if let Err(m) = blocks[b].prepare(&setup) {
@@ -113,10 +113,4 @@ pub(crate) fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadEr
         recorded,
         divergence_bound: g.divergence_bound,
     }))
-}
-
-/// The period of a block that runs every `rate` base cycles of `dt`: `dt`
-/// itself for rate 1 (bit for bit), else `rate * dt`.
-pub(crate) fn period(dt: f64, rate: usize) -> f64 {
-    if rate == 1 { dt } else { rate as f64 * dt }
 }

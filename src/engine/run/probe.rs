@@ -1,9 +1,9 @@
 //! [`Probe`]: drive one block alone, without a graph (bdsim style): give
 //! inputs and state, check outputs and the next state.
 
-use super::block::{Block, Cycle, Fault, Setup};
-use super::port::{Inputs, OutputPort, Outputs};
-use super::signal::Signal;
+use crate::engine::system::block::{Block, Cycle, Fault, Setup};
+use crate::engine::system::port::{Inputs, OutputPort, Outputs};
+use crate::engine::system::signal::Signal;
 
 /// A single block with its buffers, stepped by hand.
 ///

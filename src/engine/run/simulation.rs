@@ -1,12 +1,12 @@
 //! [`Simulation`]: a checked graph compiled into a flat schedule over
 //! preallocated buffers. The cycle loop does not allocate.
 
-use super::block::{Block, Cycle};
-use super::kernel::{BlockLayout, Kernel, Layout};
-use super::log::{EMPTY_LOG, Recorder, SignalLog};
-use super::port::{Inputs, Outputs};
-use super::signal::Signal;
-use std::fmt;
+use crate::engine::record::log::{EMPTY_LOG, Recorder, SignalLog};
+use crate::engine::run::fault::{RunFault, all_below, round_time};
+use crate::engine::run::kernel::{BlockLayout, Kernel, Layout};
+use crate::engine::system::block::{Block, Cycle};
+use crate::engine::system::port::{Inputs, Outputs};
+use crate::engine::system::signal::Signal;
 
 /// A block's buffers: where its inputs are read and its outputs written.
 ///
@@ -78,53 +78,6 @@ fn seen<'a, const MULTI: bool>(
     }
     *own = io.runs(base)?;
     Some(own)
-}
-
-/// Whether every value of `v` is below `limit` in absolute value (NaN is
-/// not, and with `limit = inf` neither is an infinity): the check of every
-/// output in every cycle. No branch per value: the loop vectorises (and
-/// unrolls, for a length known at compile time: [`Kernel::all_below`]).
-#[inline]
-pub fn all_below(v: &[f64], limit: f64) -> bool {
-    v.iter().fold(true, |ok, x| ok & (x.abs() < limit))
-}
-
-/// A run-time fault: which block, when, and what. The signals recorded
-/// before the faulty cycle are kept.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunFault {
-    /// Name of the block that failed.
-    pub block: String,
-    /// Its type.
-    pub block_type: &'static str,
-    /// The cycle in which it failed.
-    pub cycle: usize,
-    /// The time of that cycle (s).
-    pub time: f64,
-    /// What went wrong.
-    pub message: String,
-}
-
-impl fmt::Display for RunFault {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "run-time fault in block `{}` ({}) at cycle {} (t = {} s): {}",
-            self.block,
-            self.block_type,
-            self.cycle,
-            round_time(self.time),
-            self.message
-        )
-    }
-}
-
-impl std::error::Error for RunFault {}
-
-/// `t` rounded to 1e-9 s, so that `k*dt` prints as `0.071`, not
-/// `0.07100000000000001`.
-pub fn round_time(t: f64) -> f64 {
-    (t * 1e9).round() / 1e9
 }
 
 /// The summary of a run of `cycles` cycles of `dt` that took `wall`
@@ -271,12 +224,6 @@ impl Simulation {
         self.recording = on;
     }
 
-    /// Stops runs with a fault when an output's absolute value reaches
-    /// `bound` (`None`: only non-finite values stop a run).
-    pub fn set_divergence_bound(&mut self, bound: Option<f64>) {
-        self.limit = bound.unwrap_or(f64::INFINITY);
-    }
-
     /// The recorded signals, when they are kept in memory (the default);
     /// an empty log when another [`Recorder`] is installed.
     pub fn log(&self) -> &SignalLog {
@@ -294,7 +241,7 @@ impl Simulation {
     }
 
     /// Records through `recorder` from now on (e.g. a
-    /// [`StreamLog`](super::StreamLog)); returns the previous one.
+    /// [`StreamLog`](crate::engine::record::stream::StreamLog)); returns the previous one.
     pub fn set_recorder(&mut self, recorder: Box<dyn Recorder>) -> Box<dyn Recorder> {
         std::mem::replace(&mut self.log, recorder)
     }

@@ -57,10 +57,20 @@ impl Spans {
             text,
             me: 0,
         };
-        let _ = super::file::ron_options().from_str_seed(text, walk);
+        let _ = crate::engine::text::ron::ron_options().from_str_seed(text, walk);
         Spans {
             parts: parts.into_inner(),
         }
+    }
+
+    /// How many parts there are (the root included).
+    pub fn len(&self) -> usize {
+        self.parts.len()
+    }
+
+    /// Whether there is no part at all (not even the root).
+    pub fn is_empty(&self) -> bool {
+        self.parts.is_empty()
     }
 
     /// The part with index `i` (0 is the root).
@@ -376,7 +386,7 @@ fn range_in(text: &str, raw: &RawValue) -> Range<usize> {
 /// stepping through one-entry maps (type tags) transparently. On failure:
 /// the path segment not found and the names available there.
 pub fn value_span(text: &str, path: &str) -> Result<Range<usize>, (String, Vec<String>)> {
-    let options = super::file::ron_options();
+    let options = crate::engine::text::ron::ron_options();
     let mut span = 0..text.len();
     for seg in path.split('.') {
         loop {
@@ -407,7 +417,7 @@ pub fn value_span(text: &str, path: &str) -> Result<Range<usize>, (String, Vec<S
 /// the parser's message when `text` is not one.
 #[cfg_attr(not(feature = "sweep"), allow(dead_code))]
 pub fn list_items(text: &str) -> Result<Vec<String>, String> {
-    let options = super::file::ron_options();
+    let options = crate::engine::text::ron::ron_options();
     match options.from_str::<Level<'_>>(text) {
         Ok(Level::Elements(items)) if text.trim_start().starts_with('[') => Ok(items
             .into_iter()

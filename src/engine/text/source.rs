@@ -1,8 +1,8 @@
 //! Positions in a graph file: the line of a block, a parameter or a wire, so
 //! that problems found after parsing still point into the file.
 
-use super::error::Problem;
-use super::spans::Spans;
+use crate::engine::text::error::Problem;
+use crate::engine::text::spans::Spans;
 use std::sync::{Arc, OnceLock};
 
 /// The text of a graph file and its name, for locating problems.

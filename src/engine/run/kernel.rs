@@ -1,5 +1,5 @@
 //! [`Kernel`]: a graph's block calls compiled into straight code, run by
-//! [`Simulation::step_kernel`](super::Simulation::step_kernel), and the
+//! [`Simulation::step_kernel`](crate::engine::run::simulation::Simulation::step_kernel), and the
 //! [`Layout`] it is compiled for.
 //!
 //! The engine calls a graph's blocks through `Box<dyn Block>` in a loop
@@ -11,7 +11,8 @@
 //! computes, bit for bit, as long as it is made for the simulation's
 //! [`Layout`].
 
-use super::block::{Cycle, Fault};
+use crate::engine::system::block::{Cycle, Fault};
+use crate::engine::system::structure::StructureSource;
 
 /// A fault raised by a block called from a [`Kernel`].
 #[derive(Debug, Clone, PartialEq)]
@@ -41,12 +42,12 @@ pub trait Kernel {
     fn reset(&mut self);
 
     /// Whether every signal is below `limit` in absolute value: the check
-    /// of every output after the output phase, [`all_below`](super::all_below)
+    /// of every output after the output phase, [`all_below`](crate::engine::run::fault::all_below)
     /// (a generated kernel calls it on its buffer of known length, so that
     /// the loop unrolls).
     #[inline]
     fn all_below(&self, signals: &[f64], limit: f64) -> bool {
-        super::all_below(signals, limit)
+        crate::engine::run::fault::all_below(signals, limit)
     }
 }
 
@@ -83,53 +84,9 @@ pub struct BlockLayout {
     /// of its own, copied into the signal buffer after the call).
     pub reads_own: bool,
     /// The generic arguments of its type in a compiled graph
-    /// ([`Block::type_args`](super::Block::type_args)).
+    /// ([`Block::type_args`](crate::engine::system::block::Block::type_args)).
     pub type_args: Option<String>,
     /// Its structural parameters, which a compiled graph fixes
-    /// ([`Block::structure_source`](super::Block::structure_source)).
+    /// ([`Block::structure_source`](crate::engine::system::block::Block::structure_source)).
     pub structure: Option<StructureSource>,
-}
-
-/// A block's structural parameters as Rust source, for a compiled graph
-/// ([`Block::structure_source`](super::Block::structure_source)): the type
-/// that holds them and its value.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct StructureSource {
-    /// The type's path: `"fpiac::blocks::PlantStructure<'static>"`.
-    pub type_path: String,
-    /// Its value, a constant expression of that type.
-    pub value: String,
-}
-
-/// A block's structural parameters `T`, fixed at compile time or read at
-/// run time. A block generic over `S: Structure<T>` reads them through
-/// `S::FIXED`: the engine's blocks have `S = `[`RunTime`] (`None`: the
-/// block's own run-time parameters), and a compiled graph fixes them in a
-/// type it generates (`Some(value)`), so that the loops over index sets have
-/// known lengths and indices and the branches on the method are decided by
-/// the compiler. Like a model's type and a port's size, and unlike a
-/// parameter's value, they are part of the structure a compiled graph is
-/// made for (Simulink's inlined parameters): changing them (`--set`)
-/// needs a new compile, which [`crate::codegen::check_layout`] says.
-pub trait Structure<T: Copy + 'static> {
-    /// The fixed structure, or `None` to read the block's parameters.
-    const FIXED: Option<T>;
-}
-
-/// The engine's [`Structure`]: nothing fixed, every structural parameter
-/// read from the block at run time.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct RunTime;
-
-impl<T: Copy + 'static> Structure<T> for RunTime {
-    const FIXED: Option<T> = None;
-}
-
-/// A block type with its sizes (and model) fixed at compile time, made from
-/// the prepared run-time block `B` the engine holds (the same block type
-/// with run-time sizes): the same parameters, state and workspace, checked
-/// to have the sizes of `Self`. A compiled graph makes its blocks so.
-pub trait FromPrepared<B>: Sized {
-    /// `block` with its sizes fixed; an error names the size that differs.
-    fn from_prepared(block: B) -> Result<Self, String>;
 }

@@ -1,83 +1,16 @@
 //! Checking a [`Graph`] and compiling it into a [`Simulation`]: the graph
-//! is flattened ([`super::flatten`]), wires are resolved, port types
+//! is flattened ([`crate::engine::check::flatten`]), wires are resolved, port types
 //! inferred and checked, parameters validated, algebraic loops found and the
 //! schedule fixed, all before the first cycle. Every problem is collected;
 //! nothing stops at the first.
 
-use super::block::PortProblem;
-use super::error::{LoadError, Problem, closest};
-use super::flatten::{Flat, FlatEnd};
-use super::graph::Graph;
-use super::port::{InputPort, OutputPort};
-use super::schedule;
-use super::signal::Signal;
-use super::simulation::Simulation;
-
-/// A resolved wire feeding one input.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Feed {
-    pub wire: usize,
-    pub block: usize,
-    pub port: usize,
-    pub range: Option<(usize, usize)>,
-}
-
-/// What is known about the graph while it is checked.
-pub(crate) struct Checker<'g> {
-    pub graph: &'g Graph,
-    pub flat: Flat<'g>,
-    pub types: Vec<&'static str>,
-    pub ins: Vec<Vec<InputPort>>,
-    pub outs: Vec<Vec<OutputPort>>,
-    pub feeds: Vec<Vec<Option<Feed>>>,
-    problems: Vec<Problem>,
-    /// Blocks with invalid parameters: their ports are not asked for (a
-    /// `Mux` of 10^12 inputs must not allocate them) and wires to them are
-    /// not checked.
-    broken: Vec<bool>,
-    /// Inputs fed by a wire from a broken block: connected, type unknown.
-    fed_by_broken: Vec<Vec<bool>>,
-}
-
-impl Checker<'_> {
-    pub fn label(&self, b: usize) -> String {
-        format!("block `{}` ({})", self.flat.blocks[b].path, self.types[b])
-    }
-
-    pub fn name(&self, b: usize) -> &str {
-        &self.flat.blocks[b].path
-    }
-
-    fn block_problem(&mut self, b: usize, message: String) {
-        let p = self.flat.block_problem(b, message);
-        self.problems.push(p);
-    }
-
-    fn port_list(ports: impl Iterator<Item = String>) -> String {
-        let v: Vec<String> = ports.collect();
-        if v.is_empty() {
-            "none".to_string()
-        } else {
-            v.join(", ")
-        }
-    }
-
-    pub fn input_type(&self, b: usize, p: usize) -> Option<Signal> {
-        let f = self.feeds[b][p]?;
-        let s = self.outs[f.block].get(f.port)?.signal?;
-        match f.range {
-            None => Some(s),
-            Some((a, e)) if e <= s.dim => Some(Signal::new(e - a, s.kind)),
-            Some(_) => None,
-        }
-    }
-
-    pub fn input_types(&self, b: usize) -> Vec<Option<Signal>> {
-        (0..self.ins[b].len())
-            .map(|p| self.input_type(b, p))
-            .collect()
-    }
-}
+use crate::engine::check::checker::{Checker, Feed, LogSpec};
+use crate::engine::check::flatten::{Flat, FlatEnd};
+use crate::engine::check::schedule;
+use crate::engine::run::simulation::Simulation;
+use crate::engine::system::block::PortProblem;
+use crate::engine::system::graph::Graph;
+use crate::engine::text::error::{LoadError, Problem, closest};
 
 pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
     let flat = Flat::new(graph);
@@ -131,7 +64,7 @@ pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
             problems: c.problems,
         });
     }
-    super::compile::compile(c, log)
+    crate::engine::check::compile::compile(c, log)
 }
 
 /// The problem of an algebraic loop, given as the feeds `(block, input)`
@@ -531,9 +464,6 @@ fn check_types(c: &mut Checker<'_>, wiring_ok: bool) {
     }
 }
 
-/// The recorded signals: `(block, port, range)`.
-pub(crate) type LogSpec = Vec<(usize, usize, Option<(usize, usize)>)>;
-
 fn resolve_log(c: &mut Checker<'_>) -> LogSpec {
     let mut spec = Vec::new();
     let Some(list) = c.flat.log.as_ref() else {
@@ -589,7 +519,7 @@ fn resolve_log(c: &mut Checker<'_>) -> LogSpec {
                 line,
                 format!(
                     "log: `{s}` selects beyond the {} of the signal",
-                    super::error::count(sig.dim, "component")
+                    crate::engine::text::error::count(sig.dim, "component")
                 ),
             ));
             continue;

@@ -3,8 +3,8 @@
 //! The semantics every block obeys are in the documentation of
 //! [`crate::engine`].
 
-use super::port::{InputPort, Inputs, OutputPort, Outputs};
-use super::signal::Signal;
+use crate::engine::system::port::{InputPort, Inputs, OutputPort, Outputs};
+use crate::engine::system::signal::Signal;
 use std::fmt;
 
 /// Where the simulation is: the cycle index, its time and the cycle length.
@@ -39,7 +39,7 @@ impl Cycle {
             Some(Cycle {
                 k: self.k / rate,
                 t: self.t,
-                dt: super::compile::period(self.dt, rate),
+                dt: period(self.dt, rate),
             })
         } else {
             None
@@ -162,7 +162,7 @@ pub trait Block: BlockClone + fmt::Debug + Send + Sync {
     /// (`fpiac::codegen`): `"<fpiac::dims::Const<2>, fpiac::dims::Const<4>>"`
     /// ([`dims::fixed`](crate::dims::fixed)).
     /// A compiled graph then holds the block as `Type<args>`, made from
-    /// this one by [`FromPrepared`](super::FromPrepared). `None`, the
+    /// this one by [`FromPrepared`](crate::engine::system::structure::FromPrepared). `None`, the
     /// default, for a type that is not generic (it is held as it is).
     /// Asked once, when a graph is compiled.
     fn type_args(&self) -> Option<String> {
@@ -174,11 +174,11 @@ pub trait Block: BlockClone + fmt::Debug + Send + Sync {
     /// set their values (index sets, the integration method), and what its
     /// `prepare` derived from them. A compiled graph fixes them in a type
     /// of its own, the last generic argument of the block's type
-    /// ([`Structure`](super::Structure)), and refuses to start when the
+    /// ([`Structure`](crate::engine::system::structure::Structure)), and refuses to start when the
     /// graph's differ. `None`, the default: none (every parameter stays a
     /// run-time value). Asked once, when a graph is compiled and when a
     /// compiled graph starts.
-    fn structure_source(&self) -> Option<super::StructureSource> {
+    fn structure_source(&self) -> Option<crate::engine::system::structure::StructureSource> {
         None
     }
 }
@@ -204,7 +204,7 @@ impl PortProblem {
 
 /// Cloning of boxed blocks (sweeps and resets of a graph need copies), and
 /// recovering a boxed block's concrete type (a compiled schedule holds its
-/// blocks by type, see [`Kernel`](super::Kernel)).
+/// blocks by type, see [`Kernel`](crate::engine::run::kernel::Kernel)).
 pub trait BlockClone {
     /// A boxed copy of this block.
     fn clone_box(&self) -> Box<dyn Block>;
@@ -339,4 +339,10 @@ macro_rules! register_block {
             }
         }
     };
+}
+
+/// The period of a block that runs every `rate` base cycles of `dt`: `dt`
+/// itself for rate 1 (bit for bit), else `rate * dt`.
+pub(crate) fn period(dt: f64, rate: usize) -> f64 {
+    if rate == 1 { dt } else { rate as f64 * dt }
 }

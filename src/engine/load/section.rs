@@ -1,12 +1,12 @@
 //! Sections of a graph file that belong to other layers: the engine accepts
 //! the names registered here and keeps their RON text
-//! ([`Graph::section`](super::Graph::section)); the layer that registered a
+//! ([`Graph::section`](crate::engine::system::graph::Graph::section)); the layer that registered a
 //! section parses it ([`parse_section`]). So the engine knows no figure
 //! panel and no sweep metric, and a misspelt section is still an error that
 //! lists every known name.
 
-use super::error::LoadError;
-use super::graph::Graph;
+use crate::engine::system::graph::Graph;
+use crate::engine::text::error::LoadError;
 use serde::de::DeserializeOwned;
 
 /// A top-level section of graph files owned by another layer.
@@ -45,7 +45,7 @@ pub fn parse_section<T: DeserializeOwned>(
     let Some(text) = graph.section(name) else {
         return Ok(None);
     };
-    super::file::ron_options()
+    crate::engine::text::ron::ron_options()
         .from_str::<T>(text)
         .map(Some)
         .map_err(|e| {

@@ -8,10 +8,10 @@
 //! RON text. (Not a `ron::Value` tree: `Value` forgets the names of unit
 //! enum variants such as `kind: Position`.)
 
-use super::block::Block;
-use super::error::{LoadError, Problem, closest};
-use super::graph::{Graph, Node};
-use super::tree::{self, from_node, to_node};
+use crate::engine::load::tree::{self, from_node, to_node};
+use crate::engine::system::block::Block;
+use crate::engine::system::graph::{Graph, Node};
+use crate::engine::text::error::{LoadError, Problem, closest};
 use serde::de::DeserializeSeed as _;
 
 impl Graph {
@@ -169,7 +169,7 @@ impl Graph {
         // list, ...): patch the block's RON text instead
         let mut text = ron::to_string(&*target)
             .map_err(|e| err(format!("cannot serialise the block: {e}")))?;
-        let span = super::spans::value_span(&text, param).map_err(no_param)?;
+        let span = crate::engine::text::spans::value_span(&text, param).map_err(no_param)?;
         let (a, b) = (span.start, span.end);
         let old = text[a..b].to_string();
         if let Ok(old_value) = ron::from_str::<ron::Value>(&old) {
@@ -181,8 +181,7 @@ impl Graph {
             }
         }
         text.replace_range(a..b, value);
-        let options = ron::Options::default()
-            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+        let options = crate::engine::text::ron::ron_options();
         let block: Box<dyn Block> = ron::Deserializer::from_str_with_options(&text, &options)
             .map_err(|e| err(format!("the value is not valid RON: {e}")))
             .and_then(|mut de| {

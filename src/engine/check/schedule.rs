@@ -1,14 +1,14 @@
 //! Ordering the blocks of a cycle and finding algebraic loops.
 //!
-//! A block's [`output`](super::Block::output) computes all its outputs at
+//! A block's [`output`](crate::engine::system::block::Block::output) computes all its outputs at
 //! once, so a block with at least one feedthrough output is scheduled after
 //! every block that feeds it: all its inputs are same-cycle dependencies,
 //! even those that only its state outputs would need. Edges into blocks
 //! without feedthrough outputs (a `Delay`, a `Plant`) carry no same-cycle
 //! dependency: they break loops.
 
-use super::build::Feed;
-use super::port::OutputPort;
+use crate::engine::check::checker::Feed;
+use crate::engine::system::port::OutputPort;
 use petgraph::algo::tarjan_scc;
 use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::EdgeRef;

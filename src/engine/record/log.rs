@@ -1,15 +1,15 @@
 //! Recording the signals of a run: the [`Recorder`] interface, the
 //! in-memory [`SignalLog`] (tests, examples, sweeps) and the CSV form of
-//! both (docs/SPECIFICATION.md §8). [`StreamLog`](super::StreamLog) writes the same CSV to
+//! both (docs/SPECIFICATION.md §8). [`StreamLog`](crate::engine::record::stream::StreamLog) writes the same CSV to
 //! disk as the run goes.
 
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::Path;
 
-/// Where a [`Simulation`](super::Simulation) puts the recorded row of each
+/// Where a [`Simulation`](crate::engine::run::simulation::Simulation) puts the recorded row of each
 /// cycle: in memory ([`SignalLog`], the default) or streamed to a CSV file
-/// ([`StreamLog`](super::StreamLog)).
+/// ([`StreamLog`](crate::engine::record::stream::StreamLog)).
 ///
 /// `record` is called once per cycle in the cycle loop and must not
 /// allocate in steady state.
@@ -19,7 +19,7 @@ pub trait Recorder: std::fmt::Debug + Send {
     /// Records one cycle: time `t` and the `ranges` of the signal buffer
     /// `signals`, in order.
     fn record(&mut self, t: f64, signals: &[f64], ranges: &[(usize, usize)]);
-    /// Forgets every row (a [`Simulation::reset`](super::Simulation::reset)).
+    /// Forgets every row (a [`Simulation::reset`](crate::engine::run::simulation::Simulation::reset)).
     fn clear(&mut self);
     /// Number of rows recorded.
     fn rows(&self) -> usize;

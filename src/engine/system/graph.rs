@@ -1,10 +1,9 @@
 //! [`Graph`]: a controller as named blocks, subsystems and wires, loaded
 //! from a RON file or built in code. [`Graph::build`] flattens its
-//! subsystems, checks it and compiles a [`Simulation`](super::Simulation).
+//! subsystems, checks it and compiles a [`Simulation`](crate::engine::run::simulation::Simulation).
 
-use super::block::Block;
-use super::source::Source;
-use super::subsystem::Subsystem;
+use crate::engine::system::block::Block;
+use crate::engine::text::source::Source;
 
 /// What a name in a graph's `blocks` stands for: a block, or a subsystem
 /// (another graph used as a block, flattened when the graph is built).
@@ -239,5 +238,49 @@ impl Graph {
         } else {
             0
         }
+    }
+}
+
+/// [`Subsystem`]: a graph used as a block of another graph (Drake's
+/// Diagram as a System; Simulink's subsystem).
+///
+/// A graph file declares its interface at its top level,
+///
+/// ```ron
+/// inputs: {"q": ["filter.u"], "qdd": ["response.qdd"]},  // outer input -> the inner inputs it feeds
+/// outputs: {"u": "deformation.deformed"},                 // outer output -> the inner output
+/// ```
+///
+/// and another graph uses it as a block:
+/// `"controller": {"Subsystem": (file: "controllers/fpiac_affine.ron", set: {"desired.a": 5.0})}`.
+/// The path is relative to the including file; `set` overrides inner
+/// parameters of this instance, with the paths and values of `--set`. In a
+/// file used as a subsystem `name`, `dt` and `duration` are optional and
+/// ignored: the including graph's apply, as do its `log`, `plots`,
+/// `metrics` and `divergence_bound` (the inner ones are ignored). Inner
+/// `rates` apply, multiplied by the subsystem's own rate.
+///
+/// When the graph is built, subsystems are flattened: every inner block
+/// becomes a block of the outer graph named by its dotted path
+/// (`controller.deformation`), and every wire to or from an interface
+/// port becomes wires between the inner blocks. A graph with subsystems
+/// therefore runs exactly as fast as the same graph written flat, and its
+/// ports take their types, and its outputs their direct feedthrough, from
+/// the inner blocks: a loop through a subsystem is accepted exactly when the
+/// flat graph with the same wiring would be. Wires may read any inner
+/// output by its dotted path; inner inputs are fed only through the
+/// interface. Subsystems nest to any depth; a file that includes itself,
+/// directly or not, is an error.
+#[derive(Debug, Clone)]
+pub struct Subsystem {
+    /// The inner graph, with the overrides of this instance (`set`)
+    /// applied.
+    pub graph: Graph,
+}
+
+impl Subsystem {
+    /// A subsystem of `graph`.
+    pub fn new(graph: Graph) -> Self {
+        Subsystem { graph }
     }
 }

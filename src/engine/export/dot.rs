@@ -9,10 +9,10 @@
 //! path reads downwards, and loops close back up at the side without
 //! dragging blocks across the picture. Wires from state outputs are dashed.
 
-use super::flatten::{Flat, FlatBlock};
-use super::graph::Graph;
-use super::port::OutputPort;
-use super::signal::Signal;
+use crate::engine::check::flatten::{Flat, FlatBlock};
+use crate::engine::system::graph::Graph;
+use crate::engine::system::port::OutputPort;
+use crate::engine::system::signal::Signal;
 use std::fmt::Write as _;
 
 fn escape(s: &str) -> String {

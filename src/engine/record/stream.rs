@@ -10,8 +10,8 @@
 //! [`Recorder::finish`] sends the rest, waits for the helper, syncs the file
 //! and renames it to its final name.
 
-use super::log::{Recorder, SignalLog, csv_header, csv_row};
-use super::row_writer::RowWriter;
+use crate::engine::record::log::{Recorder, SignalLog, csv_header, csv_row};
+use crate::engine::record::row_writer::RowWriter;
 use std::fs::File;
 use std::io::Seek as _;
 use std::path::{Path, PathBuf};
@@ -93,11 +93,6 @@ impl StreamLog {
     /// The final path of the file.
     pub fn path(&self) -> &Path {
         &self.path
-    }
-
-    /// The path of the file until it is finished.
-    pub fn partial(&self) -> &Path {
-        &self.partial
     }
 
     /// Rows already sent to the file's writer (the others are in the buffer).

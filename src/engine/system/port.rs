@@ -1,6 +1,6 @@
 //! Port declarations and the per-cycle views of a block's inputs and outputs.
 
-use super::signal::{Kind, Signal};
+use crate::engine::system::signal::{Kind, Signal};
 
 /// An input port as a block declares it.
 ///

@@ -1,8 +1,8 @@
 //! Turning RON parse and deserialisation errors into [`Problem`]s with the
 //! file, line, column, the offending line and a hint.
 
-use super::error::{Problem, closest};
-use super::source::Source;
+use crate::engine::text::error::{Problem, closest};
+use crate::engine::text::source::Source;
 use ron::error::{Error as RonError, SpannedError};
 
 /// The problem for a RON error of `source`, by the error's kind (ron's
@@ -31,7 +31,7 @@ fn syntax_problem_of(source: &Source, err: &SpannedError, code: RonError) -> Pro
             // a parameter of the block itself, or of a value inside it (a
             // model: `fpiac models` lists those)
             let of_block = block.as_ref().is_some_and(|(_, ty)| {
-                super::block::registered_blocks()
+                crate::engine::system::block::registered_blocks()
                     .iter()
                     .any(|b| b.name == ty.as_str() && b.params.iter().any(|p| p.name == *field))
             });
@@ -193,7 +193,7 @@ fn missing_field(text: &str) -> Option<String> {
 
 /// The type names of the registered blocks.
 fn registered_block_names() -> Vec<&'static str> {
-    super::block::registered_blocks()
+    crate::engine::system::block::registered_blocks()
         .iter()
         .map(|b| b.name)
         .collect()

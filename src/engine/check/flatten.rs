@@ -6,11 +6,11 @@
 //! checked on the flat form, so a graph with subsystems obeys exactly the
 //! rules of the same graph written flat.
 
-use super::block::Block;
-use super::endpoint;
-use super::error::{Problem, closest};
-use super::graph::{Graph, Node, Wire};
-use super::source::Source;
+use crate::engine::system::block::Block;
+use crate::engine::system::endpoint;
+use crate::engine::system::graph::{Graph, Node, Wire};
+use crate::engine::text::error::{Problem, closest};
+use crate::engine::text::source::Source;
 
 /// One level of the hierarchy: the top graph or one subsystem instance.
 pub(crate) struct Level<'g> {
@@ -334,7 +334,7 @@ impl<'g> Flat<'g> {
                         return Err((
                             format!(
                                 "the selection goes beyond the {} of `{}{first}.{port}`",
-                                super::error::count(b - a, "component"),
+                                crate::engine::text::error::count(b - a, "component"),
                                 level.prefix
                             ),
                             None,

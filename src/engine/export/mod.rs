@@ -1,0 +1,3 @@
+//! Exports of a graph: Graphviz.
+
+pub(crate) mod dot;

@@ -1,0 +1,10 @@
+//! The systems a graph is made of (Drake's vocabulary: a block is a system,
+//! a graph a diagram): signals and ports, the `Block` trait and its
+//! structure, endpoints, graphs and subsystems.
+
+pub(crate) mod block;
+pub(crate) mod endpoint;
+pub(crate) mod graph;
+pub(crate) mod port;
+pub(crate) mod signal;
+pub(crate) mod structure;
