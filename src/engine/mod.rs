@@ -117,7 +117,8 @@ pub use system::block::{
     registered_blocks,
 };
 pub use system::graph::{Graph, NamedBlock, Node, Subsystem, Wire};
-pub use system::port::{InputPort, Inputs, OutputPort, Outputs};
+pub use system::io::{Inputs, Outputs};
+pub use system::port::{InputPort, OutputPort};
 pub use system::signal::{Kind, Signal};
 pub use system::structure::{FromPrepared, RunTime, Structure, StructureSource};
 pub use text::error::{LoadError, Problem, closest, count};

@@ -108,3 +108,76 @@ fn a_loop_through_a_state_output_of_a_block_with_feedthrough_says_why_it_is_refu
         "{e}"
     );
 }
+
+/// A user's block with an input `u` read only in `update` (added to its
+/// state `sum`) and a feedthrough output `y = v + sum` of its input `v`.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Accumulate {
+    #[serde(skip)]
+    sum: f64,
+}
+
+#[typetag::serde]
+impl Block for Accumulate {
+    fn inputs(&self) -> Vec<InputPort> {
+        vec![InputPort::any("u").update_only(), InputPort::any("v")]
+    }
+    fn outputs(&self, _: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem> {
+        let s = Some(Signal::new(1, fpiac::engine::Kind::Scalar));
+        Ok(vec![OutputPort::feedthrough("y", s)])
+    }
+    fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
+        Ok(())
+    }
+    fn reset(&mut self) {
+        self.sum = 0.0;
+    }
+    fn output(&mut self, _: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        y.get_mut(0)[0] = u.get(1)[0] + self.sum;
+        Ok(())
+    }
+    fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        self.sum += u.get(0)[0];
+        Ok(())
+    }
+}
+
+/// Feedthrough per input: a loop through an input that only `update`
+/// reads is accepted (and runs with the value of the same cycle), while
+/// the same loop through a direct input is an algebraic loop.
+#[test]
+fn a_loop_through_an_update_only_input_is_accepted_and_through_a_direct_one_refused() {
+    let graph = |into: &str| {
+        let mut g = Graph::new("acc", 0.1, 0.5);
+        g.add("one", fpiac::blocks::Constant::new(vec![1.0]))
+            .add("acc", Accumulate::default())
+            .add("gain", fpiac::blocks::Gain::new(0.5))
+            .connect("acc.y", "gain.u")
+            .connect("gain.y", into);
+        if into == "acc.u" {
+            g.connect("one.q", "acc.v");
+        } else {
+            g.connect("one.q", "acc.u");
+        }
+        g
+    };
+    let mut sim = graph("acc.u").build().unwrap();
+    // acc computes its output before gain reads it, and its update takes
+    // gain's output of the same cycle: y(k) = 1 + sum(k), sum(k+1) = sum(k) + y(k)/2
+    assert_eq!(sim.schedule(), ["one", "acc", "gain"]);
+    sim.run().unwrap();
+    let y = sim.log().column("acc.y[0]").unwrap().to_vec();
+    let (mut sum, mut expected) = (0.0, Vec::new());
+    for _ in 0..5 {
+        let yk = 1.0 + sum;
+        expected.push(yk);
+        sum += 0.5 * yk;
+    }
+    assert_eq!(y, expected);
+    let e = graph("acc.v").build().unwrap_err().to_string();
+    assert!(
+        e.contains("algebraic loop: acc.y -> gain.u, gain.y -> acc.v (every output on this loop is direct feedthrough)"),
+        "{e}"
+    );
+}

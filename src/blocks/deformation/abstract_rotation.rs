@@ -347,7 +347,6 @@ impl Block for AbstractRotation {
     fn type_args(&self) -> Option<String> {
         Some(format!("<{}>", dims::fixed(self.dim)))
     }
-    fn reset(&mut self) {}
     fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         (self.kernel.0)(self, c, u, y)
     }

@@ -3,8 +3,7 @@
 use super::common::{self, ANGLE, DEFORMED, DESIRED, PREVIOUS, RESPONSE};
 use crate::blocks::check_finite;
 use crate::engine::{
-    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Setup,
-    Signal,
+    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Signal,
 };
 use serde::{Deserialize, Serialize};
 
@@ -65,10 +64,6 @@ impl Block for LinearIteration {
         check_finite("alpha", self.alpha, &mut p);
         p
     }
-    fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
-        Ok(())
-    }
-    fn reset(&mut self) {}
     fn has_state(&self) -> bool {
         false
     }

@@ -4,8 +4,7 @@
 use super::common::{self, ANGLE, DEFORMED, DESIRED, PREVIOUS, RESPONSE};
 use crate::blocks::check_finite;
 use crate::engine::{
-    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Setup,
-    Signal,
+    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Signal,
 };
 use serde::{Deserialize, Serialize};
 
@@ -86,10 +85,6 @@ impl Block for Rfpt {
         check_finite("a_c", self.a_c, &mut p);
         p
     }
-    fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
-        Ok(())
-    }
-    fn reset(&mut self) {}
     fn has_state(&self) -> bool {
         false
     }

@@ -47,6 +47,7 @@ impl Block for Delay {
             name: "u".into(),
             dim: Some(self.initial.len()),
             kind: self.kind,
+            feedthrough: Some(false),
         }]
     }
     fn outputs(&self, inputs: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem> {

@@ -2,8 +2,7 @@
 
 use crate::blocks::check_finite;
 use crate::engine::{
-    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Setup,
-    Signal,
+    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Signal,
 };
 use serde::{Deserialize, Serialize};
 
@@ -39,10 +38,6 @@ impl Block for Gain {
         check_finite("k", self.k, &mut p);
         p
     }
-    fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
-        Ok(())
-    }
-    fn reset(&mut self) {}
     fn has_state(&self) -> bool {
         false
     }

@@ -1,8 +1,7 @@
 //! `Mux`: concatenation of several inputs.
 
 use crate::engine::{
-    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Setup,
-    Signal,
+    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Signal,
 };
 use serde::{Deserialize, Serialize};
 
@@ -65,10 +64,6 @@ impl Block for Mux {
             Vec::new()
         }
     }
-    fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
-        Ok(())
-    }
-    fn reset(&mut self) {}
     fn has_state(&self) -> bool {
         false
     }

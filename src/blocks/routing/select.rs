@@ -1,8 +1,7 @@
 //! `Select`: picking components.
 
 use crate::engine::{
-    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Setup,
-    Signal,
+    Block, Cycle, Fault, InputPort, Inputs, OutputPort, Outputs, ParamProblem, PortProblem, Signal,
 };
 use serde::{Deserialize, Serialize};
 
@@ -58,10 +57,6 @@ impl Block for Select {
             Vec::new()
         }
     }
-    fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
-        Ok(())
-    }
-    fn reset(&mut self) {}
     fn has_state(&self) -> bool {
         false
     }

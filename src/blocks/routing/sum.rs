@@ -90,7 +90,6 @@ impl Block for Sum {
         let n = self.signs.len();
         Some(format!("<{}, {}>", dims::fixed(n), dims::fixed(self.dim)))
     }
-    fn reset(&mut self) {}
     #[inline]
     fn output(&mut self, c: &Cycle, u: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
         Self::output(self, c, u, y)

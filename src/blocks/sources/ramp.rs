@@ -4,7 +4,7 @@ use super::{trajectory_outputs, write_jet};
 use crate::blocks::check_vector;
 use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
-    Setup, Signal,
+    Signal,
 };
 use serde::{Deserialize, Serialize};
 
@@ -68,10 +68,6 @@ impl Block for Ramp {
         }
         p
     }
-    fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
-        Ok(())
-    }
-    fn reset(&mut self) {}
     fn has_state(&self) -> bool {
         false
     }

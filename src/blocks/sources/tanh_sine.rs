@@ -160,7 +160,6 @@ impl Block for TanhSine {
         self.derived = self.derived();
         Ok(())
     }
-    fn reset(&mut self) {}
     fn has_state(&self) -> bool {
         false
     }

@@ -54,7 +54,7 @@ pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
     let wiring_ok = resolve_wires(&mut c);
     infer_types(&mut c);
     check_types(&mut c, wiring_ok);
-    for lp in schedule::algebraic_loops(&c.outs, &c.feeds) {
+    for lp in schedule::algebraic_loops(&c.ins, &c.outs, &c.feeds) {
         let problem = loop_problem(&c, &lp);
         c.problems.push(problem);
     }

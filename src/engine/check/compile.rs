@@ -64,7 +64,7 @@ pub(crate) fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadEr
     if !problems.is_empty() {
         return Err(LoadError { problems });
     }
-    let order = schedule::order(n, &c.outs, &c.feeds);
+    let order = schedule::order(n, &c.ins, &c.outs, &c.feeds);
     let mut columns = Vec::new();
     let mut recorded = Vec::new();
     for (b, p, range) in log {

@@ -1,38 +1,40 @@
 //! Ordering the blocks of a cycle and finding algebraic loops.
 //!
-//! A block's [`output`](crate::engine::system::block::Block::output) computes all its outputs at
-//! once, so a block with at least one feedthrough output is scheduled after
-//! every block that feeds it: all its inputs are same-cycle dependencies,
-//! even those that only its state outputs would need. Edges into blocks
-//! without feedthrough outputs (a `Delay`, a `Plant`) carry no same-cycle
-//! dependency: they break loops.
+//! Feedthrough is declared per input ([`InputPort::is_direct`]): a wire
+//! into an input that the block's `output` reads is a same-cycle
+//! dependency, and the block is scheduled after the block that feeds it.
+//! By default an input is direct when any of the block's outputs is
+//! feedthrough (a block's [`output`](crate::engine::system::block::Block::output)
+//! computes all its outputs at once); an input declared
+//! [`update_only`](InputPort::update_only), and every input of a block
+//! without feedthrough outputs (a `Delay`, a `Plant`), carries no same-cycle
+//! dependency: the wire into it breaks a loop.
 
 use crate::engine::check::checker::Feed;
-use crate::engine::system::port::OutputPort;
+use crate::engine::system::port::{InputPort, OutputPort};
 use petgraph::algo::tarjan_scc;
 use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::EdgeRef;
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, VecDeque};
 
-fn has_feedthrough(outs: &[OutputPort]) -> bool {
-    outs.iter().any(|o| o.feedthrough)
-}
-
 /// An edge of the dependency graph: the wire, and the input it feeds
 /// (block, port).
 type Edge = (usize, usize, usize);
 
 /// The same-cycle dependency graph.
-fn dependencies(outs: &[Vec<OutputPort>], feeds: &[Vec<Option<Feed>>]) -> DiGraph<usize, Edge> {
+fn dependencies(
+    ins: &[Vec<InputPort>],
+    outs: &[Vec<OutputPort>],
+    feeds: &[Vec<Option<Feed>>],
+) -> DiGraph<usize, Edge> {
     let mut g = DiGraph::new();
     let nodes: Vec<NodeIndex> = (0..outs.len()).map(|b| g.add_node(b)).collect();
     for (b, fs) in feeds.iter().enumerate() {
-        if !has_feedthrough(&outs[b]) {
-            continue;
-        }
         for (p, f) in fs.iter().enumerate() {
-            if let Some(f) = f {
+            if let Some(f) = f
+                && ins[b].get(p).is_some_and(|i| i.is_direct(&outs[b]))
+            {
                 g.add_edge(nodes[f.block], nodes[b], (f.wire, b, p));
             }
         }
@@ -43,10 +45,11 @@ fn dependencies(outs: &[Vec<OutputPort>], feeds: &[Vec<Option<Feed>>]) -> DiGrap
 /// Every algebraic loop, each as the inputs `(block, port)` walked around
 /// it (the feed of each is the wire walked).
 pub(crate) fn algebraic_loops(
+    ins: &[Vec<InputPort>],
     outs: &[Vec<OutputPort>],
     feeds: &[Vec<Option<Feed>>],
 ) -> Vec<Vec<(usize, usize)>> {
-    let g = dependencies(outs, feeds);
+    let g = dependencies(ins, outs, feeds);
     let mut sccs: Vec<Vec<NodeIndex>> = tarjan_scc(&g)
         .into_iter()
         .filter(|scc| scc.len() > 1 || g.find_edge(scc[0], scc[0]).is_some())
@@ -97,11 +100,16 @@ pub(crate) fn algebraic_loops(
         .collect()
 }
 
-/// A cycle order: each block with feedthrough outputs after every block
-/// feeding it; ties broken by the order of the blocks in the graph, so the
+/// A cycle order: each block after every block feeding one of its direct
+/// inputs; ties broken by the order of the blocks in the graph, so the
 /// schedule is deterministic.
-pub(crate) fn order(n: usize, outs: &[Vec<OutputPort>], feeds: &[Vec<Option<Feed>>]) -> Vec<usize> {
-    let g = dependencies(outs, feeds);
+pub(crate) fn order(
+    n: usize,
+    ins: &[Vec<InputPort>],
+    outs: &[Vec<OutputPort>],
+    feeds: &[Vec<Option<Feed>>],
+) -> Vec<usize> {
+    let g = dependencies(ins, outs, feeds);
     let mut indegree: Vec<usize> = (0..n)
         .map(|b| {
             g.edges_directed(NodeIndex::new(b), petgraph::Incoming)

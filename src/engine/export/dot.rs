@@ -30,8 +30,9 @@ fn outputs(fb: &FlatBlock<'_>) -> Vec<OutputPort> {
 /// The colour of wires from state outputs (dashed).
 const STATE: &str = "#3465a4";
 
-/// The colour of wires into a block whose outputs are all state (drawn
-/// back: the loop closes there).
+/// The colour of wires into an input that is no same-cycle dependency (a
+/// plant's, a delay's, an update-only input; drawn back: the loop closes
+/// there).
 const BACK: &str = "#a40000";
 
 /// The legend: what solid, dashed and dark red edges and the edge labels
@@ -100,11 +101,16 @@ impl Graph {
             let from_port = escape(&from.port);
             for to in dests {
                 let tb = &flat.blocks[to.block];
-                // into a block whose outputs are all state (a plant, a
-                // delay): the loop closes here. Drawn from the side of the
-                // whole block (an output field's side is inside the record),
-                // named by its port, and left out of the ranking
-                let back = !outputs(tb).iter().any(|p| p.feedthrough);
+                // into an input that is no same-cycle dependency (of a
+                // plant, a delay, an update-only input): the loop closes
+                // here. Drawn from the side of the whole block (an output
+                // field's side is inside the record), named by its port,
+                // and left out of the ranking
+                let touts = outputs(tb);
+                let back = match tb.block.inputs().iter().find(|i| i.name == to.port) {
+                    Some(i) => !i.is_direct(&touts),
+                    None => !touts.iter().any(|p| p.feedthrough),
+                };
                 let (tail, label, extra) = if back {
                     (
                         format!("\"{from_path}\":e"),

@@ -2,7 +2,8 @@
 //! inputs and state, check outputs and the next state.
 
 use crate::engine::system::block::{Block, Cycle, Fault, Setup};
-use crate::engine::system::port::{Inputs, OutputPort, Outputs};
+use crate::engine::system::io::{Inputs, Outputs};
+use crate::engine::system::port::OutputPort;
 use crate::engine::system::signal::Signal;
 
 /// A single block with its buffers, stepped by hand.

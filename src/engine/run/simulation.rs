@@ -5,7 +5,7 @@ use crate::engine::record::log::{EMPTY_LOG, Recorder, SignalLog};
 use crate::engine::run::fault::{RunFault, all_below, round_time};
 use crate::engine::run::kernel::{BlockLayout, Kernel, Layout};
 use crate::engine::system::block::{Block, Cycle};
-use crate::engine::system::port::{Inputs, Outputs};
+use crate::engine::system::io::{Inputs, Outputs};
 use crate::engine::system::signal::Signal;
 
 /// A block's buffers: where its inputs are read and its outputs written.

@@ -3,7 +3,8 @@
 //! The semantics every block obeys are in the documentation of
 //! [`crate::engine`].
 
-use crate::engine::system::port::{InputPort, Inputs, OutputPort, Outputs};
+use crate::engine::system::io::{Inputs, Outputs};
+use crate::engine::system::port::{InputPort, OutputPort};
 use crate::engine::system::signal::Signal;
 use std::fmt;
 
@@ -106,12 +107,14 @@ pub struct Setup<'a> {
 /// takes `&mut self` so that a block can use preallocated scratch space, but
 /// it must not change the block's *state*: only `update` does.
 ///
-/// Direct feedthrough is declared per output ([`OutputPort::feedthrough`]),
-/// but `output` computes all outputs at once: a block with at least one
-/// feedthrough output is scheduled after everything that feeds *any* of its
-/// inputs. A block that has both a state output and a feedthrough output
-/// therefore cannot close a loop through its state output; split it into
-/// two blocks (the algebraic-loop error says so when it happens).
+/// Direct feedthrough is declared per input ([`InputPort::feedthrough`]): an
+/// input that `output` reads is a same-cycle dependency; one read only by
+/// `update` ([`InputPort::update_only`]) is not, and a wire into it may
+/// close a loop. By default an input is direct when any output is declared
+/// feedthrough ([`OutputPort::feedthrough`]), since `output` computes all
+/// outputs at once. A block with a state output and a feedthrough output
+/// can therefore sit in a loop through an input it reads only in `update`
+/// (the algebraic-loop error says which inputs are direct).
 #[typetag::serde]
 pub trait Block: BlockClone + fmt::Debug + Send + Sync {
     /// The input ports, in order. Called at load time only.
@@ -131,11 +134,15 @@ pub trait Block: BlockClone + fmt::Debug + Send + Sync {
 
     /// Allocates state and scratch space for the resolved input types and
     /// `dt`, then resets. Called once when the graph is built; this is where
-    /// a block may allocate.
-    fn prepare(&mut self, setup: &Setup<'_>) -> Result<(), String>;
+    /// a block may allocate. By default nothing (a block without state or
+    /// scratch space).
+    fn prepare(&mut self, _setup: &Setup<'_>) -> Result<(), String> {
+        Ok(())
+    }
 
-    /// Restores the initial state (cycle 0). Must not allocate.
-    fn reset(&mut self);
+    /// Restores the initial state (cycle 0). Must not allocate. By default
+    /// nothing (a block without state).
+    fn reset(&mut self) {}
 
     /// Computes the outputs of cycle `cycle` from the state and, for
     /// feedthrough outputs, the inputs. Must not allocate on success.

@@ -5,6 +5,7 @@
 pub(crate) mod block;
 pub(crate) mod endpoint;
 pub(crate) mod graph;
+pub(crate) mod io;
 pub(crate) mod port;
 pub(crate) mod signal;
 pub(crate) mod structure;

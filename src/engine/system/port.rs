@@ -1,4 +1,6 @@
-//! Port declarations and the per-cycle views of a block's inputs and outputs.
+//! Port declarations: what a block says its inputs and outputs are (their
+//! names, sizes, kinds and direct feedthrough). The per-cycle values are
+//! [`super::io`]'s views.
 
 use crate::engine::system::signal::{Kind, Signal};
 
@@ -14,6 +16,13 @@ pub struct InputPort {
     pub dim: Option<usize>,
     /// Required kind, or `None` for any.
     pub kind: Option<Kind>,
+    /// Whether the block's `output` reads this input in the same cycle
+    /// (direct feedthrough from this input). `None`, the default: when
+    /// any of the block's outputs is feedthrough. `Some(false)`
+    /// ([`InputPort::update_only`]): only `update` reads it, so the wire
+    /// into it is no same-cycle dependency and may close a loop, as a wire
+    /// into a `Delay` does.
+    pub feedthrough: Option<bool>,
 }
 
 impl InputPort {
@@ -23,6 +32,7 @@ impl InputPort {
             name: name.into(),
             dim: None,
             kind: None,
+            feedthrough: None,
         }
     }
 
@@ -32,6 +42,7 @@ impl InputPort {
             name: name.into(),
             dim: Some(signal.dim),
             kind: Some(signal.kind),
+            feedthrough: None,
         }
     }
 
@@ -45,6 +56,19 @@ impl InputPort {
     pub fn with_kind(mut self, kind: Kind) -> Self {
         self.kind = Some(kind);
         self
+    }
+
+    /// Read only in `update`, never in `output`: no same-cycle dependency.
+    pub fn update_only(mut self) -> Self {
+        self.feedthrough = Some(false);
+        self
+    }
+
+    /// Whether `output` reads this input in the same cycle, for a block
+    /// whose outputs are `outputs` (see [`InputPort::feedthrough`]).
+    pub fn is_direct(&self, outputs: &[OutputPort]) -> bool {
+        self.feedthrough
+            .unwrap_or_else(|| outputs.iter().any(|o| o.feedthrough))
     }
 }
 
@@ -79,122 +103,5 @@ impl OutputPort {
             signal,
             feedthrough: false,
         }
-    }
-}
-
-/// Read-only view of a block's input values in one cycle, one slice per
-/// declared input port, in declaration order.
-///
-/// The engine hands a block the signal buffer in two pieces, before and
-/// after the block's own outputs (which it is writing at the same time);
-/// every input lies in one of them.
-#[derive(Debug, Clone, Copy)]
-pub struct Inputs<'a> {
-    lo: &'a [f64],
-    hi: &'a [f64],
-    hi_start: usize,
-    ranges: &'a [(usize, usize)],
-}
-
-impl<'a> Inputs<'a> {
-    /// A view of `buf` split at `ranges` (`(start, end)` per port).
-    #[inline]
-    pub fn new(buf: &'a [f64], ranges: &'a [(usize, usize)]) -> Self {
-        Inputs {
-            lo: buf,
-            hi: &[],
-            hi_start: usize::MAX,
-            ranges,
-        }
-    }
-
-    /// A view of a buffer given in two pieces, `lo` (positions
-    /// `0..lo.len()`) and `hi` (positions from `hi_start` on), split at
-    /// `ranges`. This is how the engine hands a block its inputs while the
-    /// block writes its outputs into the gap between the pieces. Every range
-    /// must lie in one piece: [`Inputs::get`] panics on a range that
-    /// straddles the gap or runs past a piece.
-    #[inline]
-    pub fn split(
-        lo: &'a [f64],
-        hi: &'a [f64],
-        hi_start: usize,
-        ranges: &'a [(usize, usize)],
-    ) -> Self {
-        Inputs {
-            lo,
-            hi,
-            hi_start,
-            ranges,
-        }
-    }
-
-    /// The values of input port `i`.
-    #[inline]
-    pub fn get(&self, i: usize) -> &'a [f64] {
-        let (a, b) = self.ranges[i];
-        if a >= self.hi_start {
-            &self.hi[a - self.hi_start..b - self.hi_start]
-        } else {
-            &self.lo[a..b]
-        }
-    }
-
-    /// Number of input ports.
-    pub fn len(&self) -> usize {
-        self.ranges.len()
-    }
-
-    /// Whether the block has no inputs.
-    pub fn is_empty(&self) -> bool {
-        self.ranges.is_empty()
-    }
-}
-
-/// Writable view of a block's output values in one cycle, one slice per
-/// declared output port, in declaration order.
-#[derive(Debug)]
-pub struct Outputs<'a> {
-    buf: &'a mut [f64],
-    ranges: &'a [(usize, usize)],
-}
-
-impl<'a> Outputs<'a> {
-    /// A view of `buf` split at `ranges` (`(start, end)` per port).
-    #[inline]
-    pub fn new(buf: &'a mut [f64], ranges: &'a [(usize, usize)]) -> Self {
-        Outputs { buf, ranges }
-    }
-
-    /// The values of output port `i`, to be written.
-    #[inline]
-    pub fn get_mut(&mut self, i: usize) -> &mut [f64] {
-        let (a, b) = self.ranges[i];
-        &mut self.buf[a..b]
-    }
-
-    /// All output values at once, the ports one after the other in
-    /// declaration order (port `i` is `get_mut(i)`'s part).
-    #[inline]
-    pub fn all_mut(&mut self) -> &mut [f64] {
-        let end = self.ranges.last().map_or(0, |r| r.1);
-        &mut self.buf[..end]
-    }
-
-    /// The values of output port `i` as written so far.
-    #[inline]
-    pub fn get(&self, i: usize) -> &[f64] {
-        let (a, b) = self.ranges[i];
-        &self.buf[a..b]
-    }
-
-    /// Number of output ports.
-    pub fn len(&self) -> usize {
-        self.ranges.len()
-    }
-
-    /// Whether the block has no outputs.
-    pub fn is_empty(&self) -> bool {
-        self.ranges.is_empty()
     }
 }
