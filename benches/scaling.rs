@@ -62,7 +62,7 @@ fn cycles() {
     let mut rows = Vec::new();
     for d in [1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0] {
         let mut g = fig13();
-        g.duration = d;
+        g.duration = Some(d);
         let mut sim = g.build().unwrap();
         sim.set_recording(false);
         let reps = if d >= 300.0 { 3 } else { 7 };
@@ -93,7 +93,7 @@ fn cycles() {
     let mut mem = Vec::new();
     for d in [1.0, 10.0, 100.0] {
         let mut g = fig13();
-        g.duration = d;
+        g.duration = Some(d);
         let mut sim = g.build().unwrap();
         let t = run_time(&mut sim, 3);
         let width = sim.log().columns().len() + 1;
@@ -122,7 +122,7 @@ fn cycles() {
 /// K prefixed copies of the Fig. 13 graph in one graph.
 fn copies(k: usize, duration: f64) -> Graph {
     let one = fig13();
-    let mut g = Graph::new("copies", one.dt, duration);
+    let mut g = Graph::new("copies", one.dt.unwrap_or(1e-3), duration);
     for i in 0..k {
         for b in &one.blocks {
             g.blocks.push(fpiac::engine::NamedBlock {

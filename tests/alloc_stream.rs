@@ -16,7 +16,7 @@ fn the_streamed_cycle_loop_does_not_allocate() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("signals.csv");
     let mut g = Graph::load("graphs/fig13_springs_affine.ron").unwrap();
-    g.duration = 20.0; // 20,000 rows, about 11 MB: several buffer flushes
+    g.duration = Some(20.0); // 20,000 rows, about 11 MB: several buffer flushes
     let mut sim = g.build().unwrap();
     let columns = sim.recorder().columns().to_vec();
     sim.set_recorder(Box::new(StreamLog::create(&path, columns, 1).unwrap()));

@@ -13,7 +13,7 @@ fn temp_dir(name: &str) -> std::path::PathBuf {
 
 fn fig13_log(duration: f64) -> (Graph, fpiac::engine::SignalLog) {
     let mut g = Graph::load("graphs/fig13_springs_affine.ron").unwrap();
-    g.duration = duration;
+    g.duration = Some(duration);
     let mut sim = g.build().unwrap();
     sim.run().unwrap();
     (g, sim.log().clone())
@@ -42,7 +42,7 @@ fn every_figure_graph_declares_panels_with_known_signals() {
         let plots = fpiac::plot::plots_of(&g).unwrap();
         assert!(plots.len() >= 4, "{name}");
         assert!(fpiac::sweep::metrics_of(&g).unwrap().is_some(), "{name}");
-        g.duration = 0.01;
+        g.duration = Some(0.01);
         let sim = g.build().unwrap();
         for p in &plots {
             p.lines(sim.log().columns()).unwrap();

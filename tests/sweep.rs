@@ -7,7 +7,7 @@ use indicatif::ProgressBar;
 
 fn fig13(duration: f64) -> Graph {
     let mut g = Graph::load("graphs/fig13_springs_affine.ron").unwrap();
-    g.duration = duration;
+    g.duration = Some(duration);
     g
 }
 
@@ -152,7 +152,7 @@ fn rows_hold_parameters_status_and_metrics() {
 #[test]
 fn a_variable_axis_sets_several_parameters() {
     let mut g = Graph::load("graphs/fig05_corrupted_arm.ron").unwrap();
-    g.duration = 0.2;
+    g.duration = Some(0.2);
     let grid = grid(
         &["Lambda=[4.0,8.0]"],
         &[
@@ -270,4 +270,64 @@ fn the_cli_sweeps_shards_and_merges() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("bad range `1:2`"));
+}
+
+/// The rows of a sweep, which sets each point's values on one simulation
+/// per thread, are those of each point's graph built anew and run (the
+/// metrics bit for bit), for parameter axes of several blocks, one inside
+/// the model, and a value out of its range (that point is built anew and
+/// is `invalid` with its own problems).
+#[test]
+fn a_sweep_on_one_built_graph_gives_the_rows_of_each_point_built_anew() {
+    let g = fig13(1.0);
+    let grid = grid(
+        &[
+            "desired.a=5.0:9.0:3",
+            "deformation.lambda_a=[0.5, 0.9, 3.0]",
+            "plant.model.m1=[1.0, 2.0]",
+        ],
+        &[],
+    );
+    let table = sweep(&g, &grid, None, 2);
+    let signals = fpiac::sweep::metric_signals(&g).unwrap();
+    let mut statuses = std::collections::HashSet::new();
+    for (i, row) in table.rows.iter().enumerate() {
+        let mut point = grid.apply(&g, i).unwrap();
+        point.log = Some(signals.record.clone());
+        let mut sim = match point.build() {
+            Ok(sim) => sim,
+            Err(e) => {
+                // lambda_a = 3.0 is out of range: the point's own problems
+                assert_eq!(row[4], "invalid", "point {i}: {row:?}");
+                let reason: Vec<String> = e.problems.iter().map(|p| p.message.clone()).collect();
+                assert_eq!(row[7], reason.join("; "));
+                statuses.insert("invalid");
+                continue;
+            }
+        };
+        let status = match sim.run() {
+            Ok(()) => "ok",
+            Err(_) => "stopped",
+        };
+        statuses.insert(status);
+        assert_eq!(row[4], status, "point {i}: {row:?}");
+        let metrics = signals.compute(sim.log(), 0.5);
+        let expected: Vec<String> = metrics
+            .values()
+            .iter()
+            .map(|v| {
+                let mut s = String::new();
+                if let Some(v) = v {
+                    fpiac::engine::write_number(&mut s, *v);
+                }
+                s
+            })
+            .collect();
+        assert_eq!(row[row.len() - 5..], expected[..], "point {i}");
+    }
+    assert_eq!(table.rows.len(), 18);
+    assert!(
+        statuses.contains("ok") && statuses.contains("invalid"),
+        "{statuses:?}"
+    );
 }

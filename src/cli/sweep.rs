@@ -213,7 +213,7 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
         fixed.push(format!("--shard {}/{}", s.index, s.count));
     }
     let mut manifest = Manifest::start("sweep", &job.graph.graph, key.clone(), fixed);
-    manifest.dt = graph.dt;
+    manifest.dt = graph.dt.unwrap_or_default();
     manifest.cycles = shard_len(grid.len(), job.opts.shard);
     let header = header(&grid);
     let jpath = journal_path(&path);

@@ -110,6 +110,7 @@ pub use record::log::{Recorder, SignalLog, write_atomically, write_number};
 pub use record::stream::{FLUSH_BYTES, FLUSH_INTERVAL, StreamLog, partial_path};
 pub use run::fault::{RunFault, all_below, round_time};
 pub use run::kernel::{BlockLayout, Kernel, KernelFault, Layout};
+pub use run::parameters::SetError;
 pub use run::probe::Probe;
 pub use run::simulation::{Simulation, run_summary};
 pub use system::block::{

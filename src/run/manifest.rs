@@ -181,7 +181,13 @@ pub fn describe(g: &Graph, out: &mut String) {
     let _ = write!(
         out,
         "graph {} dt {:?} duration {:?} log {:?} bound {:?} rates {:?} wires {:?};",
-        g.name, g.dt, g.duration, g.log, g.divergence_bound, g.rates, g.wires
+        g.name,
+        g.dt.unwrap_or(f64::NAN),
+        g.duration.unwrap_or(f64::NAN),
+        g.log,
+        g.divergence_bound,
+        g.rates,
+        g.wires
     );
     for b in &g.blocks {
         let _ = write!(out, "block {}:", b.name);

@@ -325,12 +325,38 @@ impl Grid {
             }
         }
         for (path, template) in &self.templates {
-            let mut value = template.clone();
-            for (a, v) in self.axes.iter().zip(&point) {
-                value = value.replace(&format!("{{{}}}", a.name), v.as_ref());
-            }
-            g.set(path, &value)?;
+            g.set(path, &self.fill(template, &point))?;
         }
         Ok(g)
+    }
+
+    /// The parameters point `index` sets, in the order [`Grid::apply`]
+    /// sets them: each parameter axis with its value, then each `--set`
+    /// template with the point's values in it.
+    pub fn settings(&self, index: usize) -> Vec<(String, String)> {
+        let point = self.point(index);
+        let mut out: Vec<(String, String)> = self
+            .axes
+            .iter()
+            .zip(&point)
+            .filter(|(a, _)| a.is_parameter())
+            .map(|(a, v)| (a.name.clone(), v.to_string()))
+            .collect();
+        out.extend(
+            self.templates
+                .iter()
+                .map(|(path, t)| (path.clone(), self.fill(t, &point))),
+        );
+        out
+    }
+
+    /// `template` with each `{NAME}` of an axis replaced by its value at
+    /// `point`.
+    fn fill(&self, template: &str, point: &[Cow<'_, str>]) -> String {
+        let mut value = template.to_string();
+        for (a, v) in self.axes.iter().zip(point) {
+            value = value.replace(&format!("{{{}}}", a.name), v.as_ref());
+        }
+        value
     }
 }

@@ -1,12 +1,14 @@
-//! Running a sweep: one [`Simulation`](crate::engine::Simulation) per grid
-//! point, built when a thread takes the point, recording only the metric
+//! Running a sweep: the graph is built and checked once per thread, and
+//! each grid point sets its values on that [`Simulation`]
+//! ([`Simulation::set`]; a point whose values change the structure, or
+//! set a rate, is built from its own graph), recording only the metric
 //! signals; one row per run, sorted by grid index, so that the table does
 //! not depend on the number of threads or the order in which runs finish.
 
 use super::grid::{Grid, Shard};
 use super::metrics::{METRIC_NAMES, MetricSignals, MetricsSpec};
 use super::table::SweepTable;
-use crate::engine::{Graph, LoadError, round_time, write_number};
+use crate::engine::{Graph, LoadError, Simulation, round_time, write_number};
 use indicatif::ProgressBar;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
@@ -133,6 +135,8 @@ pub fn run_points(
             let tx = tx.clone();
             let (base, signals, next, stopped) = (&base, &signals, &next, &stopped);
             s.spawn(move || {
+                // built and checked once; each point sets its values on it
+                let mut built = base.build().ok();
                 loop {
                     if stop() {
                         stopped.store(true, Ordering::Relaxed);
@@ -146,7 +150,7 @@ pub fn run_points(
                     if skip(i) {
                         continue;
                     }
-                    match row(grid, i, base, signals, opts.settle, stop) {
+                    match row(grid, i, base, &mut built, signals, opts.settle, stop) {
                         Some(r) => {
                             if tx.send((i, r)).is_err() {
                                 break;
@@ -193,24 +197,45 @@ fn invalid(mut r: Vec<String>, e: &LoadError) -> Vec<String> {
     r
 }
 
-/// The row of one run (None: stopped by `stop`).
+/// Sets the values of point `i` on `built` (the base graph, built once):
+/// whether every one was taken ([`Simulation::set`]; not when a value is
+/// invalid, changes the structure, or is no block parameter, such as a
+/// rate: that point is then built from its graph, as before).
+fn set_point(grid: &Grid, i: usize, built: &mut Simulation) -> bool {
+    built.reset();
+    grid.settings(i)
+        .iter()
+        .all(|(path, value)| built.set(path, value).is_ok())
+}
+
+/// The row of one run (None: stopped by `stop`), on `built` when the
+/// point's values can be set on it, else on the point's graph built anew.
 fn row(
     grid: &Grid,
     i: usize,
     base: &Graph,
+    built: &mut Option<Simulation>,
     signals: &MetricSignals,
     settle: f64,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Option<Vec<String>> {
     let mut r = vec![i.to_string()];
     r.extend(grid.point(i).into_iter().map(String::from));
-    let g = match grid.apply(base, i) {
-        Ok(g) => g,
-        Err(e) => return Some(invalid(r, &e)),
-    };
-    let mut sim = match g.build() {
-        Ok(s) => s,
-        Err(e) => return Some(invalid(r, &e)),
+    let mut anew;
+    let fast = built.as_mut().is_some_and(|sim| set_point(grid, i, sim));
+    let sim = match built {
+        Some(sim) if fast => sim,
+        _ => {
+            let g = match grid.apply(base, i) {
+                Ok(g) => g,
+                Err(e) => return Some(invalid(r, &e)),
+            };
+            anew = match g.build() {
+                Ok(s) => s,
+                Err(e) => return Some(invalid(r, &e)),
+            };
+            &mut anew
+        }
     };
     let mut result = Ok(());
     while sim.cycle() < sim.cycles() {

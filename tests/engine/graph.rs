@@ -113,7 +113,7 @@ mod properties {
             ]),
         ) {
             let mut g = Graph::load(file).unwrap();
-            g.duration = 0.5;
+            g.duration = Some(0.5);
             let mut shuffled = g.clone();
             let mut order: Vec<usize> = (0..shuffled.blocks.len()).collect();
             order.sort_by_key(|&i| keys[i % keys.len()].wrapping_mul(i as u32 + 1));

@@ -131,3 +131,51 @@ fn set_through_the_tree_is_exact_for_every_block() {
     let gain = ron::to_string(&g.block("gain").unwrap()).unwrap();
     assert_eq!(gain, "{\"Gain\":(k:3.0)}");
 }
+
+/// A parameter set on a built simulation gives the signals of the graph
+/// set and built anew; a value out of range, one that changes the block's
+/// ports and an unknown path are refused, each as what it is, and leave
+/// the simulation as it was.
+#[test]
+fn a_built_simulation_takes_a_new_value_or_says_why_not() {
+    use fpiac::engine::SetError;
+    let file = "graphs/fig13_springs_affine.ron";
+    let mut g = fpiac::engine::Graph::load(file).unwrap();
+    g.duration = Some(0.5);
+    let mut sim = g.build().unwrap();
+    sim.run().unwrap();
+    sim.set("desired.a", "5.0").unwrap();
+    sim.set("plant.model.m1", "1.5").unwrap();
+    assert_eq!(sim.cycle(), 0);
+    sim.run().unwrap();
+    let mut h = g.clone();
+    h.set("desired.a", "5.0").unwrap();
+    h.set("plant.model.m1", "1.5").unwrap();
+    let mut anew = h.build().unwrap();
+    anew.run().unwrap();
+    assert!(sim.log() == anew.log(), "the same signals, bit for bit");
+    let before = sim.output("desired", "u").map(<[f64]>::to_vec);
+    match sim.set("deformation.lambda_a", "3.0") {
+        Err(SetError::Invalid(m)) => assert_eq!(
+            m,
+            "block `deformation` (AbstractRotation): parameter `lambda_a`: must be in [0, 1], got 3"
+        ),
+        other => panic!("{other:?}"),
+    }
+    match sim.set("delay.initial", "[0.0, 0.0]") {
+        Err(SetError::Structure(m)) => assert_eq!(
+            m,
+            "block `delay` (Delay): `initial` = [0.0, 0.0] changes the block's ports or state; build the graph again"
+        ),
+        other => panic!("{other:?}"),
+    }
+    match sim.set("nosuch.k", "1.0") {
+        Err(SetError::Path(e)) => assert!(
+            e.to_string()
+                .contains("no block of this simulation has the path `nosuch.k`"),
+            "{e}"
+        ),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(sim.output("desired", "u").map(<[f64]>::to_vec), before);
+}

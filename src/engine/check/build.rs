@@ -116,14 +116,16 @@ fn check_top_level(c: &mut Checker<'_>) {
     let g = c.graph;
     let src = &g.source;
     for (field, v) in [("dt", g.dt), ("duration", g.duration)] {
-        if v.is_nan() && src.field_line(field).is_none() {
+        let Some(v) = v else {
             c.problems.push(
                 src.at_line(None, format!("the graph has no `{field}`"))
                     .with_help(format!(
                         "add `{field}: ...` (a file used as a subsystem may leave it out; run on its own it needs it)"
                     )),
             );
-        } else if !(v.is_finite() && v > 0.0) {
+            continue;
+        };
+        if !(v.is_finite() && v > 0.0) {
             let line = src.field_line(field);
             c.problems.push(
                 src.at_line(

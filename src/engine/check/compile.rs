@@ -11,6 +11,8 @@ use crate::engine::text::error::LoadError;
 
 pub(crate) fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadError> {
     let g = c.graph;
+    // checked before: a graph without them does not reach this point
+    let dt = g.dt.unwrap_or(f64::NAN);
     let flat = &c.flat;
     let n = flat.blocks.len();
     // output buffer layout: each block's outputs contiguous
@@ -31,6 +33,7 @@ pub(crate) fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadEr
     }
     let mut problems = Vec::new();
     let mut io = Vec::with_capacity(n);
+    let mut input_types = Vec::with_capacity(n);
     let mut blocks: Vec<_> = flat.blocks.iter().map(|b| b.block.clone_box()).collect();
     for b in 0..n {
         let types: Vec<Signal> = c.input_types(b).into_iter().flatten().collect();
@@ -47,13 +50,14 @@ pub(crate) fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadEr
         }
         let rate = flat.blocks[b].rate;
         let setup = Setup {
-            dt: crate::engine::system::block::period(g.dt, rate),
+            dt: crate::engine::system::block::period(dt, rate),
             inputs: &types,
         };
         if let Err(m) = blocks[b].prepare(&setup) {
             problems.push(flat.block_problem(b, format!("{}: {m}", c.label(b))));
         }
         let end = out_start[b] + out_ranges[b].last().map_or(0, |r| r.1);
+        input_types.push(types);
         io.push(BlockIo::new(
             in_ranges,
             (out_start[b], end),
@@ -99,13 +103,14 @@ pub(crate) fn compile(c: Checker<'_>, log: LogSpec) -> Result<Simulation, LoadEr
         .collect();
     Ok(Simulation::new(Parts {
         name: g.name.clone(),
-        dt: g.dt,
+        dt,
         cycles: g.cycles(),
         blocks,
         names,
         types: c.types,
         ports,
         output_types,
+        input_types,
         io,
         order,
         signal_len: offset,

@@ -85,8 +85,8 @@ fn from_text(text: &str, file: &str, dir: &Path, chain: &[Including]) -> Result<
                 .file_stem()
                 .map_or_else(|| "graph".to_string(), |s| s.to_string_lossy().into_owned())
         }),
-        dt: raw.dt.unwrap_or(f64::NAN),
-        duration: raw.duration.unwrap_or(f64::NAN),
+        dt: raw.dt,
+        duration: raw.duration,
         blocks: Vec::new(),
         wires: raw
             .wires

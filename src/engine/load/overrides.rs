@@ -73,10 +73,10 @@ impl Graph {
         let mut g = Graph::load(path)?;
         g.set_all(sets)?;
         if let Some(d) = duration {
-            g.duration = d;
+            g.duration = Some(d);
         }
         if let Some(dt) = dt {
-            g.dt = dt;
+            g.dt = Some(dt);
         }
         Ok(g)
     }
@@ -122,75 +122,7 @@ impl Graph {
             }
             Node::Block(b) => b,
         };
-        let name = format!("{prefix}{name}");
-        let new_value = match ron::from_str::<ron::Value>(value) {
-            Ok(v) => v,
-            Err(e) => return Err(err(format!("the value is not valid RON: {}", e.code))),
-        };
-        let type_name = target.typetag_name();
-        let no_param = |(seg, keys): (String, Vec<String>)| {
-            let mut e = err(format!(
-                "block `{name}` ({type_name}) has no parameter `{seg}`; its parameters are: {}",
-                keys.join(", ")
-            ));
-            if let Some(c) = closest(&seg, keys.iter().map(String::as_str)) {
-                e.problems[0].help = Some(format!("did you mean `{c}`?"));
-            }
-            e
-        };
-        let bad_value = |e: ron::Error| {
-            err(format!(
-                "bad value for `{param}` of block `{name}` ({type_name}): {e}"
-            ))
-        };
-        // the block as a tree of serde values: the parameter is replaced in
-        // it and the block deserialised from it, with no text in between
-        let mut tree =
-            to_node(&*target).map_err(|e| err(format!("cannot serialise the block: {e}")))?;
-        let at = find(&mut tree, param).map_err(no_param)?;
-        if let Some(was) = node_shape(at) {
-            let now = shape(&new_value);
-            if was != now && !(was == "a number" && now == "an integer") {
-                let old = ron::to_string(&*at).unwrap_or_default();
-                return Err(err(format!(
-                    "`{param}` of block `{name}` ({type_name}) takes {was} (it is `{old}`), got {now}"
-                )));
-            }
-            if let Some(node) = convert(&new_value, at, Some(value)) {
-                *at = node;
-                let block: Box<dyn Block> =
-                    from_node(std::marker::PhantomData::<Box<dyn Block>>, tree)
-                        .map_err(bad_value)?;
-                *target = block;
-                return Ok(());
-            }
-        }
-        // a value the tree cannot take exactly (a map, a name inside a
-        // list, ...): patch the block's RON text instead
-        let mut text = ron::to_string(&*target)
-            .map_err(|e| err(format!("cannot serialise the block: {e}")))?;
-        let span = crate::engine::text::spans::value_span(&text, param).map_err(no_param)?;
-        let (a, b) = (span.start, span.end);
-        let old = text[a..b].to_string();
-        if let Ok(old_value) = ron::from_str::<ron::Value>(&old) {
-            let (was, now) = (shape(&old_value), shape(&new_value));
-            if was != now && !(was == "a number" && now == "an integer") {
-                return Err(err(format!(
-                    "`{param}` of block `{name}` ({type_name}) takes {was} (it is `{old}`), got {now}"
-                )));
-            }
-        }
-        text.replace_range(a..b, value);
-        let options = crate::engine::text::ron::ron_options();
-        let block: Box<dyn Block> = ron::Deserializer::from_str_with_options(&text, &options)
-            .map_err(|e| err(format!("the value is not valid RON: {e}")))
-            .and_then(|mut de| {
-                std::marker::PhantomData::<Box<dyn Block>>
-                    .deserialize(&mut de)
-                    .map_err(bad_value)
-            })?;
-        *target = block;
-        Ok(())
+        set_param(target, &format!("{prefix}{name}"), param, value, &err)
     }
 
     /// Sets the rate of block or subsystem `name` to the integer `value`.
@@ -325,4 +257,84 @@ fn shape(v: &ron::Value) -> &'static str {
         Value::Seq(_) => "a list",
         Value::Unit => "a name",
     }
+}
+
+/// Sets parameter `param` (`k`, `model.m1`) of `target`, the block named
+/// `name`, to `value` (RON), as [`Graph::set`] does: the block is
+/// serialised into a tree, the parameter's node replaced and the block
+/// deserialised from it. Problems are made by `err` from their message.
+pub(crate) fn set_param(
+    target: &mut Box<dyn Block>,
+    name: &str,
+    param: &str,
+    value: &str,
+    err: &dyn Fn(String) -> LoadError,
+) -> Result<(), LoadError> {
+    let new_value = match ron::from_str::<ron::Value>(value) {
+        Ok(v) => v,
+        Err(e) => return Err(err(format!("the value is not valid RON: {}", e.code))),
+    };
+    let type_name = target.typetag_name();
+    let no_param = |(seg, keys): (String, Vec<String>)| {
+        let mut e = err(format!(
+            "block `{name}` ({type_name}) has no parameter `{seg}`; its parameters are: {}",
+            keys.join(", ")
+        ));
+        if let Some(c) = closest(&seg, keys.iter().map(String::as_str)) {
+            e.problems[0].help = Some(format!("did you mean `{c}`?"));
+        }
+        e
+    };
+    let bad_value = |e: ron::Error| {
+        err(format!(
+            "bad value for `{param}` of block `{name}` ({type_name}): {e}"
+        ))
+    };
+    // the block as a tree of serde values: the parameter is replaced in
+    // it and the block deserialised from it, with no text in between
+    let mut tree =
+        to_node(&*target).map_err(|e| err(format!("cannot serialise the block: {e}")))?;
+    let at = find(&mut tree, param).map_err(no_param)?;
+    if let Some(was) = node_shape(at) {
+        let now = shape(&new_value);
+        if was != now && !(was == "a number" && now == "an integer") {
+            let old = ron::to_string(&*at).unwrap_or_default();
+            return Err(err(format!(
+                "`{param}` of block `{name}` ({type_name}) takes {was} (it is `{old}`), got {now}"
+            )));
+        }
+        if let Some(node) = convert(&new_value, at, Some(value)) {
+            *at = node;
+            let block: Box<dyn Block> =
+                from_node(std::marker::PhantomData::<Box<dyn Block>>, tree).map_err(bad_value)?;
+            *target = block;
+            return Ok(());
+        }
+    }
+    // a value the tree cannot take exactly (a map, a name inside a
+    // list, ...): patch the block's RON text instead
+    let mut text =
+        ron::to_string(&*target).map_err(|e| err(format!("cannot serialise the block: {e}")))?;
+    let span = crate::engine::text::spans::value_span(&text, param).map_err(no_param)?;
+    let (a, b) = (span.start, span.end);
+    let old = text[a..b].to_string();
+    if let Ok(old_value) = ron::from_str::<ron::Value>(&old) {
+        let (was, now) = (shape(&old_value), shape(&new_value));
+        if was != now && !(was == "a number" && now == "an integer") {
+            return Err(err(format!(
+                "`{param}` of block `{name}` ({type_name}) takes {was} (it is `{old}`), got {now}"
+            )));
+        }
+    }
+    text.replace_range(a..b, value);
+    let options = crate::engine::text::ron::ron_options();
+    let block: Box<dyn Block> = ron::Deserializer::from_str_with_options(&text, &options)
+        .map_err(|e| err(format!("the value is not valid RON: {e}")))
+        .and_then(|mut de| {
+            std::marker::PhantomData::<Box<dyn Block>>
+                .deserialize(&mut de)
+                .map_err(bad_value)
+        })?;
+    *target = block;
+    Ok(())
 }

@@ -3,5 +3,6 @@
 
 pub(crate) mod fault;
 pub(crate) mod kernel;
+pub(crate) mod parameters;
 pub(crate) mod probe;
 pub(crate) mod simulation;

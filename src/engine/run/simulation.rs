@@ -106,6 +106,8 @@ pub(crate) struct Parts {
     pub ports: Vec<Vec<String>>,
     /// Resolved output port types per block (for `fpiac dot`).
     pub output_types: Vec<Vec<Option<Signal>>>,
+    /// Resolved input port types per block (what `prepare` was given).
+    pub input_types: Vec<Vec<Signal>>,
     pub io: Vec<BlockIo>,
     /// The schedule: block indices in output order.
     pub order: Vec<usize>,
@@ -137,12 +139,13 @@ pub struct Simulation {
     dt: f64,
     cycles: usize,
     k: usize,
-    blocks: Vec<Box<dyn Block>>,
-    names: Vec<String>,
-    types: Vec<&'static str>,
+    pub(super) blocks: Vec<Box<dyn Block>>,
+    pub(super) names: Vec<String>,
+    pub(super) types: Vec<&'static str>,
     ports: Vec<Vec<String>>,
     output_types: Vec<Vec<Option<Signal>>>,
-    io: Vec<BlockIo>,
+    pub(super) input_types: Vec<Vec<Signal>>,
+    pub(super) io: Vec<BlockIo>,
     order: Vec<usize>,
     /// The blocks with a state ([`Block::has_state`]), in graph order.
     stateful: Vec<usize>,
@@ -172,6 +175,7 @@ impl Simulation {
             types: parts.types,
             ports: parts.ports,
             output_types: parts.output_types,
+            input_types: parts.input_types,
             io: parts.io,
             order: parts.order,
             stateful,

@@ -85,12 +85,12 @@ pub struct Wire {
 pub struct Graph {
     /// Name of the graph (the default output folder is `out/<name>`).
     pub name: String,
-    /// Length of the base cycle (s). `NaN` in a file used as a subsystem
+    /// Length of the base cycle (s); `None` in a file used as a subsystem
     /// that gives none (the including graph's applies).
-    pub dt: f64,
+    pub dt: Option<f64>,
     /// Simulated duration (s); the run has `round(duration/dt)` cycles.
-    /// `NaN` like `dt` in a subsystem file that gives none.
-    pub duration: f64,
+    /// `None` like `dt` in a subsystem file that gives none.
+    pub duration: Option<f64>,
     /// The blocks and subsystems, in the order given.
     pub blocks: Vec<NamedBlock>,
     /// The wires.
@@ -123,8 +123,8 @@ impl Graph {
     pub fn new(name: impl Into<String>, dt: f64, duration: f64) -> Self {
         Graph {
             name: name.into(),
-            dt,
-            duration,
+            dt: Some(dt),
+            duration: Some(duration),
             blocks: Vec::new(),
             wires: Vec::new(),
             log: None,
@@ -232,7 +232,10 @@ impl Graph {
 
     /// Number of cycles of a run: `round(duration / dt)`.
     pub fn cycles(&self) -> usize {
-        let n = (self.duration / self.dt).round();
+        let (Some(duration), Some(dt)) = (self.duration, self.dt) else {
+            return 0;
+        };
+        let n = (duration / dt).round();
         if n.is_finite() && n >= 0.0 {
             n as usize
         } else {
