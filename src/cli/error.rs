@@ -87,13 +87,6 @@ impl CliError {
     }
 }
 
-/// `Input` from a message.
-impl From<String> for CliError {
-    fn from(m: String) -> CliError {
-        CliError::Input(m)
-    }
-}
-
 /// Prints the error (if any) on stderr; returns the exit code.
 pub fn finish(result: Result<(), CliError>) -> i32 {
     match result {

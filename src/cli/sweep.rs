@@ -174,8 +174,9 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
         .grid
         .iter()
         .map(|g| Axis::parse(g))
-        .collect::<Result<_, _>>()?;
-    let (grid, plain) = Grid::new(axes, &job.graph.set)?;
+        .collect::<Result<_, _>>()
+        .map_err(CliError::Input)?;
+    let (grid, plain) = Grid::new(axes, &job.graph.set).map_err(CliError::Input)?;
     let graph = load_with(&job.graph, &plain)?;
     if job.map.is_some() && job.opts.shard.is_some() {
         return Err(CliError::Input(
@@ -183,7 +184,7 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
         ));
     }
     if let Some(m) = &job.map {
-        check_map(&grid, m)?;
+        check_map(&grid, m).map_err(CliError::Input)?;
     }
     grid.check(&graph)?;
     if !job.allow_invalid {
@@ -204,7 +205,7 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
     };
     let path = dir.join(file);
     let key = sweep_key(job, &graph)?;
-    guard(&path, &key, job.overwrite)?;
+    guard(&path, &key, job.overwrite).map_err(CliError::Input)?;
     let mpath = manifest_path(&path);
     let mut fixed = overrides(&job.graph.set, job.graph.duration, job.graph.dt);
     fixed.extend(job.grid.iter().map(|g| format!("--grid {g}")));
@@ -287,7 +288,7 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
             code: signal_exit_code(sig),
         });
     }
-    let mut rows = journal.rows()?;
+    let mut rows = journal.rows().map_err(CliError::Output)?;
     rows.sort_by_key(|r| r[0].parse::<usize>().unwrap_or(usize::MAX));
     let table = SweepTable { header, rows };
     fpiac::engine::write_atomically(&path, table.to_csv().as_bytes())
@@ -407,7 +408,7 @@ fn draw_map(
         size: (800, 560),
     };
     let file = format!("map_{metric}");
-    for f in render_map(table, &spec, dir, &file, formats)? {
+    for f in render_map(table, &spec, dir, &file, formats).map_err(CliError::Output)? {
         outln!("map: {}", f.display());
     }
     Ok(())
@@ -420,9 +421,12 @@ fn merge(files: &[PathBuf], out: &Path, map: &MapArgs) -> Result<(), CliError> {
         // a file the user names is input (exit 2), as the graph file of `run`
         let text = std::fs::read_to_string(f)
             .map_err(|e| CliError::Input(format!("{name}: cannot read: {e}")))?;
-        tables.push((name.clone(), SweepTable::from_csv(&text, &name)?));
+        tables.push((
+            name.clone(),
+            SweepTable::from_csv(&text, &name).map_err(CliError::Input)?,
+        ));
     }
-    let (table, missing) = SweepTable::merge(tables)?;
+    let (table, missing) = SweepTable::merge(tables).map_err(CliError::Input)?;
     if !missing.is_empty() {
         let shown: Vec<String> = missing.iter().take(10).map(usize::to_string).collect();
         errln!(
@@ -437,7 +441,7 @@ fn merge(files: &[PathBuf], out: &Path, map: &MapArgs) -> Result<(), CliError> {
     outln!("merged {} rows into {}", table.rows.len(), out.display());
     match &map.map {
         Some(text) => {
-            let m = parse_map(text, &map.metric)?;
+            let m = parse_map(text, &map.metric).map_err(CliError::Input)?;
             let dir = out.parent().filter(|p| !p.as_os_str().is_empty());
             draw_map(
                 &table,
@@ -469,13 +473,19 @@ fn job_of(args: SweepArgs) -> Result<impl FnOnce() -> i32, CliError> {
             "give a graph file (or `fpiac sweep merge ...`)".into(),
         ));
     };
-    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    let shard = args
+        .shard
+        .as_deref()
+        .map(Shard::parse)
+        .transpose()
+        .map_err(CliError::Input)?;
     let map = args
         .map
         .map
         .as_deref()
         .map(|m| parse_map(m, &args.map.metric))
-        .transpose()?;
+        .transpose()
+        .map_err(CliError::Input)?;
     if !(args.settle.is_finite() && args.settle >= 0.0) {
         return Err(CliError::Input(format!(
             "--settle {}: must be a time >= 0 (s)",

@@ -40,17 +40,16 @@ pub fn prepare_panels(graph: &mut Graph) -> Result<Vec<PlotSpec>, LoadError> {
     let sim = all.build()?;
     let columns = sim.log().columns();
     let mut problems = Vec::new();
+    // one problem for file names used twice, at the first repeat
+    let mut twice = false;
     for (k, p) in plots.iter().enumerate() {
         // the how-manieth plot of this file name: its own line, not the first's
         let nth = plots[..k].iter().filter(|q| q.file == p.file).count();
         if let Err(m) = p.lines(columns) {
             problems.push(graph.source.at_line(plot_line(graph, &p.file, nth), m));
         }
-        if nth > 0
-            && !problems
-                .iter()
-                .any(|q: &Problem| q.message.contains("twice"))
-        {
+        if nth > 0 && !twice {
+            twice = true;
             problems.push(graph.source.at_line(
                 plot_line(graph, &p.file, nth),
                 format!("plot `{}`: the file name is used twice", p.file),

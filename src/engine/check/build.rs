@@ -273,8 +273,8 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
         let (from, dests) = match &c.flat.wires[wi].ends {
             Ok((f, d)) => (f.clone(), d.clone()),
             Err(fails) => {
-                for (m, h) in fails.clone() {
-                    fail(c, m, h);
+                for f in fails.clone() {
+                    fail(c, f.message, f.help);
                 }
                 ok = false;
                 continue;
@@ -483,17 +483,14 @@ fn resolve_log(c: &mut Checker<'_>) -> LogSpec {
         let line = src.log_line(s);
         let e = match &entry.end {
             Ok(e) => e,
-            Err((m, help)) => {
-                // "unknown block `x` (the blocks are: ...)" reads better short here
-                let text = match m
-                    .strip_prefix("unknown block `")
-                    .and_then(|r| r.split_once('`'))
-                {
-                    Some((name, _)) => format!("log: unknown block `{name}` in `{s}`"),
-                    None => format!("log: {m}"),
+            Err(fail) => {
+                // an unknown block reads better short here than with the list
+                let text = match &fail.unknown_block {
+                    Some(name) => format!("log: unknown block `{name}` in `{s}`"),
+                    None => format!("log: {}", fail.message),
                 };
                 let mut p = src.at_line(line, text);
-                p.help = help.clone();
+                p.help = fail.help.clone();
                 problems.push(p);
                 continue;
             }

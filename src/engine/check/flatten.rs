@@ -76,8 +76,28 @@ pub(crate) struct FlatEnd {
     pub range: Option<(usize, usize)>,
 }
 
-/// A problem of a wire, found while resolving names: message and hint.
-pub(crate) type Fail = (String, Option<String>);
+/// A problem of a wire, found while resolving names.
+#[derive(Debug, Clone)]
+pub(crate) struct Fail {
+    /// What is wrong.
+    pub message: String,
+    /// The fix, where one is obvious.
+    pub help: Option<String>,
+    /// The name (dotted path) of the block that does not exist, when that
+    /// is the problem.
+    pub unknown_block: Option<String>,
+}
+
+impl Fail {
+    /// A problem other than an unknown block.
+    pub fn new(message: String, help: Option<String>) -> Fail {
+        Fail {
+            message,
+            help,
+            unknown_block: None,
+        }
+    }
+}
 
 /// A wire as written, with its resolved ends: one source, and the inputs it
 /// feeds (several when it feeds a subsystem input that fans out).
@@ -251,12 +271,12 @@ impl<'g> Flat<'g> {
                 return Err([f.err(), t.err()]
                     .into_iter()
                     .flatten()
-                    .map(|e| (e, None))
+                    .map(|e| Fail::new(e, None))
                     .collect());
             }
         };
         if to.range.is_some() {
-            return Err(vec![(
+            return Err(vec![Fail::new(
                 format!(
                     "the destination `{}` selects components; a wire feeds a whole input",
                     w.to
@@ -282,13 +302,14 @@ impl<'g> Flat<'g> {
         } else {
             names.join(", ")
         };
-        (
-            format!(
+        Fail {
+            message: format!(
                 "unknown block `{}{block}` (the blocks are: {all})",
                 level.prefix
             ),
             help,
-        )
+            unknown_block: Some(format!("{}{block}", level.prefix)),
+        }
     }
 
     /// The flat source of output `port` (with `range`) of `block` (a name or
@@ -312,7 +333,7 @@ impl<'g> Flat<'g> {
                 port: port.to_string(),
                 range,
             }),
-            (Some(Member::Block(_)), Some(_)) => Err((
+            (Some(Member::Block(_)), Some(_)) => Err(Fail::new(
                 format!(
                     "`{}{first}` is a block, not a subsystem: write `{first}.port`",
                     level.prefix
@@ -325,13 +346,13 @@ impl<'g> Flat<'g> {
                 let Some((_, target)) = sub.graph.outputs.iter().find(|(n, _)| n == port) else {
                     return Err(self.no_interface_port(lv, first, inner, port, false));
                 };
-                let e = endpoint::parse(target).map_err(|m| (m, None))?;
+                let e = endpoint::parse(target).map_err(|m| Fail::new(m, None))?;
                 let inner_range = match (e.range, range) {
                     (None, r) => r,
                     (Some(r), None) => Some(r),
                     (Some((a, b)), Some((c, d))) if a + d <= b => Some((a + c, a + d)),
                     (Some((a, b)), Some(_)) => {
-                        return Err((
+                        return Err(Fail::new(
                             format!(
                                 "the selection goes beyond the {} of `{}{first}.{port}`",
                                 crate::engine::text::error::count(b - a, "component"),
@@ -353,7 +374,7 @@ impl<'g> Flat<'g> {
         if let Some((first, _)) = block.split_once('.') {
             return Err(match level.member(first) {
                 None => self.unknown(lv, block),
-                Some(_) => (
+                Some(_) => Fail::new(
                     format!(
                         "`{}{block}.{port}` is inside a subsystem: an inner input is fed through the subsystem's interface",
                         level.prefix
@@ -378,7 +399,7 @@ impl<'g> Flat<'g> {
                 };
                 let mut all = Vec::new();
                 for t in targets {
-                    let e = endpoint::parse(t).map_err(|m| (m, None))?;
+                    let e = endpoint::parse(t).map_err(|m| Fail::new(m, None))?;
                     all.extend(self.dest_ends(inner, e.block, e.port)?);
                 }
                 Ok(all)
@@ -414,7 +435,7 @@ impl<'g> Flat<'g> {
                     sub.src().file
                 ))
             });
-        (
+        Fail::new(
             format!(
                 "subsystem `{}{name}` ({}) has no {what} `{port}`; its {what}s are: {}",
                 self.levels[lv].prefix,
@@ -440,10 +461,12 @@ impl<'g> Flat<'g> {
             for (name, targets) in &graph.inputs {
                 for t in targets {
                     let r = endpoint::parse(t)
-                        .map_err(|m| (m, None))
+                        .map_err(|m| Fail::new(m, None))
                         .and_then(|e| self.dest_ends(lv, e.block, e.port));
                     match r {
-                        Err((m, help)) => problems.push((
+                        Err(Fail {
+                            message: m, help, ..
+                        }) => problems.push((
                             "inputs",
                             format!("inputs: `{name}` -> `{t}`: {m}"),
                             help,
@@ -464,10 +487,12 @@ impl<'g> Flat<'g> {
             }
             for (name, target) in &graph.outputs {
                 let r = endpoint::parse(target)
-                    .map_err(|m| (m, None))
+                    .map_err(|m| Fail::new(m, None))
                     .and_then(|e| self.source_end(lv, e.block, e.port, e.range));
                 match r {
-                    Err((m, help)) => problems.push((
+                    Err(Fail {
+                        message: m, help, ..
+                    }) => problems.push((
                         "outputs",
                         format!("outputs: `{name}` -> `{target}`: {m}"),
                         help,
@@ -581,7 +606,7 @@ impl<'g> Flat<'g> {
 
     /// Resolves a `log` entry of the top graph.
     fn resolve_log(&self, s: &str) -> Result<FlatEnd, Fail> {
-        let e = endpoint::parse(s).map_err(|m| (m, None))?;
+        let e = endpoint::parse(s).map_err(|m| Fail::new(m, None))?;
         self.source_end(0, e.block, e.port, e.range)
     }
 
