@@ -34,6 +34,7 @@
 )]
 
 mod print;
+mod sections;
 
 pub mod blocks;
 pub mod codegen;

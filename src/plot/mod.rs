@@ -18,11 +18,6 @@ pub use png::encode as encode_png;
 pub use run_panels::{FORMATS, prepare_panels};
 pub use spec::{DEFAULT_SIZE, Line, PlotSpec, matching_columns};
 
-crate::register_section!(
-    "plots",
-    "figure panels drawn from a run's signals (fpiac run --plots); see PlotSpec"
-);
-
 /// The figure panels of `graph`'s `plots` section (none if it has none).
 pub fn plots_of(graph: &crate::engine::Graph) -> Result<Vec<PlotSpec>, crate::engine::LoadError> {
     Ok(crate::engine::parse_section(graph, "plots")?.unwrap_or_default())

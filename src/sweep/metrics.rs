@@ -162,11 +162,6 @@ impl MetricSignals {
     }
 }
 
-crate::register_section!(
-    "metrics",
-    "which signals the sweep metrics use (fpiac sweep); see MetricsSpec"
-);
-
 /// The `metrics` section of `graph`, if it has one.
 pub fn metrics_of(
     graph: &crate::engine::Graph,
