@@ -61,7 +61,7 @@ impl PartialEq for Derived {
 }
 
 /// Derivatives 0..=3 of `tanh(u(t))` from those of `u(t)`.
-#[inline]
+#[inline(always)]
 pub fn tanh_jet(u: [f64; 4]) -> [f64; 4] {
     let th = u[0].tanh();
     let s = 1.0 - th * th; // sech^2
@@ -117,7 +117,7 @@ impl TanhSine {
 
     /// [`TanhSine::jet`] with its constants `d` derived beforehand: the
     /// same operations in the same order, so the same values bit for bit.
-    #[inline]
+    #[inline(always)]
     fn jet_with(&self, d: &Derived, t: f64) -> [f64; 4] {
         let rise = tanh_jet([t * d.inv, d.inv, 0.0, 0.0]);
         let (s, c) = (self.omega * t).sin_cos();
