@@ -186,7 +186,11 @@ pub fn describe(g: &Graph, out: &mut String) {
         g.duration.unwrap_or(f64::NAN),
         g.log,
         g.divergence_bound,
-        g.rates,
+        // as (block, every) pairs, as the key has always hashed them
+        g.rates
+            .iter()
+            .map(|r| (&r.block, r.every))
+            .collect::<Vec<_>>(),
         g.wires
     );
     for b in &g.blocks {

@@ -50,7 +50,13 @@ fn rates_can_be_set_like_parameters() {
     let mut g = Graph::new("rates", DT, 0.1);
     g.add("slow", Ramp::new(vec![1.0], vec![0.0]));
     g.set("rates.slow", "5").unwrap();
-    assert_eq!(g.rates, [("slow".to_string(), 5)]);
+    assert_eq!(
+        g.rates,
+        [fpiac::engine::Rate {
+            block: "slow".to_string(),
+            every: 5
+        }]
+    );
     let mut sim = g.build().unwrap();
     sim.run().unwrap();
     assert_eq!(sim.log().column("slow.q[0]").unwrap()[9], 5.0 * DT);

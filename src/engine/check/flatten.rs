@@ -8,7 +8,7 @@
 
 use crate::engine::system::block::Block;
 use crate::engine::system::endpoint;
-use crate::engine::system::graph::{Graph, Node, Wire};
+use crate::engine::system::graph::{Graph, Node, Rate, Wire};
 use crate::engine::text::error::{Problem, closest};
 use crate::engine::text::source::Source;
 
@@ -223,7 +223,7 @@ impl<'g> Flat<'g> {
     fn rates(&mut self, lv: usize) -> Vec<(&'g str, usize)> {
         let graph = self.levels[lv].graph;
         let mut ok = Vec::new();
-        for (name, every) in &graph.rates {
+        for Rate { block: name, every } in &graph.rates {
             let known = graph.blocks.iter().any(|b| b.name == *name);
             let problem = if !known {
                 let help = closest(name, graph.blocks.iter().map(|b| b.name.as_str()))

@@ -5,7 +5,7 @@
 use crate::engine::load::paths::{normalize, resolve_paths};
 use crate::engine::system::block::Block;
 use crate::engine::system::graph::Subsystem;
-use crate::engine::system::graph::{Graph, NamedBlock, Node, Wire};
+use crate::engine::system::graph::{Graph, NamedBlock, Node, Rate, Wire};
 use crate::engine::text::error::{LoadError, Problem};
 use crate::engine::text::source::Source;
 use crate::engine::text::spans::Spans;
@@ -114,7 +114,10 @@ fn from_text(text: &str, file: &str, dir: &Path, chain: &[Including]) -> Result<
     for (name, every) in raw.rates.0 {
         // written as a number so that `2.5` gets this message, not ron's
         if every.fract() == 0.0 && every.abs() < 1e15 {
-            graph.rates.push((name, every as i64));
+            graph.rates.push(Rate {
+                block: name,
+                every: every as i64,
+            });
         } else {
             problems.push(
                 graph.source.at_line(

@@ -10,7 +10,7 @@
 
 use crate::engine::load::tree::{self, from_node, to_node};
 use crate::engine::system::block::Block;
-use crate::engine::system::graph::{Graph, Node};
+use crate::engine::system::graph::{Graph, Node, Rate};
 use crate::engine::text::error::{LoadError, Problem, closest};
 use serde::de::DeserializeSeed as _;
 
@@ -137,9 +137,12 @@ impl Graph {
                 names.join(", ")
             ));
         }
-        match self.rates.iter_mut().find(|(n, _)| n == name) {
-            Some(r) => r.1 = every,
-            None => self.rates.push((name.to_string(), every)),
+        match self.rates.iter_mut().find(|r| r.block == name) {
+            Some(r) => r.every = every,
+            None => self.rates.push(Rate {
+                block: name.to_string(),
+                every,
+            }),
         }
         Ok(())
     }

@@ -60,6 +60,17 @@ pub struct Wire {
     pub to: String,
 }
 
+/// A sample rate of a graph (its `rates` section, [`Graph::rate`]): block
+/// or subsystem `block` runs every `every` base cycles. As written: a rate
+/// below 1 is a problem the graph's check reports.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Rate {
+    /// The block or subsystem, by its name in this graph.
+    pub block: String,
+    /// Every how many base cycles it runs.
+    pub every: i64,
+}
+
 /// A controller graph: what a RON graph file says, or what a program built.
 ///
 /// ```
@@ -110,7 +121,7 @@ pub struct Graph {
     /// Sample rates: a block or subsystem named here runs every `N` base
     /// cycles (see the [engine documentation](crate::engine)). Blocks not
     /// named run every cycle.
-    pub rates: Vec<(String, i64)>,
+    pub rates: Vec<Rate>,
     /// Sections of the file that other layers read (`plots`, `metrics`),
     /// as `(name, RON text)`: the engine keeps them and knows no more.
     pub sections: Vec<(String, String)>,
@@ -186,8 +197,10 @@ impl Graph {
 
     /// Runs block or subsystem `name` every `every` base cycles.
     pub fn rate(&mut self, name: impl Into<String>, every: usize) -> &mut Self {
-        self.rates
-            .push((name.into(), i64::try_from(every).unwrap_or(i64::MAX)));
+        self.rates.push(Rate {
+            block: name.into(),
+            every: i64::try_from(every).unwrap_or(i64::MAX),
+        });
         self
     }
 
