@@ -25,7 +25,7 @@ use fpiac::blocks::{
 };
 use fpiac::engine::{Graph, Simulation};
 use fpiac::linalg::{FAER_MIN_DIM, LinearSolver, solve_in_place, solve_stack};
-use fpiac::models::{LinkMass, Model, PlanarArm};
+use fpiac::models::{Dynamics, LinkMass, PlanarArm, Terms};
 use nalgebra::DMatrix;
 use svg::{Plot, Series};
 use timing::{median, out_dir, seconds, write_csv};
@@ -268,7 +268,7 @@ fn arm_system(n: usize) -> (DMatrix<f64>, Vec<f64>) {
     let arm = PlanarArm::uniform(n, 1.0 / n as f64, 1.0 / n as f64, 9.81, LinkMass::Rod);
     let q: Vec<f64> = (0..n).map(|i| 0.3 * (i as f64).sin()).collect();
     let mut m = DMatrix::zeros(n, n);
-    arm.mass_matrix(&q, &mut m).unwrap();
+    arm.evaluate(&mut (), &q, &[], Terms::Mass(&mut m)).unwrap();
     (m, (0..n).map(|i| 1.0 + i as f64).collect())
 }
 

@@ -13,7 +13,7 @@ use divan::Bencher;
 use divan::counter::ItemsCount;
 use fpiac::engine::Graph;
 use fpiac::models::rigid_body::{crba, rnea};
-use fpiac::models::{Model, Urdf};
+use fpiac::models::{Dynamics, Model, Terms, Urdf};
 use nalgebra::DMatrix;
 
 fn main() {
@@ -68,7 +68,8 @@ fn mass_and_bias(bencher: Bencher, name: &str) {
     let mut m = DMatrix::zeros(n, n);
     let mut h = vec![0.0; n];
     bencher.bench_local(|| {
-        u.mass_and_bias_in(&mut ws, divan::black_box(&q), &qd, &mut m, &mut h)
+        let terms = Terms::MassAndBias(&mut m, &mut h);
+        u.evaluate(&mut ws, divan::black_box(&q), &qd, terms)
             .unwrap();
     });
 }
@@ -82,7 +83,11 @@ fn inverse_dynamics(bencher: Bencher, name: &str) {
     let mut ws = u.workspace();
     let mut tau = vec![0.0; n];
     bencher.bench_local(|| {
-        u.inverse_dynamics(&mut ws, divan::black_box(&q), &qd, &qdd, &mut tau)
+        let terms = Terms::InverseDynamics {
+            qdd: &qdd,
+            tau: &mut tau,
+        };
+        u.evaluate(&mut ws, divan::black_box(&q), &qd, terms)
             .unwrap();
     });
 }

@@ -4,7 +4,7 @@
 //! that runs.
 
 use fpiac::engine::{Graph, ParamInfo, registered_blocks};
-use fpiac::models::{Model, registered_models};
+use fpiac::models::{Model, registered_models, rust_path};
 use std::collections::BTreeSet;
 use std::process::Command;
 
@@ -82,6 +82,12 @@ fn every_model_lists_exactly_the_parameters_of_its_example() {
     for info in models {
         let m: Box<dyn Model> = ron::from_str(info.example)
             .unwrap_or_else(|e| panic!("{}: example {}: {e}", info.name, info.example));
+        assert_eq!(rust_path(m.as_ref()), Some(info.rust_path), "{}", info.name);
+        assert_eq!(
+            info.rust_path,
+            format!("fpiac::models::{}", info.name),
+            "fpiac's own models are named through fpiac::models"
+        );
         let text = ron::to_string(&m).unwrap();
         assert_eq!(names(info.params), fields(&text), "model {}", info.name);
         assert!(text.starts_with(&format!("{{\"{}\":", info.name)), "{text}");

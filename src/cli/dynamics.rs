@@ -54,12 +54,15 @@ fn evaluate(args: &DynamicsArgs) -> Result<String, Box<Problem>> {
     let qd = vector("--qd", &args.qd, n, &names, &file)?;
     let mut m = DMatrix::zeros(n, n);
     let mut h = vec![0.0; n];
-    model.mass_and_bias(&q, &qd, &mut m, &mut h).map_err(|e| {
-        Problem::new(
-            &file,
-            format!("the state is outside the model's domain: {e}"),
-        )
-    })?;
+    let mut evaluator = model.evaluator();
+    evaluator
+        .mass_and_bias(&q, &qd, &mut m, &mut h)
+        .map_err(|e| {
+            Problem::new(
+                &file,
+                format!("the state is outside the model's domain: {e}"),
+            )
+        })?;
     Ok(to_json(&names, &m, &h))
 }
 

@@ -1,6 +1,6 @@
 //! `Arm3`: the 3-DOF arm of Eq. 8.
 
-use super::{DomainError, Model, check_finite, check_positive};
+use super::{DomainError, Dynamics, Model, Terms, check_finite, check_positive};
 use crate::engine::ParamProblem;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -89,6 +89,7 @@ impl Arm3 {
 
 crate::register_model!(
     Arm3,
+    path: "fpiac::models::Arm3",
     summary: "the 3-DOF arm of Eq. 8 (Table 1): a rotating base carrying two links in a vertical plane; M(q) qdd + h(q, qd) = Q",
     coordinates: "q1 rotation of the base about the vertical axis; q2 elevation of link 2 above the horizontal (up positive); q3 angle of link 3 relative to link 2 (its elevation is q2 + q3); all rad, q = 0 stretched horizontally; forces Q1..Q3 are joint torques (N m)",
     gravity: "vertically down, towards negative elevations: it acts on q2 and q3, not on q1",
@@ -126,37 +127,43 @@ impl Model for Arm3 {
         );
         p
     }
+}
 
-    #[inline]
-    fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
-        self.mass_into([q[1].cos(), q[2].cos(), (q[1] + q[2]).cos()], m);
-        Ok(())
-    }
+impl Dynamics for Arm3 {
+    type Workspace = ();
 
-    #[inline]
-    fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
-        self.bias_into(&Angles::of(q), qd, h);
-        Ok(())
-    }
+    fn workspace(&self) {}
 
-    #[inline]
-    fn mass_and_bias(
+    #[inline(always)]
+    fn evaluate(
         &self,
+        _: &mut (),
         q: &[f64],
         qd: &[f64],
-        m: &mut DMatrix<f64>,
-        h: &mut [f64],
+        terms: Terms<'_>,
     ) -> Result<(), DomainError> {
-        let a = Angles::of(q);
-        self.mass_into([a.c2, a.c3, a.c23], m);
-        self.bias_into(&a, qd, h);
+        match terms {
+            Terms::Mass(m) => self.mass_into([q[1].cos(), q[2].cos(), (q[1] + q[2]).cos()], m),
+            Terms::Bias(h) => self.bias_alone(q, qd, h),
+            Terms::MassAndBias(m, h) => {
+                // h first: the two share only the angles, so the values
+                // are those of M then h, and a compiled plant schedules
+                // this order in fewer instructions
+                let a = Angles::of(q);
+                self.bias_into(&a, qd, h);
+                self.mass_into([a.c2, a.c3, a.c23], m);
+            }
+            Terms::InverseDynamics { .. } => {
+                return Err(DomainError::no_recursive_inverse_dynamics());
+            }
+        }
         Ok(())
     }
 }
 
 /// The sines and cosines of `q2`, `q3` and `q2 + q3` that `M` (the
-/// cosines) and `h` use, computed once for both by
-/// [`Model::mass_and_bias`]; `sin_cos` gives the same cosine as `cos`.
+/// cosines) and `h` use, computed once for both by [`Terms::MassAndBias`];
+/// `sin_cos` gives the same cosine as `cos`.
 struct Angles {
     s2: f64,
     c2: f64,
@@ -184,6 +191,16 @@ impl Angles {
 }
 
 impl Arm3 {
+    /// `h(q, qd)` alone. Out of line: the arm's mass matrix is not constant,
+    /// so no block asks for `h` alone in its cycle, and inlined next to
+    /// [`Terms::MassAndBias`] (a plant has both paths) the compiler would
+    /// share the sine of `q3` between them and split that path's `sin_cos`
+    /// of `q3` into a `sin` and a `cos` call (the same values, more work).
+    #[inline(never)]
+    fn bias_alone(&self, q: &[f64], qd: &[f64], h: &mut [f64]) {
+        self.bias_into(&Angles::of(q), qd, h);
+    }
+
     /// `M(q)` of Eq. 8 from the cosines of `q2`, `q3` and `q2 + q3`.
     #[inline]
     fn mass_into(&self, [c2, c3, c23]: [f64; 3], m: &mut DMatrix<f64>) {

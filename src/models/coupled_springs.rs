@@ -1,6 +1,6 @@
 //! `CoupledSprings`: the coupled non-linear springs of Eqs. 11-14.
 
-use super::{DomainError, Model, check_finite, check_positive};
+use super::{DomainError, Dynamics, MassStructure, Model, Terms, check_finite, check_positive};
 use crate::engine::ParamProblem;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -200,6 +200,7 @@ impl CoupledSprings {
 
 crate::register_model!(
     CoupledSprings,
+    path: "fpiac::models::CoupledSprings",
     summary: "two masses hanging on two non-linear springs, Eqs. 11-14 (Table 3): diag(m1, m2) qdd + h(q, qd) = [Q1, Q2]; the paper actuates q1 only",
     coordinates: "q1, q2 positions of mass 1 and mass 2 below the ceiling (m, down positive); spring 1 has length q1, spring 2 length q2 - q1; forces in N",
     gravity: "+g along q: downwards, towards larger q1 and q2",
@@ -250,29 +251,54 @@ impl Model for CoupledSprings {
         p
     }
 
-    /// `M = diag(m1, m2)`.
-    #[inline]
-    fn diagonal_mass(&self) -> bool {
-        true
-    }
-
     /// `M = diag(m1, m2)` at every `q`.
     #[inline]
-    fn constant_mass(&self) -> bool {
-        true
+    fn mass_structure(&self) -> MassStructure {
+        MassStructure::ConstantDiagonal
     }
+}
 
-    #[inline]
-    fn mass_matrix(&self, _q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
+impl Dynamics for CoupledSprings {
+    type Workspace = ();
+
+    fn workspace(&self) {}
+
+    #[inline(always)]
+    fn evaluate(
+        &self,
+        _: &mut (),
+        q: &[f64],
+        qd: &[f64],
+        terms: Terms<'_>,
+    ) -> Result<(), DomainError> {
+        match terms {
+            Terms::Mass(m) => self.mass_into(m),
+            Terms::Bias(h) => self.bias_into(q, qd, h)?,
+            Terms::MassAndBias(m, h) => {
+                self.mass_into(m);
+                self.bias_into(q, qd, h)?;
+            }
+            Terms::InverseDynamics { .. } => {
+                return Err(DomainError::no_recursive_inverse_dynamics());
+            }
+        }
+        Ok(())
+    }
+}
+
+impl CoupledSprings {
+    /// `M = diag(m1, m2)`.
+    #[inline(always)]
+    fn mass_into(&self, m: &mut DMatrix<f64>) {
         // column-major 2 x 2
         if let [m11, m21, m12, m22] = m.as_mut_slice() {
             (*m11, *m21, *m12, *m22) = (self.m1, 0.0, 0.0, self.m2);
         }
-        Ok(())
     }
 
-    #[inline]
-    fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
+    /// `h` of Eq. 14; a spring length `<= 0` is a [`DomainError`].
+    #[inline(always)]
+    fn bias_into(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
         let (x1, x2) = (q[0], q[1] - q[0]);
         if !(x1 > 0.0 && x2 > 0.0) {
             return Err(outside(x1, x2));

@@ -9,13 +9,28 @@
 //! ```
 //!
 //! The same model code serves the *exact* plant and the *approximate*
-//! controller model; only the parameter values differ. Models are
-//! `Box<dyn Model>` in graph files, externally tagged with `typetag`:
+//! controller model; only the parameter values differ. A model type
+//! implements two traits: [`Model`], what it is (its size, its parameter
+//! checks, the [`MassStructure`] that tells the blocks which solve its mass
+//! matrix allows), and [`Dynamics`], how it evaluates: the type of its
+//! scratch space ([`Dynamics::Workspace`], made once by the block that
+//! holds the model) and one evaluation, [`Dynamics::evaluate`], of the
+//! [`Terms`] asked for.
+//!
+//! Models are `Box<dyn Model>` in graph files, externally tagged with
+//! `typetag`:
 //! `model: {"Arm3": (l2: 1.0, l3: 2.0, m2: 10.0, m3: 20.0, g: 9.81, theta: 50.0)}`.
-//! A crate outside fpiac adds a model by implementing [`Model`] with
-//! `#[typetag::serde]`, and lists it in `fpiac models` with
-//! [`crate::register_model!`] (parameters with units and valid ranges,
-//! coordinates, gravity, an example).
+//! The engine's blocks evaluate such a model through the [`Evaluator`] it
+//! makes once, when they are prepared (the model with a workspace of its
+//! own type, so that no call downcasts); a compiled graph holds its
+//! blocks' models by their concrete types ([`HeldModel`]).
+//!
+//! A crate outside fpiac adds a model by implementing [`Model`] (with
+//! `#[typetag::serde]`) and [`Dynamics`], and registers it with
+//! [`crate::register_model!`]: the Rust path of its type, by which a
+//! compiled graph holds it ([`rust_path`]), and what `fpiac models` lists
+//! (parameters with units and valid ranges, coordinates, gravity, an
+//! example).
 //!
 //! - [`Arm3`]: the 3-DOF arm of Eq. 8 (Table 1).
 //! - [`CoupledSprings`]: the coupled non-linear springs of Eqs. 11-14 (Table 3).
@@ -26,20 +41,20 @@
 
 mod arm3;
 mod coupled_springs;
+mod object;
 mod planar_arm;
 mod registry;
 pub mod rigid_body;
 #[cfg(feature = "urdf")]
 pub mod urdf;
-mod workspace;
 
 pub use arm3::Arm3;
 pub use coupled_springs::{CoupledSprings, spring_force, spring_stiffness};
+pub use object::{Evaluator, HeldModel, ModelObject};
 pub use planar_arm::{LinkMass, PlanarArm};
-pub use registry::{ModelInfo, registered_models};
+pub use registry::{ModelInfo, registered_models, rust_path};
 #[cfg(feature = "urdf")]
 pub use urdf::{LinkOverride, Urdf, with_base_dir};
-pub use workspace::{MassAndBias, Workspace, WorkspaceData};
 
 use crate::engine::ParamProblem;
 use nalgebra::DMatrix;
@@ -69,13 +84,108 @@ impl fmt::Display for DomainError {
 
 impl std::error::Error for DomainError {}
 
+impl DomainError {
+    /// The answer of a model without a recursive inverse dynamics to
+    /// [`Terms::InverseDynamics`] (blocks ask for it only of
+    /// [`MassStructure::Recursive`] models).
+    #[cold]
+    pub fn no_recursive_inverse_dynamics() -> Self {
+        DomainError::new(
+            "the model has no recursive inverse dynamics (its mass structure is not Recursive): \
+             ask for M and h",
+        )
+    }
+}
+
+/// What one evaluation of a model writes ([`Dynamics::evaluate`]): `M(q)`,
+/// `h(q, qd)`, both, or the inverse dynamics `M(q) qdd + h(q, qd)` of a
+/// model that computes it without `M` ([`MassStructure::Recursive`]).
+/// Buffers have the model's size `n` and every entry is written.
+#[derive(Debug)]
+pub enum Terms<'a> {
+    /// The mass matrix `M(q)` (`n x n`; `qd` is not read).
+    Mass(&'a mut DMatrix<f64>),
+    /// The bias `h(q, qd)`: Coriolis, centrifugal, gravity, spring and
+    /// damping terms (`n` components).
+    Bias(&'a mut [f64]),
+    /// `M(q)` and `h(q, qd)` at one point: the values and the error of
+    /// [`Terms::Mass`] then [`Terms::Bias`], with the work they share done
+    /// once (the arm's sines and cosines, a tree's transforms).
+    MassAndBias(&'a mut DMatrix<f64>, &'a mut [f64]),
+    /// `tau = M(q) qdd + h(q, qd)` by the model's own recursive algorithm
+    /// (`O(n)`, without building `M`). Asked only of a model whose
+    /// [`Model::mass_structure`] is [`MassStructure::Recursive`]; any other
+    /// answers [`DomainError::no_recursive_inverse_dynamics`].
+    InverseDynamics {
+        /// The accelerations `qdd` (`n` components).
+        qdd: &'a [f64],
+        /// Where `tau` goes (`n` components).
+        tau: &'a mut [f64],
+    },
+}
+
+/// The structure of a model's mass matrix, which the blocks use to choose
+/// their solve (each choice gives what the general one gives, bit for bit).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MassStructure {
+    /// A dense `M(q)` that varies with `q`, evaluated in every cycle and
+    /// solved by elimination.
+    #[default]
+    General,
+    /// A general `M(q)`, and the model evaluates [`Terms::InverseDynamics`]
+    /// by a recursive algorithm (a URDF tree's Newton-Euler pass):
+    /// `InverseDynamics` calls it when every coordinate is prescribed.
+    Recursive,
+    /// `M(q)` diagonal at every `q`: blocks divide by the diagonal instead
+    /// of eliminating, the same values, since Gaussian elimination with
+    /// partial pivoting of a diagonal matrix is that division
+    /// ([`crate::linalg::solve_diagonal`]).
+    Diagonal,
+    /// `M(q)` one matrix for every `q`, and evaluating [`Terms::Mass`]
+    /// never fails: blocks evaluate it once, when they are prepared (at
+    /// [`Model::reference_state`]), and ask only for [`Terms::Bias`] in the
+    /// cycle.
+    Constant,
+    /// Both [`MassStructure::Diagonal`] and [`MassStructure::Constant`]
+    /// (`CoupledSprings`: `diag(m1, m2)`).
+    ConstantDiagonal,
+}
+
+impl MassStructure {
+    /// Whether `M(q)` is diagonal at every `q`.
+    #[inline]
+    pub fn is_diagonal(self) -> bool {
+        matches!(
+            self,
+            MassStructure::Diagonal | MassStructure::ConstantDiagonal
+        )
+    }
+
+    /// Whether `M(q)` is the same matrix at every `q`.
+    #[inline]
+    pub fn is_constant(self) -> bool {
+        matches!(
+            self,
+            MassStructure::Constant | MassStructure::ConstantDiagonal
+        )
+    }
+
+    /// Whether the model evaluates [`Terms::InverseDynamics`].
+    #[inline]
+    pub fn is_recursive(self) -> bool {
+        self == MassStructure::Recursive
+    }
+}
+
 /// A mechanical model `M(q) qdd + h(q, qd) = tau` of [`Model::dof`] degrees
-/// of freedom.
-///
-/// The evaluation methods write into buffers of the right size (allocated by
-/// the caller once) and must not allocate on success.
+/// of freedom, as graph files and the engine hold it (`Box<dyn Model>`,
+/// externally tagged with `typetag`): what the model is (its size, its
+/// parameter checks, the structure of its mass matrix). How it evaluates
+/// is its [`Dynamics`], which every model implements too; through
+/// [`ModelObject`] (a supertrait implemented for every [`Dynamics`]) a
+/// `dyn Model` makes its [`Evaluator`], once, and is cloned and downcast.
 #[typetag::serde]
-pub trait Model: ModelClone + fmt::Debug + Send + Sync {
+pub trait Model: ModelObject + fmt::Debug + Send + Sync {
     /// Number of degrees of freedom `n`.
     fn dof(&self) -> usize;
 
@@ -84,48 +194,10 @@ pub trait Model: ModelClone + fmt::Debug + Send + Sync {
     /// prefix them with `model.`.
     fn check_parameters(&self) -> Vec<ParamProblem>;
 
-    /// Writes the mass matrix `M(q)` into `m` (`n x n`; every entry is
-    /// written). `q` has `n` components.
-    fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError>;
-
-    /// Writes the bias `h(q, qd)` (Coriolis, centrifugal, gravity, spring
-    /// and damping terms) into `h` (`n` components).
-    fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError>;
-
-    /// [`Model::mass_matrix`] and [`Model::bias`] at one point, with the
-    /// same values and the same errors as the two calls in that order (the
-    /// default makes them). A model whose two share work (the arm's sines
-    /// and cosines) overrides it to do that work once; `Plant` and
-    /// `InverseDynamics` call this, one dynamic call instead of two.
+    /// The structure of `M(q)` (default [`MassStructure::General`]).
     #[inline]
-    fn mass_and_bias(
-        &self,
-        q: &[f64],
-        qd: &[f64],
-        m: &mut DMatrix<f64>,
-        h: &mut [f64],
-    ) -> Result<(), DomainError> {
-        self.mass_matrix(q, m)?;
-        self.bias(q, qd, h)
-    }
-
-    /// Whether `M(q)` is diagonal at every `q` (default `false`). Blocks
-    /// then divide by the diagonal instead of eliminating: the same values,
-    /// since Gaussian elimination with partial pivoting of a diagonal
-    /// matrix is that division ([`crate::linalg::solve_diagonal`]).
-    #[inline]
-    fn diagonal_mass(&self) -> bool {
-        false
-    }
-
-    /// Whether `M(q)` is one matrix for every `q` and
-    /// [`Model::mass_matrix`] never fails (default `false`). Blocks then
-    /// evaluate it once, when they are prepared, and call only
-    /// [`Model::bias`] in the cycle: the same values, since `M` is the same
-    /// (`CoupledSprings`: `diag(m1, m2)`).
-    #[inline]
-    fn constant_mass(&self) -> bool {
-        false
+    fn mass_structure(&self) -> MassStructure {
+        MassStructure::General
     }
 
     /// A configuration inside the model's domain, where load-time checks
@@ -141,106 +213,65 @@ pub trait Model: ModelClone + fmt::Debug + Send + Sync {
         (1..=self.dof()).map(|i| format!("q{i}")).collect()
     }
 
-    /// A workspace for the `_in` evaluations below, made once by the block
-    /// that holds the model (Pinocchio's `Data`). Default: buffers for `M`
-    /// and `h` ([`MassAndBias`]).
-    fn workspace(&self) -> Workspace {
-        Workspace::new(MassAndBias::new(self.dof()))
-    }
-
-    /// [`Model::mass_and_bias`] using `workspace` (made by
-    /// [`Model::workspace`]) for scratch space, so that a model that needs
-    /// some (a rigid-body tree) does not allocate. Default:
-    /// [`Model::mass_and_bias`], bit for bit.
-    #[inline]
-    fn mass_and_bias_in(
+    /// [`Terms::MassAndBias`] at `(q, qd)` by an [`Evaluator`] made for
+    /// this one call: a convenience for tools and tests (it allocates);
+    /// blocks make their evaluator or workspace once.
+    fn mass_and_bias(
         &self,
-        workspace: &mut Workspace,
         q: &[f64],
         qd: &[f64],
         m: &mut DMatrix<f64>,
         h: &mut [f64],
     ) -> Result<(), DomainError> {
-        let _ = workspace;
-        self.mass_and_bias(q, qd, m, h)
+        self.evaluator().mass_and_bias(q, qd, m, h)
     }
+}
 
-    /// Whether [`Model::inverse_dynamics`] is cheaper than building `M`
-    /// and `h` (a recursive algorithm, `O(n)`); `InverseDynamics` then
-    /// calls it when every coordinate is prescribed. Default `false`.
-    fn recursive_inverse_dynamics(&self) -> bool {
-        false
-    }
+/// How a [`Model`] evaluates: the type of its scratch space, made once
+/// from its parameters ([`Dynamics::Workspace`], Pinocchio's `Data` next to
+/// its `Model`), and one evaluation path, [`Dynamics::evaluate`], that
+/// writes the [`Terms`] asked for. A compiled graph calls it statically on
+/// the model's type; the engine through the model's [`Evaluator`].
+pub trait Dynamics: Model + Clone + 'static {
+    /// The scratch space of [`Dynamics::evaluate`] (`()` when it needs
+    /// none; a rigid-body tree's per-body transforms, velocities, forces
+    /// and composite inertias).
+    type Workspace: Clone + fmt::Debug + Send + Sync + 'static;
 
-    /// Inverse dynamics: writes `tau = M(q) qdd + h(q, qd)` into `tau`
-    /// (`n` components). Default: `M` and `h` from
-    /// [`Model::mass_and_bias`] into the workspace's [`MassAndBias`]
-    /// buffers (temporary ones if it has none), then the product, summed
-    /// as `h_r + M_r0 qdd_0 + M_r1 qdd_1 + ...`.
-    fn inverse_dynamics(
+    /// A workspace for [`Dynamics::evaluate`], made once by whoever
+    /// evaluates (a block, when it is prepared); this is where a model may
+    /// allocate.
+    fn workspace(&self) -> Self::Workspace;
+
+    /// Writes the `terms` asked for at `(q, qd)` (`n` components each;
+    /// `qd` is not read for [`Terms::Mass`]), using `workspace` (made by
+    /// this model's [`Dynamics::workspace`]) for scratch space. Must not
+    /// allocate on success. A point outside the model's domain is a
+    /// [`DomainError`].
+    fn evaluate(
         &self,
-        workspace: &mut Workspace,
+        workspace: &mut Self::Workspace,
         q: &[f64],
         qd: &[f64],
-        qdd: &[f64],
-        tau: &mut [f64],
-    ) -> Result<(), DomainError> {
-        let mut temporary;
-        let b = match workspace.get_mut::<MassAndBias>() {
-            Some(b) => b,
-            None => {
-                temporary = MassAndBias::new(self.dof());
-                &mut temporary
-            }
-        };
-        self.mass_and_bias(q, qd, &mut b.m, &mut b.h)?;
-        for (r, t) in tau.iter_mut().enumerate() {
-            let mut s = b.h[r];
-            for (c, a) in qdd.iter().enumerate() {
-                s += b.m[(r, c)] * a;
-            }
-            *t = s;
-        }
-        Ok(())
-    }
-}
-
-/// Cloning of boxed models (blocks holding a model are cloned), and
-/// recovering a boxed model's concrete type (a compiled graph holds its
-/// blocks' models by type: [`downcast`]).
-pub trait ModelClone {
-    /// A boxed copy of this model.
-    fn clone_box(&self) -> Box<dyn Model>;
-    /// The model as [`Any`](std::any::Any), to ask for its type.
-    fn as_any(&self) -> &dyn std::any::Any;
-    /// The boxed model as [`Any`](std::any::Any), for
-    /// [`Box::downcast`](Box::downcast) to its concrete type.
-    fn into_any(self: Box<Self>) -> Box<dyn std::any::Any>;
-}
-
-impl<T: Model + Clone + 'static> ModelClone for T {
-    fn clone_box(&self) -> Box<dyn Model> {
-        Box::new(self.clone())
-    }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-    fn into_any(self: Box<Self>) -> Box<dyn std::any::Any> {
-        self
-    }
+        terms: Terms<'_>,
+    ) -> Result<(), DomainError>;
 }
 
 /// Evaluates `model`'s mass matrix into `m` (`n x n`) once, at its
-/// [`Model::reference_state`], if it is constant ([`Model::constant_mass`]);
-/// whether it did. A block then keeps `m` and calls only [`Model::bias`]
-/// in the cycle.
-pub(crate) fn constant_mass_into<M: Model + ?Sized>(model: &M, m: &mut DMatrix<f64>) -> bool {
-    model.constant_mass() && model.mass_matrix(&model.reference_state(), m).is_ok()
+/// [`Model::reference_state`], with `evaluator` (the model's), if it is
+/// constant ([`MassStructure::is_constant`]); whether it did. A block then
+/// keeps `m` and asks only for [`Terms::Bias`] in the cycle.
+pub(crate) fn constant_mass_into(
+    model: &dyn Model,
+    evaluator: &mut dyn Evaluator,
+    m: &mut DMatrix<f64>,
+) -> bool {
+    model.mass_structure().is_constant() && evaluator.mass(&model.reference_state(), m).is_ok()
 }
 
 /// The boxed model as its concrete type `M`, or an error naming both
 /// types (for [`FromPrepared`](crate::engine::FromPrepared)).
-pub fn downcast<M: Model + 'static>(model: Box<dyn Model>) -> Result<Box<M>, String> {
+pub fn downcast<M: Dynamics>(model: Box<dyn Model>) -> Result<M, String> {
     if !model.as_any().is::<M>() {
         return Err(format!(
             "the model is {:?}, not a {}: regenerate with `fpiac compile`",
@@ -251,34 +282,8 @@ pub fn downcast<M: Model + 'static>(model: Box<dyn Model>) -> Result<Box<M>, Str
     model
         .into_any()
         .downcast::<M>()
+        .map(|m| *m)
         .map_err(|_| format!("the model is not a {}", std::any::type_name::<M>()))
-}
-
-/// The Rust path of the model's type if it is one of fpiac's own
-/// (`"fpiac::models::Arm3"`), for the generic arguments of a block that
-/// holds it in a compiled graph ([`Block::type_args`](crate::engine::Block::type_args));
-/// `None` for a model defined elsewhere (the block keeps `dyn Model`).
-pub fn type_path(model: &dyn Model) -> Option<&'static str> {
-    let any = model.as_any();
-    if any.is::<Arm3>() {
-        Some("fpiac::models::Arm3")
-    } else if any.is::<CoupledSprings>() {
-        Some("fpiac::models::CoupledSprings")
-    } else if any.is::<PlanarArm>() {
-        Some("fpiac::models::PlanarArm")
-    } else {
-        #[cfg(feature = "urdf")]
-        if any.is::<Urdf>() {
-            return Some("fpiac::models::Urdf");
-        }
-        None
-    }
-}
-
-impl Clone for Box<dyn Model> {
-    fn clone(&self) -> Self {
-        self.clone_box()
-    }
 }
 
 /// Problems for a model parameter that must be finite and positive.

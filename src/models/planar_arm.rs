@@ -1,6 +1,6 @@
 //! `PlanarArm`: a serial arm of `N` links in a vertical plane.
 
-use super::{DomainError, Model, check_finite, check_positive};
+use super::{DomainError, Dynamics, Model, Terms, check_finite, check_positive};
 use crate::engine::ParamProblem;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -123,6 +123,7 @@ impl PlanarArm {
 
 crate::register_model!(
     PlanarArm,
+    path: "fpiac::models::PlanarArm",
     summary: "a serial arm of N revolute joints in a vertical plane (docs/SPECIFICATION.md §4.4 extended): M(q) qdd + h(q, qd) = tau, N = lengths.len()",
     coordinates: "q_i (rad, i = 0..N-1) the angle of link i relative to link i-1, q_0 relative to the horizontal, counter-clockwise positive; the absolute angle of link i is phi_i = q_0 + ... + q_i; q = 0 is the arm stretched horizontally; forces are joint torques (N m)",
     gravity: "downwards in the plane, towards phi = -pi/2 (q_0 = pi/2 with the other q_i = 0 is the arm pointing straight up)",
@@ -166,8 +167,39 @@ impl Model for PlanarArm {
         check_finite("g", self.g, &mut p);
         p
     }
+}
 
-    fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
+impl Dynamics for PlanarArm {
+    type Workspace = ();
+
+    fn workspace(&self) {}
+
+    #[inline(always)]
+    fn evaluate(
+        &self,
+        _: &mut (),
+        q: &[f64],
+        qd: &[f64],
+        terms: Terms<'_>,
+    ) -> Result<(), DomainError> {
+        match terms {
+            Terms::Mass(m) => self.mass_into(q, m),
+            Terms::Bias(h) => self.bias_into(q, qd, h),
+            Terms::MassAndBias(m, h) => {
+                self.mass_into(q, m);
+                self.bias_into(q, qd, h);
+            }
+            Terms::InverseDynamics { .. } => {
+                return Err(DomainError::no_recursive_inverse_dynamics());
+            }
+        }
+        Ok(())
+    }
+}
+
+impl PlanarArm {
+    /// `M(q) = S^T D S`.
+    fn mass_into(&self, q: &[f64], m: &mut DMatrix<f64>) {
         let n = self.dof();
         // sin and cos of the absolute angles, on the stack (no allocation
         // in a cycle); beyond STACK_LINKS they are recomputed per entry
@@ -210,10 +242,10 @@ impl Model for PlanarArm {
             tail += ms[j];
         }
         suffix_sums(n, data);
-        Ok(())
     }
 
-    fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
+    /// `h(q, qd) = S^T f`.
+    fn bias_into(&self, q: &[f64], qd: &[f64], h: &mut [f64]) {
         let n = self.dof();
         let c = self.own_lever();
         // tail masses into h first (h_i <- T_i), used and overwritten below
@@ -272,7 +304,6 @@ impl Model for PlanarArm {
             s += *v;
             *v = s;
         }
-        Ok(())
     }
 }
 

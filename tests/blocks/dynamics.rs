@@ -4,7 +4,7 @@ use crate::fixed_sizes::call;
 use approx::assert_relative_eq;
 use fpiac::blocks::{AffineModel, InverseDynamics, Plant, SpringsJerkInverse};
 use fpiac::engine::{Block, Cycle, FromPrepared, Kind, Probe, Signal};
-use fpiac::models::{Arm3, CoupledSprings, Model};
+use fpiac::models::{Arm3, CoupledSprings, Dynamics, Model};
 use nalgebra::{Const, DMatrix};
 
 const DT: f64 = 1e-3;
@@ -41,12 +41,11 @@ fn plant_response(
     p.output(&[u]).unwrap()[2].clone()
 }
 
-fn mass_and_bias(model: &dyn Model, q: &[f64], qd: &[f64]) -> (DMatrix<f64>, Vec<f64>) {
+fn mass_and_bias<M: Model>(model: &M, q: &[f64], qd: &[f64]) -> (DMatrix<f64>, Vec<f64>) {
     let n = model.dof();
     let mut m = DMatrix::zeros(n, n);
     let mut h = vec![0.0; n];
-    model.mass_matrix(q, &mut m).unwrap();
-    model.bias(q, qd, &mut h).unwrap();
+    model.mass_and_bias(q, qd, &mut m, &mut h).unwrap();
     (m, h)
 }
 
@@ -367,7 +366,7 @@ fn registered_examples_are_valid() {
 
 /// The fixed form `InverseDynamics<M, Const<N>>` of a prepared block gives
 /// the engine form's outputs bit for bit.
-fn fixed_inverse_equals_engine<M: Model + 'static, const N: usize>(
+fn fixed_inverse_equals_engine<M: Dynamics, const N: usize>(
     model: Box<dyn Model>,
     p: Vec<usize>,
     a: Vec<usize>,

@@ -5,7 +5,7 @@
 use fpiac::blocks::{AbstractRotation, ChainFilter, InverseDynamics, Kinematic, Plant, Sum};
 use fpiac::engine::{Block, Kind, Probe, Signal};
 use fpiac::linalg::{pivots_pass, solve_diagonal, solve_in_place, solve_stack};
-use fpiac::models::{Arm3, CoupledSprings, DomainError, Model};
+use fpiac::models::{Arm3, CoupledSprings, DomainError, Dynamics, MassStructure, Model, Terms};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
@@ -25,14 +25,16 @@ impl Model for DenseSprings {
     fn check_parameters(&self) -> Vec<fpiac::engine::ParamProblem> {
         self.0.check_parameters()
     }
-    fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
-        self.0.mass_matrix(q, m)
-    }
-    fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
-        self.0.bias(q, qd, h)
-    }
     fn reference_state(&self) -> Vec<f64> {
         self.0.reference_state()
+    }
+}
+
+impl Dynamics for DenseSprings {
+    type Workspace = ();
+    fn workspace(&self) {}
+    fn evaluate(&self, _: &mut (), q: &[f64], qd: &[f64], t: Terms<'_>) -> Result<(), DomainError> {
+        self.0.evaluate(&mut (), q, qd, t)
     }
 }
 
@@ -52,22 +54,39 @@ impl Model for ConstantMass {
     fn check_parameters(&self) -> Vec<fpiac::engine::ParamProblem> {
         Vec::new()
     }
-    fn mass_matrix(&self, _: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
-        m.fill(0.0);
-        (m[(0, 0)], m[(1, 1)]) = (self.d[0], self.d[1]);
-        Ok(())
-    }
-    fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
-        CoupledSprings::exact().bias(q, qd, h)
-    }
-    fn diagonal_mass(&self) -> bool {
-        self.declared
-    }
-    fn constant_mass(&self) -> bool {
-        self.declared
+    fn mass_structure(&self) -> MassStructure {
+        if self.declared {
+            MassStructure::ConstantDiagonal
+        } else {
+            MassStructure::General
+        }
     }
     fn reference_state(&self) -> Vec<f64> {
         vec![1.0, 2.5]
+    }
+}
+
+impl Dynamics for ConstantMass {
+    type Workspace = ();
+    fn workspace(&self) {}
+    fn evaluate(&self, _: &mut (), q: &[f64], qd: &[f64], t: Terms<'_>) -> Result<(), DomainError> {
+        let mass = |m: &mut DMatrix<f64>| {
+            m.fill(0.0);
+            (m[(0, 0)], m[(1, 1)]) = (self.d[0], self.d[1]);
+        };
+        let springs = CoupledSprings::exact();
+        match t {
+            Terms::Mass(m) => mass(m),
+            Terms::Bias(h) => springs.evaluate(&mut (), q, qd, Terms::Bias(h))?,
+            Terms::MassAndBias(m, h) => {
+                mass(m);
+                springs.evaluate(&mut (), q, qd, Terms::Bias(h))?;
+            }
+            Terms::InverseDynamics { .. } => {
+                return Err(DomainError::no_recursive_inverse_dynamics());
+            }
+        }
+        Ok(())
     }
 }
 
@@ -328,8 +347,7 @@ fn small_inverse_dynamics_equals_solve_in_place_bit_for_bit() {
         let y = p.output(&[&q, &qd, &qdd]).unwrap();
         let mut m = DMatrix::zeros(3, 3);
         let mut h = vec![0.0; 3];
-        model.mass_matrix(&q, &mut m).unwrap();
-        model.bias(&q, &qd, &mut h).unwrap();
+        model.mass_and_bias(&q, &qd, &mut m, &mut h).unwrap();
         let mut x: Vec<f64> = (0..3)
             .map(|r| {
                 let mut s = -h[r];
@@ -361,8 +379,7 @@ fn small_plant_equals_solve_in_place_bit_for_bit() {
         let qdd = p.output(&[&u]).unwrap()[2].clone();
         let mut m = DMatrix::zeros(3, 3);
         let mut acc = vec![0.0; 3];
-        model.mass_matrix(&q, &mut m).unwrap();
-        model.bias(&q, &qd, &mut acc).unwrap();
+        model.mass_and_bias(&q, &qd, &mut m, &mut acc).unwrap();
         for a in &mut acc {
             *a = -*a;
         }

@@ -4,7 +4,7 @@ use crate::fixed_sizes::call;
 use approx::assert_relative_eq;
 use fpiac::blocks::{Integrator, Plant};
 use fpiac::engine::{Block, Cycle, FromPrepared, Kind, Probe, Signal};
-use fpiac::models::{Arm3, CoupledSprings, Model};
+use fpiac::models::{Arm3, CoupledSprings, Dynamics};
 use nalgebra::{Const, Dyn};
 
 const DT: f64 = 1e-3;
@@ -67,8 +67,8 @@ fn euler_step_by_hand_springs() {
     assert_relative_eq!(y[0][1], 2.5 - DT * 0.2, epsilon = 1e-15);
     assert_relative_eq!(y[1][0], 0.1 + DT * qdd[0], epsilon = 1e-15);
     assert_relative_eq!(y[1][1], -0.2 + DT * qdd[1], epsilon = 1e-15);
-    assert_eq!(p.block.q, y[0]);
-    assert_eq!(p.block.qd, y[1]);
+    assert_eq!(p.block.state.q, y[0]);
+    assert_eq!(p.block.state.qd, y[1]);
     // the second step moves q with qd(1), not qd(2)
     let (q1, qd1) = (y[0].clone(), y[1].clone());
     p.step(&[&[0.0]]).unwrap();
@@ -135,15 +135,15 @@ fn reset_restores_the_initial_state() {
 #[test]
 fn spring_domain_error_is_a_fault_and_leaves_the_state() {
     let mut p = springs_plant(vec![1.0, 2.5], vec![0.0, 0.0]);
-    p.block.q = vec![0.5, 0.25];
+    p.block.state.q = vec![0.5, 0.25];
     let e = p.update(&[&[0.0]]).unwrap_err();
     assert_eq!(
         e.message,
         "spring 2 length q2 - q1 = -0.25 m is not positive: \
          the logarithmic spring (Eq. 11) is undefined"
     );
-    assert_eq!(p.block.q, vec![0.5, 0.25]);
-    assert_eq!(p.block.qd, vec![0.0, 0.0]);
+    assert_eq!(p.block.state.q, vec![0.5, 0.25]);
+    assert_eq!(p.block.state.qd, vec![0.0, 0.0]);
 }
 
 #[test]
@@ -152,7 +152,7 @@ fn non_finite_input_and_acceleration_are_faults() {
     let e = p.update(&[&[f64::NAN]]).unwrap_err();
     assert_eq!(e.message, "input u[0] = NaN is not finite");
     // a velocity so large that the damping force overflows
-    p.block.qd = vec![1e308, 1e308];
+    p.block.state.qd = vec![1e308, 1e308];
     let e = p.update(&[&[0.0]]).unwrap_err();
     assert!(
         e.message
@@ -347,9 +347,9 @@ fn a_fault_inside_a_substep_names_it_and_keeps_the_state() {
     // during the 7th, so the 8th finds it negative
     assert!(e.starts_with("substep 8 of 10: "), "{e}");
     assert!(e.contains("spring 1"), "{e}");
-    assert_eq!(p.block.q, vec![0.003, 1.6]);
-    assert_eq!(p.block.qd, vec![-5.0, 0.0]);
-    assert_eq!(p.block.qdd, vec![0.0, 0.0]);
+    assert_eq!(p.block.state.q, vec![0.003, 1.6]);
+    assert_eq!(p.block.state.qd, vec![-5.0, 0.0]);
+    assert_eq!(p.block.state.qdd, vec![0.0, 0.0]);
 }
 
 #[test]
@@ -368,7 +368,7 @@ fn substeps_must_be_positive() {
 /// The fixed form `Plant<M, Const<N>>` of a prepared plant computes its
 /// outputs and next states bit for bit, cycle after cycle, and after a
 /// reset.
-fn fixed_plant_equals_engine<M: Model + 'static, const N: usize>(
+fn fixed_plant_equals_engine<M: Dynamics, const N: usize>(
     plant: Plant,
     u: impl Fn(usize) -> Vec<f64>,
 ) {
@@ -389,17 +389,10 @@ fn fixed_plant_equals_engine<M: Model + 'static, const N: usize>(
             let got = call(&ins, &[N, N, N], |i, y| fixed.output(&c, i, y)).unwrap();
             assert_eq!(got, want, "round {round}, cycle {k}");
             call(&ins, &[], |i, _| fixed.update(&c, i)).unwrap();
-            assert_eq!(fixed.q.to_vec(), engine.block.q, "round {round}, cycle {k}");
-            assert_eq!(
-                fixed.qd.to_vec(),
-                engine.block.qd,
-                "round {round}, cycle {k}"
-            );
-            assert_eq!(
-                fixed.qdd.to_vec(),
-                engine.block.qdd,
-                "round {round}, cycle {k}"
-            );
+            let (f, e) = (&fixed.state, &engine.block.state);
+            assert_eq!(f.q.to_vec(), e.q, "round {round}, cycle {k}");
+            assert_eq!(f.qd.to_vec(), e.qd, "round {round}, cycle {k}");
+            assert_eq!(f.qdd.to_vec(), e.qdd, "round {round}, cycle {k}");
         }
         engine.reset();
         fixed.reset();

@@ -1,20 +1,20 @@
 //! Tests of `src/models/arm3.rs`: Eq. 8.
 
-use super::Rng;
+use super::{Rng, bias_into, mass_into};
 use approx::assert_relative_eq;
-use fpiac::models::{Arm3, Model};
+use fpiac::models::{Arm3, Model, rust_path};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
 
 fn mass(model: &Arm3, q: &[f64]) -> DMatrix<f64> {
     let mut m = DMatrix::zeros(3, 3);
-    model.mass_matrix(q, &mut m).unwrap();
+    mass_into(model, q, &mut m).unwrap();
     m
 }
 
 fn bias(model: &Arm3, q: &[f64], qd: &[f64]) -> Vec<f64> {
     let mut h = vec![0.0; 3];
-    model.bias(q, qd, &mut h).unwrap();
+    bias_into(model, q, qd, &mut h).unwrap();
     h
 }
 
@@ -204,12 +204,13 @@ fn serialises_as_an_externally_tagged_model() {
     let text = r#"{"Arm3": (l2: 1.0, l3: 2.0, m2: 15.0, m3: 25.0, g: 9.81, theta: 60.0)}"#;
     let m: Box<dyn Model> = ron::from_str(text).unwrap();
     assert_eq!(m.dof(), 3);
+    assert_eq!(rust_path(m.as_ref()), Some("fpiac::models::Arm3"));
     let back: Box<dyn Model> = ron::from_str(&ron::to_string(&m).unwrap()).unwrap();
     let q = [0.1, 0.2, 0.3];
     let mut m1 = DMatrix::zeros(3, 3);
     let mut m2 = DMatrix::zeros(3, 3);
-    m.mass_matrix(&q, &mut m1).unwrap();
-    back.clone().mass_matrix(&q, &mut m2).unwrap();
+    m.evaluator().mass(&q, &mut m1).unwrap();
+    back.clone().evaluator().mass(&q, &mut m2).unwrap();
     assert_eq!(m1, m2);
     assert_eq!(m1, mass(&Arm3::approximate(), &q));
     let bad =

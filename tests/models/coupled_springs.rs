@@ -1,6 +1,6 @@
 //! Tests of `src/models/coupled_springs.rs`: Eqs. 11-14.
 
-use super::Rng;
+use super::{Rng, bias_into, mass_into};
 use approx::assert_relative_eq;
 use fpiac::models::{CoupledSprings, Model, spring_force, spring_stiffness};
 use nalgebra::DMatrix;
@@ -8,8 +8,8 @@ use nalgebra::DMatrix;
 fn accel(s: &CoupledSprings, q: &[f64], qd: &[f64], tau: &[f64]) -> Vec<f64> {
     let mut m = DMatrix::zeros(2, 2);
     let mut h = vec![0.0; 2];
-    s.mass_matrix(q, &mut m).unwrap();
-    s.bias(q, qd, &mut h).unwrap();
+    mass_into(s, q, &mut m).unwrap();
+    bias_into(s, q, qd, &mut h).unwrap();
     let rhs = nalgebra::DVector::from_iterator(2, (0..2).map(|i| tau[i] - h[i]));
     m.lu().solve(&rhs).unwrap().as_slice().to_vec()
 }
@@ -69,7 +69,7 @@ fn mass_matrix_is_diagonal_and_positive_on_a_grid() {
         for _ in 0..50 {
             let q = [rng.uniform(0.1, 3.0), rng.uniform(3.1, 6.0)];
             let mut m = DMatrix::from_element(2, 2, 7.0);
-            s.mass_matrix(&q, &mut m).unwrap();
+            mass_into(&s, &q, &mut m).unwrap();
             assert_eq!(m, DMatrix::from_row_slice(2, 2, &[s.m1, 0.0, 0.0, s.m2]));
             assert!(m.cholesky().is_some());
         }
@@ -86,7 +86,7 @@ fn static_equilibrium_with_both_springs_stretched() {
     let q = [1.1, 1.1 + 1.5981];
     let q1 = -24.335;
     let mut h = vec![0.0; 2];
-    s.bias(&q, &[0.0, 0.0], &mut h).unwrap();
+    bias_into(&s, &q, &[0.0, 0.0], &mut h).unwrap();
     assert_relative_eq!(h[0], q1, epsilon = 1e-12);
     assert_relative_eq!(h[1], 0.0, epsilon = 1e-12);
     let a = accel(&s, &q, &[0.0, 0.0], &[q1, 0.0]);
@@ -172,13 +172,13 @@ fn eq_13_is_the_derivative_of_eq_14b() {
 fn non_positive_spring_length_is_a_domain_error() {
     let s = CoupledSprings::exact();
     let mut h = vec![0.0; 2];
-    let e = s.bias(&[0.5, 0.25], &[0.0, 0.0], &mut h).unwrap_err();
+    let e = bias_into(&s, &[0.5, 0.25], &[0.0, 0.0], &mut h).unwrap_err();
     assert_eq!(
         e.to_string(),
         "spring 2 length q2 - q1 = -0.25 m is not positive: \
          the logarithmic spring (Eq. 11) is undefined"
     );
-    let e = s.bias(&[0.0, 1.0], &[0.0, 0.0], &mut h).unwrap_err();
+    let e = bias_into(&s, &[0.0, 1.0], &[0.0, 0.0], &mut h).unwrap_err();
     assert_eq!(
         e.message,
         "spring 1 length q1 = 0 m is not positive: the logarithmic spring (Eq. 11) is undefined"
@@ -196,7 +196,9 @@ fn serialises_as_an_externally_tagged_model() {
     assert_eq!(s, CoupledSprings::approximate());
     let mut h1 = vec![0.0; 2];
     let mut h2 = vec![0.0; 2];
-    m.bias(&[1.0, 2.0], &[0.1, 0.2], &mut h1).unwrap();
-    s.bias(&[1.0, 2.0], &[0.1, 0.2], &mut h2).unwrap();
+    m.evaluator()
+        .bias(&[1.0, 2.0], &[0.1, 0.2], &mut h1)
+        .unwrap();
+    bias_into(&s, &[1.0, 2.0], &[0.1, 0.2], &mut h2).unwrap();
     assert_eq!(h1, h2);
 }

@@ -23,20 +23,41 @@ impl Rng {
     }
 }
 
-use fpiac::models::{Arm3, CoupledSprings, LinkMass, Model, PlanarArm};
+use fpiac::models::{Arm3, CoupledSprings, DomainError, Dynamics, LinkMass, PlanarArm, Terms};
 use nalgebra::DMatrix;
 
-/// `mass_and_bias` must give what `mass_matrix` then `bias` give, bit for
-/// bit, errors included (the blocks call it instead of the two).
-fn check_mass_and_bias(model: &dyn Model, states: &[(Vec<f64>, Vec<f64>)]) {
+/// [`Terms::Mass`] of `model` at `q` into `m`, with a workspace made for
+/// the call.
+pub fn mass_into<M: Dynamics>(
+    model: &M,
+    q: &[f64],
+    m: &mut DMatrix<f64>,
+) -> Result<(), DomainError> {
+    model.evaluate(&mut model.workspace(), q, &[], Terms::Mass(m))
+}
+
+/// [`Terms::Bias`] of `model` at `(q, qd)` into `h`, with a workspace made
+/// for the call.
+pub fn bias_into<M: Dynamics>(
+    model: &M,
+    q: &[f64],
+    qd: &[f64],
+    h: &mut [f64],
+) -> Result<(), DomainError> {
+    model.evaluate(&mut model.workspace(), q, qd, Terms::Bias(h))
+}
+
+/// [`Terms::MassAndBias`] must give what [`Terms::Mass`] then
+/// [`Terms::Bias`] give, bit for bit, errors included (the blocks ask for
+/// it instead of the two).
+fn check_mass_and_bias<M: Dynamics>(model: &M, states: &[(Vec<f64>, Vec<f64>)]) {
     let n = model.dof();
+    let mut ws = model.workspace();
     for (q, qd) in states {
         let (mut m1, mut h1) = (DMatrix::from_element(n, n, 7.0), vec![7.0; n]);
         let (mut m2, mut h2) = (DMatrix::from_element(n, n, 7.0), vec![7.0; n]);
-        let apart = model
-            .mass_matrix(q, &mut m1)
-            .and_then(|()| model.bias(q, qd, &mut h1));
-        let together = model.mass_and_bias(q, qd, &mut m2, &mut h2);
+        let apart = mass_into(model, q, &mut m1).and_then(|()| bias_into(model, q, qd, &mut h1));
+        let together = model.evaluate(&mut ws, q, qd, Terms::MassAndBias(&mut m2, &mut h2));
         assert_eq!(apart, together, "{model:?} at q = {q:?}");
         if apart.is_ok() {
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();

@@ -1,6 +1,6 @@
 //! Tests of `src/models/planar_arm.rs`: the serial N-link planar arm.
 
-use super::Rng;
+use super::{Rng, bias_into, mass_into};
 use approx::assert_relative_eq;
 use fpiac::models::{LinkMass, Model, PlanarArm};
 use nalgebra::{DMatrix, DVector};
@@ -9,13 +9,13 @@ use std::f64::consts::PI;
 fn mass(model: &PlanarArm, q: &[f64]) -> DMatrix<f64> {
     let n = model.dof();
     let mut m = DMatrix::zeros(n, n);
-    model.mass_matrix(q, &mut m).unwrap();
+    mass_into(model, q, &mut m).unwrap();
     m
 }
 
 fn bias(model: &PlanarArm, q: &[f64], qd: &[f64]) -> Vec<f64> {
     let mut h = vec![0.0; model.dof()];
-    model.bias(q, qd, &mut h).unwrap();
+    bias_into(model, q, qd, &mut h).unwrap();
     h
 }
 

@@ -2,8 +2,8 @@
 //! paper's arm and of planar chains give the hand-written models, and the
 //! rigid-body invariants hold on the shipped robots.
 
-use super::Rng;
-use fpiac::models::{Arm3, LinkMass, Model, PlanarArm, Urdf, Workspace};
+use super::{Rng, bias_into, mass_into};
+use fpiac::models::{Arm3, Dynamics, LinkMass, Model, PlanarArm, Terms, Urdf};
 use nalgebra::DMatrix;
 use proptest::prelude::*;
 use std::path::PathBuf;
@@ -53,16 +53,16 @@ fn arm3_urdf(a: &Arm3, d3: f64, i3: f64) -> String {
     s + "</robot>\n"
 }
 
-fn mass(m: &dyn Model, q: &[f64]) -> DMatrix<f64> {
+fn mass<M: Dynamics>(m: &M, q: &[f64]) -> DMatrix<f64> {
     let n = m.dof();
     let mut out = DMatrix::zeros(n, n);
-    m.mass_matrix(q, &mut out).unwrap();
+    mass_into(m, q, &mut out).unwrap();
     out
 }
 
-fn bias(m: &dyn Model, q: &[f64], qd: &[f64]) -> Vec<f64> {
+fn bias<M: Dynamics>(m: &M, q: &[f64], qd: &[f64]) -> Vec<f64> {
     let mut h = vec![0.0; m.dof()];
-    m.bias(q, qd, &mut h).unwrap();
+    bias_into(m, q, qd, &mut h).unwrap();
     h
 }
 
@@ -292,25 +292,34 @@ fn invariants(u: &Urdf, q: &[f64], qd: &[f64], qdd: &[f64]) {
         m.clone().cholesky().is_some(),
         "M not positive definite at {q:?}"
     );
-    // mass_and_bias_in with a workspace = mass_matrix and bias, bit for bit
+    // M and h at once with a workspace = each alone, bit for bit
     let mut ws = u.workspace();
     let (mut m2, mut h2) = (DMatrix::zeros(n, n), vec![0.0; n]);
-    u.mass_and_bias_in(&mut ws, q, qd, &mut m2, &mut h2)
+    u.evaluate(&mut ws, q, qd, Terms::MassAndBias(&mut m2, &mut h2))
         .unwrap();
     assert_eq!(m, m2);
     let h = bias(u, q, qd);
     assert_eq!(h, h2);
     // RNEA(q, qd, qdd) = M qdd + h
     let mut tau = vec![0.0; n];
-    u.inverse_dynamics(&mut ws, q, qd, qdd, &mut tau).unwrap();
+    u.evaluate(
+        &mut ws,
+        q,
+        qd,
+        Terms::InverseDynamics { qdd, tau: &mut tau },
+    )
+    .unwrap();
     let want: Vec<f64> = (0..n)
         .map(|r| h[r] + (0..n).map(|c| m[(r, c)] * qdd[c]).sum::<f64>())
         .collect();
     assert_close(&tau, &want, 1e-12, "RNEA - (M qdd + h)");
-    // an empty workspace gives the same
+    // a fresh workspace gives the same
     let mut tau2 = vec![0.0; n];
-    u.inverse_dynamics(&mut Workspace::default(), q, qd, qdd, &mut tau2)
-        .unwrap();
+    let tau2_terms = Terms::InverseDynamics {
+        qdd,
+        tau: &mut tau2,
+    };
+    u.evaluate(&mut u.workspace(), q, qd, tau2_terms).unwrap();
     assert_eq!(tau, tau2);
 }
 
@@ -328,20 +337,21 @@ proptest! {
     }
 }
 
-/// The default `inverse_dynamics` of a hand-written model is `M qdd + h`.
+/// A model without a recursive algorithm answers an inverse dynamics asked
+/// of it with an error (blocks ask it only of `Recursive` models), and its
+/// mass structure says so.
 #[test]
-fn default_inverse_dynamics_is_mass_times_acceleration_plus_bias() {
+fn a_hand_written_model_has_no_recursive_inverse_dynamics() {
     let a = Arm3::exact();
-    let mut ws = a.workspace();
-    for (q, qd) in states(3, 20, 11) {
-        let qdd = [qd[1], -qd[0], 0.5 * qd[2]];
-        let (m, h) = (mass(&a, &q), bias(&a, &q, &qd));
-        let mut tau = [0.0; 3];
-        a.inverse_dynamics(&mut ws, &q, &qd, &qdd, &mut tau)
-            .unwrap();
-        for r in 0..3 {
-            let want = h[r] + m[(r, 0)] * qdd[0] + m[(r, 1)] * qdd[1] + m[(r, 2)] * qdd[2];
-            assert_eq!(tau[r], want);
-        }
-    }
+    assert!(!a.mass_structure().is_recursive());
+    assert!(robot("ur5").mass_structure().is_recursive());
+    let mut tau = [0.0; 3];
+    let terms = Terms::InverseDynamics {
+        qdd: &[0.0; 3],
+        tau: &mut tau,
+    };
+    let e = a
+        .evaluate(&mut (), &[0.0; 3], &[0.0; 3], terms)
+        .unwrap_err();
+    assert!(e.message.contains("no recursive inverse dynamics"), "{e}");
 }

@@ -10,12 +10,14 @@ use crate::engine::{
 use crate::linalg::{
     LinearSolver, Singular, check_pivot, pivot_threshold, pivots_pass, solve_in_place,
 };
-use crate::models::{Model, Workspace, check_indices, check_model, constant_mass_into};
+use crate::models::{
+    DomainError, Dynamics, HeldModel, Model, Terms, check_indices, check_model, constant_mass_into,
+};
 use nalgebra::{DMatrix, Dim, Dyn};
 use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
 
-use super::structure::{InverseDynamicsStructure, structure};
+use super::structure::{InverseDynamicsStructure, structure_of};
 
 /// Inverse dynamics with prescribed and actuated sets (docs/SPECIFICATION.md §4.6; the
 /// paper's "Approximate Model" and "Approximate Reference Model" boxes).
@@ -38,10 +40,13 @@ use super::structure::{InverseDynamicsStructure, structure};
 /// small systems, faer's LU for large ones; when every coordinate is
 /// prescribed the matrix is `-B` and `u_j = -rhs[A_j]` directly, which is
 /// what elimination gives; when the model's mass matrix is diagonal
-/// ([`Model::diagonal_mass`]) and `P = A` as sets, the equations decouple:
+/// ([`MassStructure::is_diagonal`](crate::models::MassStructure::is_diagonal))
+/// and `P = A` as sets, the equations decouple:
 /// `u_j = -rhs[A_j]` and `qdd_f = rhs[f] / M[f, f]`, again what elimination
-/// gives, bit for bit; when every coordinate is prescribed and the model
-/// has a recursive inverse dynamics ([`Model::recursive_inverse_dynamics`]:
+/// gives, bit for bit; when the mass matrix is constant it is evaluated
+/// once, in `prepare`; when every coordinate is prescribed and the model
+/// has a recursive inverse dynamics
+/// ([`MassStructure::Recursive`](crate::models::MassStructure::Recursive):
 /// a URDF model), `u_j = tau[A_j]` with `tau = M qdd + h` from one
 /// Newton-Euler pass, `O(n)`, without building `M`). A singular system (the actuated
 /// forces cannot produce the prescribed accelerations), a domain error of
@@ -65,206 +70,196 @@ use super::structure::{InverseDynamicsStructure, structure};
 /// - Outputs: `u` (force, `|A|`, in the order of `A`) and, when `n > |P|`,
 ///   `qdd_free` (acceleration, `n - |P|`, in increasing coordinate order);
 ///   both feedthrough.
-/// - State: none (scratch space only).
+/// - State: none.
 ///
-/// `InverseDynamics` alone is the engine's form, `InverseDynamics<dyn
-/// Model, Dyn, RunTime>`: any model, sizes and index sets known at run
-/// time. A compiled graph holds `InverseDynamics<M, Const<n>, S>`
-/// ([`Block::type_args`], [`FromPrepared`]): the model's type and dimension
-/// fixed, so that the model's methods and the solve are called statically,
-/// with loops of a known length, and its structure `S` fixed (an
-/// [`InverseDynamicsStructure`]: `P`, `A`, `F` and the form of the solve),
-/// so that those loops have known indices; the same code, so the same
-/// values bit for bit.
-#[derive(Debug, Serialize, Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    bound(
-        serialize = "Box<M>: Serialize",
-        deserialize = "Box<M>: Deserialize<'de>"
-    )
-)]
+/// The block is three parts: its parameters ([`InverseDynamicsParams`],
+/// what graph files hold), the plan its `prepare` derives from them (the
+/// free coordinates, the form of the solve, a constant mass matrix) and
+/// its scratch space (the model's workspace, `M`, `h`, the system and its
+/// solver), so that it derives `Clone` and a compiled graph takes it over
+/// part by part.
+///
+/// `InverseDynamics` alone is the engine's form,
+/// `InverseDynamics<Box<dyn Model>, Dyn, RunTime>`: any model (evaluated
+/// through the [`Evaluator`](crate::models::Evaluator) it makes when the
+/// block is prepared), sizes and index sets known at run time. A compiled
+/// graph holds `InverseDynamics<M, Const<n>, S>` ([`Block::type_args`],
+/// [`FromPrepared`]): the model's type (its Rust path declared where it is
+/// registered) and dimension fixed, so that the model's evaluation and the
+/// solve are called statically, with loops of a known length, and its
+/// structure `S` fixed (an [`InverseDynamicsStructure`]: `P`, `A`, `F` and
+/// the form of the solve), so that those loops have known indices; the
+/// same code, so the same values bit for bit.
+#[derive(Debug, Clone)]
 pub struct InverseDynamics<
-    M: Model + ?Sized = dyn Model,
+    M: HeldModel = Box<dyn Model>,
     D: Vectors = Dyn,
     S: Structure<InverseDynamicsStructure<'static>> = RunTime,
 > {
+    /// The parameters, as graph files write them.
+    pub params: InverseDynamicsParams<M>,
+    plan: Plan,
+    scratch: Scratch<M::Workspace, D>,
+    fixed: PhantomData<S>,
+}
+
+/// The parameters of an [`InverseDynamics`]: its serialised form
+/// (`{"InverseDynamics": (model: {"Arm3": (...)}, prescribed: [0, 2],
+/// actuated: [0, 1])}`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(rename = "InverseDynamics", deny_unknown_fields)]
+pub struct InverseDynamicsParams<M = Box<dyn Model>> {
     /// The model, usually with approximate parameters.
-    pub model: Box<M>,
+    pub model: M,
     /// Indices `P` (0-based) of the prescribed accelerations.
     pub prescribed: Vec<usize>,
     /// Indices `A` (0-based) of the actuated coordinates.
     pub actuated: Vec<usize>,
-    #[serde(skip)]
+}
+
+impl InverseDynamicsParams {
+    /// The same parameters with the model as its concrete type `M` (an
+    /// error if it is another).
+    pub fn downcast<M: Dynamics>(self) -> Result<InverseDynamicsParams<M>, String> {
+        Ok(InverseDynamicsParams {
+            model: crate::models::downcast::<M>(self.model)?,
+            prescribed: self.prescribed,
+            actuated: self.actuated,
+        })
+    }
+}
+
+/// What `prepare` derives from the parameters and the model.
+#[derive(Debug, Clone)]
+struct Plan {
+    /// `F`, the free coordinates (not prescribed), in increasing order.
     free: Vec<usize>,
-    #[serde(skip)]
-    m: DMatrix<f64>,
-    #[serde(skip)]
-    a: DMatrix<f64>,
-    #[serde(skip, default = "dims::empty::<D>")]
-    h: D::Vector,
-    #[serde(skip, default = "dims::empty::<D>")]
-    x: D::Vector,
-    #[serde(skip)]
-    solver: LinearSolver<D>,
     /// Diagonal mass matrix and `P = A` as sets: the rows decouple.
-    #[serde(skip)]
     decoupled: bool,
-    /// The model's scratch space ([`Model::workspace`]).
-    #[serde(skip)]
-    workspace: Workspace,
     /// Every coordinate prescribed and the model has a recursive inverse
-    /// dynamics: `u` by [`Model::inverse_dynamics`], without `M`.
-    #[serde(skip)]
+    /// dynamics: `u` by [`Terms::InverseDynamics`], without `M`.
     recursive: bool,
-    /// The size the cycle's loops run with (chosen in `prepare`).
-    #[serde(skip)]
-    size: KernelSize,
-    /// The model's mass matrix is constant ([`Model::constant_mass`]): `m`
-    /// holds it, evaluated in `prepare`, and the cycle evaluates only `h`.
-    #[serde(skip)]
+    /// The model's mass matrix is constant: `mass` holds it, and the cycle
+    /// evaluates only `h`.
     constant_mass: bool,
     /// Decoupled with a constant mass matrix whose pivot tests pass: the
     /// cycle divides without them (they cannot fail).
-    #[serde(skip)]
     checked_pivots: bool,
-    #[serde(skip)]
-    fixed: PhantomData<S>,
+    /// The size the cycle's loops run with.
+    size: KernelSize,
+    /// `M`, evaluated once, when `constant_mass`.
+    mass: DMatrix<f64>,
 }
 
-impl<M: Model + ?Sized, D: Vectors, S: Structure<InverseDynamicsStructure<'static>>> Clone
-    for InverseDynamics<M, D, S>
-where
-    Box<M>: Clone,
-{
-    fn clone(&self) -> Self {
-        InverseDynamics {
-            model: self.model.clone(),
-            prescribed: self.prescribed.clone(),
-            actuated: self.actuated.clone(),
-            free: self.free.clone(),
-            m: self.m.clone(),
-            a: self.a.clone(),
-            h: self.h.clone(),
-            x: self.x.clone(),
-            solver: self.solver.clone(),
-            decoupled: self.decoupled,
-            workspace: self.workspace.clone(),
-            recursive: self.recursive,
-            size: self.size,
-            constant_mass: self.constant_mass,
-            checked_pivots: self.checked_pivots,
-            fixed: PhantomData,
+impl Default for Plan {
+    fn default() -> Self {
+        Plan {
+            free: Vec::new(),
+            decoupled: false,
+            recursive: false,
+            constant_mass: false,
+            checked_pivots: false,
+            size: KernelSize::Own,
+            mass: DMatrix::zeros(0, 0),
         }
     }
+}
+
+/// The scratch space of the cycle, for `n` coordinates: every value is
+/// written before it is read.
+#[derive(Debug, Clone)]
+struct Scratch<W, D: Vectors> {
+    /// The model's workspace ([`HeldModel::make_workspace`]).
+    workspace: W,
+    /// `M(q)`, unless it is constant.
+    m: DMatrix<f64>,
+    /// The system's matrix.
+    a: DMatrix<f64>,
+    h: D::Vector,
+    x: D::Vector,
+    solver: LinearSolver<D>,
+}
+
+impl<W, D: Vectors> Scratch<W, D> {
+    fn new(workspace: W, n: usize) -> Self {
+        Scratch {
+            workspace,
+            m: DMatrix::zeros(n, n),
+            a: DMatrix::zeros(n, n),
+            h: D::zeros(n),
+            x: D::zeros(n),
+            solver: LinearSolver::of_size(n),
+        }
+    }
+}
+
+/// The structure of a block of parameters `params` and plan `plan`: `S`'s
+/// when it fixes one.
+#[inline(always)]
+fn structure<'a, S: Structure<InverseDynamicsStructure<'static>>, M>(
+    params: &'a InverseDynamicsParams<M>,
+    plan: &'a Plan,
+) -> InverseDynamicsStructure<'a> {
+    structure_of::<S>(
+        &params.prescribed,
+        &params.actuated,
+        &plan.free,
+        [plan.decoupled, plan.recursive, plan.constant_mass],
+    )
 }
 
 impl InverseDynamics {
     /// Inverse dynamics of `model` with prescribed accelerations on the
     /// coordinates `prescribed` and forces on the coordinates `actuated`.
     pub fn new(model: Box<dyn Model>, prescribed: Vec<usize>, actuated: Vec<usize>) -> Self {
-        InverseDynamics {
+        InverseDynamics::from_params(InverseDynamicsParams {
             model,
             prescribed,
             actuated,
-            free: Vec::new(),
-            m: DMatrix::zeros(0, 0),
-            a: DMatrix::zeros(0, 0),
-            h: Vec::new(),
-            x: Vec::new(),
-            solver: LinearSolver::default(),
-            decoupled: false,
-            workspace: Workspace::default(),
-            recursive: false,
-            size: KernelSize::Own,
-            constant_mass: false,
-            checked_pivots: false,
+        })
+    }
+
+    /// The block of these parameters, not prepared.
+    pub fn from_params(params: InverseDynamicsParams) -> Self {
+        let scratch = Scratch::new(params.model.make_workspace(), 0);
+        InverseDynamics {
+            params,
+            plan: Plan::default(),
+            scratch,
             fixed: PhantomData,
         }
     }
+
+    /// The free coordinates `F` (not prescribed), in increasing order.
+    pub fn free_coordinates(&self) -> Vec<usize> {
+        (0..self.params.model.dof())
+            .filter(|i| !self.params.prescribed.contains(i))
+            .collect()
+    }
 }
 
-impl<M: Model + ?Sized, D: Vectors, S: Structure<InverseDynamicsStructure<'static>>>
+/// The engine's form is serialised as its parameters.
+impl Serialize for InverseDynamics {
+    fn serialize<Z: serde::Serializer>(&self, s: Z) -> Result<Z::Ok, Z::Error> {
+        self.params.serialize(s)
+    }
+}
+
+/// The engine's form is read from its parameters, not prepared.
+impl<'de> Deserialize<'de> for InverseDynamics {
+    fn deserialize<Z: serde::Deserializer<'de>>(d: Z) -> Result<Self, Z::Error> {
+        InverseDynamicsParams::deserialize(d).map(InverseDynamics::from_params)
+    }
+}
+
+impl<M: HeldModel, D: Vectors, S: Structure<InverseDynamicsStructure<'static>>>
     InverseDynamics<M, D, S>
 {
     /// The block's structure: `S`'s when fixed, else read from its
     /// parameters and what `prepare` derived from them.
     #[inline(always)]
     pub fn structure(&self) -> InverseDynamicsStructure<'_> {
-        structure!(self)
-    }
-
-    /// The free coordinates `F` (not prescribed), in increasing order.
-    pub fn free_coordinates(&self) -> Vec<usize> {
-        (0..self.model.dof())
-            .filter(|i| !self.prescribed.contains(i))
-            .collect()
-    }
-
-    /// Every coordinate prescribed (`P` a permutation of the coordinates,
-    /// `|A| = n`), by the model's recursive inverse dynamics:
-    /// `tau = M qdd + h` with `qdd[P_j] = qdd_P[j]`, then `u_j = tau[A_j]`
-    /// (what solving `-B u = -tau` gives).
-    fn recursive_output(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        qdd_p: &[f64],
-        y: &mut Outputs<'_>,
-    ) -> Result<(), Fault> {
-        let st = structure!(self);
-        let x = self.x.as_mut();
-        for (&c, &v) in st.prescribed.iter().zip(qdd_p) {
-            x[c] = v;
-        }
-        let h = self.h.as_mut();
-        self.model
-            .inverse_dynamics(&mut self.workspace, q, qd, x, h)
-            .map_err(|e| Fault::new(e.message))?;
-        for (u, &a) in y.get_mut(0).iter_mut().zip(st.actuated) {
-            *u = h[a];
-        }
-        Ok(())
-    }
-
-    /// The decoupled rows (diagonal `M`, `P = A`): `u_j = -x[A_j]` and
-    /// `qdd_f = x[f] / M[f, f]`, with the pivot test of the elimination
-    /// (the system matrix's entries are the `M[f, f]` and the `-1` of `B`).
-    #[inline(always)]
-    fn decoupled_output(
-        &self,
-        st: InverseDynamicsStructure<'_>,
-        q: &[f64],
-        y: &mut Outputs<'_>,
-    ) -> Result<(), Fault> {
-        let x = self.x.as_ref();
-        for (y, &a) in y.get_mut(0).iter_mut().zip(st.actuated) {
-            *y = -x[a];
-        }
-        if st.free.is_empty() {
-            return Ok(());
-        }
-        let m = &self.m;
-        let out = y.get_mut(1);
-        if self.checked_pivots {
-            for (y, &f) in out.iter_mut().zip(st.free) {
-                *y = x[f] / m[(f, f)];
-            }
-            return Ok(());
-        }
-        let diagonal = st.free.iter().map(|&f| m[(f, f)]);
-        let threshold = match pivot_threshold(std::iter::once(-1.0).chain(diagonal)) {
-            Ok(t) => t,
-            Err(e) => return Err(self.unsolvable(q, e)),
-        };
-        for (j, (y, &f)) in out.iter_mut().zip(st.free).enumerate() {
-            let d = m[(f, f)];
-            if let Err(e) = check_pivot(j, d.abs(), threshold) {
-                return Err(self.unsolvable(q, e));
-            }
-            *y = x[f] / d;
-        }
-        Ok(())
+        structure::<S, M>(&self.params, &self.plan)
     }
 
     /// Nothing to restore ([`Block::reset`]): no state.
@@ -280,84 +275,181 @@ impl<M: Model + ?Sized, D: Vectors, S: Structure<InverseDynamicsStructure<'stati
             check_inputs("qd", qd)?;
             check_inputs("qdd", qdd_p)?;
         }
-        if structure!(self).recursive {
-            return self.recursive_output(q, qd, qdd_p, y);
+        let InverseDynamics {
+            params,
+            plan,
+            scratch,
+            ..
+        } = self;
+        if structure::<S, M>(params, plan).recursive {
+            return recursive_output::<M, D, S>(params, plan, scratch, q, qd, qdd_p, y);
         }
         if D::try_to_usize().is_some() {
             // a fixed size is its own (known at compile time)
-            return self.solved_output::<D>(q, qd, qdd_p, y);
+            return solved_output::<D, M, D, S>(params, plan, scratch, q, qd, qdd_p, y);
         }
-        crate::by_size!(self.size, |N| self.solved_output::<N>(q, qd, qdd_p, y))
-    }
-
-    /// The output from `M` and `h` (not recursive), with the loops of
-    /// size `E` (`D`, or a fixed size for the engine's small systems).
-    #[inline(always)]
-    fn solved_output<E: Dim>(
-        &mut self,
-        q: &[f64],
-        qd: &[f64],
-        qdd_p: &[f64],
-        y: &mut Outputs<'_>,
-    ) -> Result<(), Fault> {
-        if structure!(self).constant_mass {
-            self.model.bias(q, qd, self.h.as_mut())
-        } else {
-            self.model
-                .mass_and_bias_in(&mut self.workspace, q, qd, &mut self.m, self.h.as_mut())
-        }
-        .map_err(|e| Fault::new(e.message))?;
-        let n = size::<E>(self.h.as_ref().len());
-        let nf = structure!(self).free.len();
-        // right-hand side: -h - M[:, P] qdd_P
-        let m = &self.m.as_slice()[..n * n];
-        let (h, x) = (&self.h.as_ref()[..n], &mut self.x.as_mut()[..n]);
-        for (x, h) in x.iter_mut().zip(h) {
-            *x = -h;
-        }
-        // column by column: each row gets its terms in the order of P
-        for (&c, &v) in structure!(self).prescribed.iter().zip(qdd_p) {
-            for (x, m) in x.iter_mut().zip(&m[c * n..(c + 1) * n]) {
-                *x -= m * v;
-            }
-        }
-        if nf == 0 {
-            // fully actuated (|A| = |P| = n): the matrix is -B, a signed
-            // permutation, and elimination gives u_j = -x[A_j] exactly
-            for (y, &a) in y.get_mut(0).iter_mut().zip(structure!(self).actuated) {
-                *y = -x[a];
-            }
-            return Ok(());
-        }
-        if structure!(self).decoupled {
-            return self.decoupled_output(structure!(self), q, y);
-        }
-        system_matrix::<E>(
-            n,
-            &self.m,
-            structure!(self).free,
-            structure!(self).actuated,
-            &mut self.a,
-        );
-        if let Err(e) = self.solver.solve(&mut self.a, self.x.as_mut()) {
-            return Err(self.unsolvable(q, e));
-        }
-        let x = self.x.as_ref();
-        copy_values(y.get_mut(0), &x[nf..]);
-        if nf > 0 {
-            copy_values(y.get_mut(1), &x[..nf]);
-        }
-        Ok(())
-    }
-
-    #[cold]
-    fn unsolvable(&self, q: &[f64], e: Singular) -> Fault {
-        Fault::new(format!(
-            "M qdd + h = B u cannot be solved for the free accelerations of coordinates \
-             {:?} and the forces on coordinates {:?} at q = {q:?}: {e}",
-            self.free, self.actuated
+        crate::by_size!(plan.size, |N| solved_output::<N, M, D, S>(
+            params, plan, scratch, q, qd, qdd_p, y
         ))
     }
+}
+
+/// A model's domain error as the block's fault.
+#[cold]
+fn fault(e: DomainError) -> Fault {
+    Fault::new(e.message)
+}
+
+/// Every coordinate prescribed (`P` a permutation of the coordinates,
+/// `|A| = n`), by the model's recursive inverse dynamics:
+/// `tau = M qdd + h` with `qdd[P_j] = qdd_P[j]`, then `u_j = tau[A_j]`
+/// (what solving `-B u = -tau` gives). The structure is read where it is
+/// used, from the parameters and the plan (or `S`).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn recursive_output<M: HeldModel, D: Vectors, S: Structure<InverseDynamicsStructure<'static>>>(
+    params: &InverseDynamicsParams<M>,
+    plan: &Plan,
+    s: &mut Scratch<M::Workspace, D>,
+    q: &[f64],
+    qd: &[f64],
+    qdd_p: &[f64],
+    y: &mut Outputs<'_>,
+) -> Result<(), Fault> {
+    let st = || structure::<S, M>(params, plan);
+    let x = s.x.as_mut();
+    for (&c, &v) in st().prescribed.iter().zip(qdd_p) {
+        x[c] = v;
+    }
+    let tau = s.h.as_mut();
+    let terms = Terms::InverseDynamics { qdd: x, tau };
+    params
+        .model
+        .evaluate_in(&mut s.workspace, q, qd, terms)
+        .map_err(fault)?;
+    for (u, &a) in y.get_mut(0).iter_mut().zip(st().actuated) {
+        *u = s.h.as_ref()[a];
+    }
+    Ok(())
+}
+
+/// The output from `M` and `h` (not recursive), with the loops of size
+/// `E` (`D`, or a fixed size for the engine's small systems). The
+/// structure is read where it is used, from the parameters and the plan
+/// (or `S`).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn solved_output<
+    E: Dim,
+    M: HeldModel,
+    D: Vectors,
+    S: Structure<InverseDynamicsStructure<'static>>,
+>(
+    params: &InverseDynamicsParams<M>,
+    plan: &Plan,
+    s: &mut Scratch<M::Workspace, D>,
+    q: &[f64],
+    qd: &[f64],
+    qdd_p: &[f64],
+    y: &mut Outputs<'_>,
+) -> Result<(), Fault> {
+    let st = || structure::<S, M>(params, plan);
+    let ws = &mut s.workspace;
+    let m = if st().constant_mass {
+        let terms = Terms::Bias(s.h.as_mut());
+        params.model.evaluate_in(ws, q, qd, terms).map_err(fault)?;
+        &plan.mass
+    } else {
+        let terms = Terms::MassAndBias(&mut s.m, s.h.as_mut());
+        params.model.evaluate_in(ws, q, qd, terms).map_err(fault)?;
+        &s.m
+    };
+    let n = size::<E>(s.h.as_ref().len());
+    let nf = st().free.len();
+    // right-hand side: -h - M[:, P] qdd_P
+    let mn = &m.as_slice()[..n * n];
+    let (h, x) = (&s.h.as_ref()[..n], &mut s.x.as_mut()[..n]);
+    for (x, h) in x.iter_mut().zip(h) {
+        *x = -h;
+    }
+    // column by column: each row gets its terms in the order of P
+    for (&c, &v) in st().prescribed.iter().zip(qdd_p) {
+        for (x, m) in x.iter_mut().zip(&mn[c * n..(c + 1) * n]) {
+            *x -= m * v;
+        }
+    }
+    if nf == 0 {
+        // fully actuated (|A| = |P| = n): the matrix is -B, a signed
+        // permutation, and elimination gives u_j = -x[A_j] exactly
+        for (y, &a) in y.get_mut(0).iter_mut().zip(st().actuated) {
+            *y = -x[a];
+        }
+        return Ok(());
+    }
+    if st().decoupled {
+        return decoupled_output::<M, S>(params, plan, m, s.x.as_ref(), q, y);
+    }
+    system_matrix::<E>(n, m, st().free, st().actuated, &mut s.a);
+    if let Err(e) = s.solver.solve(&mut s.a, s.x.as_mut()) {
+        return Err(unsolvable(st(), q, e));
+    }
+    let x = s.x.as_ref();
+    copy_values(y.get_mut(0), &x[nf..]);
+    if nf > 0 {
+        copy_values(y.get_mut(1), &x[..nf]);
+    }
+    Ok(())
+}
+
+/// The decoupled rows (diagonal `M`, `P = A`): `u_j = -x[A_j]` and
+/// `qdd_f = x[f] / M[f, f]`, with the pivot test of the elimination
+/// (the system matrix's entries are the `M[f, f]` and the `-1` of `B`)
+/// unless it passed when the block was prepared (`checked_pivots`).
+#[inline(always)]
+fn decoupled_output<M, S: Structure<InverseDynamicsStructure<'static>>>(
+    params: &InverseDynamicsParams<M>,
+    plan: &Plan,
+    m: &DMatrix<f64>,
+    x: &[f64],
+    q: &[f64],
+    y: &mut Outputs<'_>,
+) -> Result<(), Fault> {
+    let st = || structure::<S, M>(params, plan);
+    for (y, &a) in y.get_mut(0).iter_mut().zip(st().actuated) {
+        *y = -x[a];
+    }
+    if st().free.is_empty() {
+        return Ok(());
+    }
+    let out = y.get_mut(1);
+    if plan.checked_pivots {
+        for (y, &f) in out.iter_mut().zip(st().free) {
+            *y = x[f] / m[(f, f)];
+        }
+        return Ok(());
+    }
+    let diagonal = st().free.iter().map(|&f| m[(f, f)]);
+    let threshold = match pivot_threshold(std::iter::once(-1.0).chain(diagonal)) {
+        Ok(t) => t,
+        Err(e) => return Err(unsolvable(st(), q, e)),
+    };
+    for (j, (y, &f)) in out.iter_mut().zip(st().free).enumerate() {
+        let d = m[(f, f)];
+        if let Err(e) = check_pivot(j, d.abs(), threshold) {
+            return Err(unsolvable(st(), q, e));
+        }
+        *y = x[f] / d;
+    }
+    Ok(())
+}
+
+#[cold]
+fn unsolvable(st: InverseDynamicsStructure<'_>, q: &[f64], e: Singular) -> Fault {
+    Fault::new(format!(
+        "M qdd + h = B u cannot be solved for the free accelerations of coordinates \
+         {:?} and the forces on coordinates {:?} at q = {q:?}: {e}",
+        st.free, st.actuated
+    ))
 }
 
 /// The unknowns' matrix of dimension `n` ([`dims::size`]`::<D>(n)`): the
@@ -406,27 +498,28 @@ fn check_inputs(name: &str, v: &[f64]) -> Result<(), Fault> {
 #[typetag::serde]
 impl Block for InverseDynamics {
     fn inputs(&self) -> Vec<InputPort> {
-        let n = self.model.dof();
+        let n = self.params.model.dof();
         vec![
             InputPort::typed("q", Signal::new(n, Kind::Position)),
             InputPort::typed("qd", Signal::new(n, Kind::Velocity)),
             InputPort::typed(
                 "qdd",
-                Signal::new(self.prescribed.len(), Kind::Acceleration),
+                Signal::new(self.params.prescribed.len(), Kind::Acceleration),
             ),
         ]
     }
 
     fn outputs(&self, _: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem> {
-        let n = self.model.dof();
+        let p = &self.params;
+        let n = p.model.dof();
         let mut out = vec![OutputPort::feedthrough(
             "u",
-            Some(Signal::new(self.actuated.len(), Kind::Force)),
+            Some(Signal::new(p.actuated.len(), Kind::Force)),
         )];
-        if n > self.prescribed.len() {
+        if n > p.prescribed.len() {
             out.push(OutputPort::feedthrough(
                 "qdd_free",
-                Some(Signal::new(n - self.prescribed.len(), Kind::Acceleration)),
+                Some(Signal::new(n - p.prescribed.len(), Kind::Acceleration)),
             ));
         }
         Ok(out)
@@ -434,17 +527,18 @@ impl Block for InverseDynamics {
 
     fn check_parameters(&self) -> Vec<ParamProblem> {
         let mut p = Vec::new();
-        let n = self.model.dof();
-        check_model(self.model.as_ref(), &mut p);
-        if self.prescribed.is_empty() {
+        let params = &self.params;
+        let n = params.model.dof();
+        check_model(params.model.as_ref(), &mut p);
+        if params.prescribed.is_empty() {
             p.push(ParamProblem::new(
                 "prescribed",
                 "must name at least one coordinate (with none prescribed there is no force to compute)",
             ));
         }
-        check_indices("prescribed", &self.prescribed, n, &mut p);
-        check_indices("actuated", &self.actuated, n, &mut p);
-        let (na, np) = (self.actuated.len(), self.prescribed.len());
+        check_indices("prescribed", &params.prescribed, n, &mut p);
+        check_indices("actuated", &params.actuated, n, &mut p);
+        let (na, np) = (params.actuated.len(), params.prescribed.len());
         if na != np {
             p.push(ParamProblem::new(
                 "actuated",
@@ -459,13 +553,13 @@ impl Block for InverseDynamics {
         }
         if p.is_empty() {
             // solvable at all? evaluate the system at the model's reference state
-            let q = self.model.reference_state();
+            let q = params.model.reference_state();
             let mut m = DMatrix::zeros(n, n);
             let mut a = DMatrix::zeros(n, n);
             let mut b = vec![1.0; n];
             let free = self.free_coordinates();
-            if self.model.mass_matrix(&q, &mut m).is_ok() {
-                system_matrix::<Dyn>(n, &m, &free, &self.actuated, &mut a);
+            if params.model.evaluator().mass(&q, &mut m).is_ok() {
+                system_matrix::<Dyn>(n, &m, &free, &params.actuated, &mut a);
                 if solve_in_place(&mut a, &mut b).is_err() {
                     p.push(ParamProblem::new(
                         "actuated",
@@ -473,7 +567,7 @@ impl Block for InverseDynamics {
                             "forces on coordinates {:?} cannot produce the prescribed accelerations of {:?}: \
                              M qdd + h = B u is singular for the unknowns (free accelerations {free:?}, forces {:?}) \
                              at the reference state q = {q:?}",
-                            self.actuated, self.prescribed, self.actuated
+                            params.actuated, params.prescribed, params.actuated
                         ),
                     ));
                 }
@@ -483,28 +577,34 @@ impl Block for InverseDynamics {
     }
 
     fn prepare(&mut self, _: &Setup<'_>) -> Result<(), String> {
-        let n = self.model.dof();
-        self.free = self.free_coordinates();
-        self.m = DMatrix::zeros(n, n);
-        self.a = DMatrix::zeros(n, n);
-        self.h = vec![0.0; n];
-        self.x = vec![0.0; n];
-        self.solver = LinearSolver::of_size(n);
-        let (mut p, mut a) = (self.prescribed.clone(), self.actuated.clone());
+        let model = &self.params.model;
+        let n = model.dof();
+        let structure = model.mass_structure();
+        let mut workspace = model.make_workspace();
+        let mut mass = DMatrix::zeros(n, n);
+        let constant_mass = constant_mass_into(model.as_ref(), workspace.as_mut(), &mut mass);
+        let free = self.free_coordinates();
+        let (mut p, mut a) = (self.params.prescribed.clone(), self.params.actuated.clone());
         p.sort_unstable();
         a.sort_unstable();
-        self.decoupled = self.model.diagonal_mass() && p == a;
-        self.workspace = self.model.workspace();
-        self.recursive = self.free.is_empty() && self.model.recursive_inverse_dynamics();
-        self.size = KernelSize::of::<Dyn>(n);
-        self.constant_mass = constant_mass_into(self.model.as_ref(), &mut self.m);
-        let divisors: Vec<f64> = self.free.iter().map(|&f| self.m[(f, f)]).collect();
-        self.checked_pivots = self.constant_mass
-            && self.decoupled
+        let decoupled = structure.is_diagonal() && p == a;
+        let divisors: Vec<f64> = free.iter().map(|&f| mass[(f, f)]).collect();
+        let checked_pivots = constant_mass
+            && decoupled
             && pivots_pass(
                 std::iter::once(-1.0).chain(divisors.iter().copied()),
                 &divisors,
             );
+        self.plan = Plan {
+            recursive: free.is_empty() && structure.is_recursive(),
+            free,
+            decoupled,
+            constant_mass,
+            checked_pivots,
+            size: KernelSize::of::<Dyn>(n),
+            mass,
+        };
+        self.scratch = Scratch::new(workspace, n);
         Ok(())
     }
 
@@ -518,14 +618,17 @@ impl Block for InverseDynamics {
         Self::output(self, c, u, y)
     }
 
-    /// `<M, Const<n>>` for fpiac's own models ([`crate::models::type_path`]).
+    /// `<M, Const<n>>`, with the Rust path of the model's type declared
+    /// where it is registered ([`crate::models::rust_path`]); `None` for a
+    /// model type that is not registered (kept as `dyn Model`).
     fn type_args(&self) -> Option<String> {
-        let model = crate::models::type_path(self.model.as_ref())?;
-        Some(format!("<{model}, {}>", dims::fixed(self.model.dof())))
+        let model = self.params.model.as_ref();
+        let path = crate::models::rust_path(model)?;
+        Some(format!("<{path}, {}>", dims::fixed(model.dof())))
     }
 
     /// [`InverseDynamicsStructure`]: `P`, `A`, `F` and the form of the
-    /// solve (with [`Block::type_args`]: a model of fpiac's own).
+    /// solve (with [`Block::type_args`]: a registered model).
     fn structure_source(&self) -> Option<StructureSource> {
         self.type_args()?;
         let st = self.structure();
@@ -539,11 +642,13 @@ impl Block for InverseDynamics {
     }
 }
 
-impl<M: Model + 'static, D: Vectors, S: Structure<InverseDynamicsStructure<'static>>>
+impl<M: Dynamics, D: Vectors, S: Structure<InverseDynamicsStructure<'static>>>
     FromPrepared<InverseDynamics> for InverseDynamics<M, D, S>
 {
+    /// The parameters with the model downcast to `M`, the plan for `D`, and
+    /// scratch space for `M` and `D`.
     fn from_prepared(b: InverseDynamics) -> Result<Self, String> {
-        let n = b.model.dof();
+        let n = b.params.model.dof();
         dims::check::<D>("the inverse dynamics' dimension (its model's dof)", n)?;
         if let Some(fixed) = S::FIXED
             && fixed != b.structure()
@@ -553,23 +658,15 @@ impl<M: Model + 'static, D: Vectors, S: Structure<InverseDynamicsStructure<'stat
                 b.structure()
             ));
         }
-        let model = crate::models::downcast::<M>(b.model)?;
+        let params = b.params.downcast::<M>()?;
+        let scratch = Scratch::new(params.model.workspace(), n);
         Ok(InverseDynamics {
-            model,
-            prescribed: b.prescribed,
-            actuated: b.actuated,
-            free: b.free,
-            m: b.m,
-            a: b.a,
-            h: D::from_slice("the inverse dynamics' h", &b.h)?,
-            x: D::from_slice("the inverse dynamics' x", &b.x)?,
-            solver: LinearSolver::of_size(n),
-            decoupled: b.decoupled,
-            workspace: b.workspace,
-            recursive: b.recursive,
-            size: KernelSize::of::<D>(n),
-            constant_mass: b.constant_mass,
-            checked_pivots: b.checked_pivots,
+            params,
+            plan: Plan {
+                size: KernelSize::of::<D>(n),
+                ..b.plan
+            },
+            scratch,
             fixed: PhantomData,
         })
     }

@@ -12,6 +12,6 @@ mod springs_jerk_inverse;
 mod structure;
 
 pub use affine_model::AffineModel;
-pub use inverse_dynamics::InverseDynamics;
+pub use inverse_dynamics::{InverseDynamics, InverseDynamicsParams};
 pub use springs_jerk_inverse::SpringsJerkInverse;
 pub use structure::InverseDynamicsStructure;

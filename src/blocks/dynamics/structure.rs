@@ -24,22 +24,8 @@ pub struct InverseDynamicsStructure<'a> {
     pub constant_mass: bool,
 }
 
-/// [`InverseDynamics::structure`](super::InverseDynamics::structure) of block `$b`, borrowing only the fields
-/// it reads (so that a method can hold it while it writes the others).
-macro_rules! structure {
-    ($b:expr) => {
-        $crate::blocks::dynamics::structure::structure_of::<S>(
-            &$b.prescribed,
-            &$b.actuated,
-            &$b.free,
-            [$b.decoupled, $b.recursive, $b.constant_mass],
-        )
-    };
-}
-pub(super) use structure;
-
-/// `S`'s structure when it fixes one, else the one of these fields
-/// (`flags`: decoupled, recursive, constant mass).
+/// `S`'s structure when it fixes one, else the one of these index sets
+/// and `flags` (decoupled, recursive, constant mass).
 #[inline(always)]
 pub(super) fn structure_of<'a, S: Structure<InverseDynamicsStructure<'static>>>(
     prescribed: &'a [usize],

@@ -24,7 +24,7 @@ use crate::blocks::all_finite;
 use crate::dims::{Vectors, size};
 use crate::engine::Fault;
 use crate::linalg::{LinearSolver, pivots_pass};
-use crate::models::{Model, Workspace, constant_mass_into};
+use crate::models::{Evaluator, HeldModel, Model, Terms, constant_mass_into};
 use nalgebra::{DMatrix, Dyn};
 use serde::{Deserialize, Serialize};
 
@@ -41,40 +41,29 @@ pub enum Integrator {
     Rk4,
 }
 
-/// The acceleration `a(q, qd) = M(q)^-1 (B u - h(q, qd))` of a model, with
-/// the mass matrix and solver prepared once; `D` is the model's dimension
-/// (`Dyn` in the engine, fixed in a compiled graph).
+/// The scratch space of the acceleration `a(q, qd) = M(q)^-1 (B u - h(q, qd))`
+/// of a model: its workspace `W` ([`HeldModel::Workspace`]), `M` and the
+/// solver, made once; `D` is the model's dimension (`Dyn` in the engine,
+/// fixed in a compiled graph).
 #[derive(Debug, Clone)]
-pub(crate) struct Dynamics<D: Vectors = Dyn> {
+pub(crate) struct Acceleration<W, D: Vectors = Dyn> {
     m: DMatrix<f64>,
     solver: LinearSolver<D>,
-    /// The model's scratch space ([`Model::workspace`]).
-    workspace: Workspace,
-    /// For a constant diagonal mass matrix ([`Model::constant_mass`],
-    /// [`Model::diagonal_mass`]) whose pivot tests pass: its diagonal,
-    /// evaluated once. The cycle then evaluates only `h` and divides by it,
-    /// which is what the solver does, bit for bit, without the tests that
-    /// cannot fail.
-    divisors: Option<D::Vector>,
+    workspace: W,
 }
 
-impl<D: Vectors> Default for Dynamics<D> {
-    fn default() -> Self {
-        Dynamics {
-            m: DMatrix::zeros(0, 0),
-            solver: LinearSolver::default(),
-            workspace: Workspace::default(),
-            divisors: None,
-        }
-    }
-}
-
-/// The diagonal of `model`'s mass matrix if it is constant and diagonal and
-/// passes the solver's pivot tests ([`Dynamics::divisors`]).
-fn constant_divisors<D: Vectors, M: Model + ?Sized>(model: &M) -> Option<D::Vector> {
+/// The diagonal of `model`'s mass matrix (evaluated with `evaluator`, the
+/// model's) if it is constant and diagonal and passes the solver's pivot
+/// tests. A plant then evaluates only `h` in the cycle and divides by it,
+/// which is what the solver does, bit for bit, without the tests that
+/// cannot fail.
+pub(crate) fn constant_divisors<D: Vectors>(
+    model: &dyn Model,
+    evaluator: &mut dyn Evaluator,
+) -> Option<D::Vector> {
     let n = model.dof();
     let mut m = DMatrix::zeros(n, n);
-    if !(model.diagonal_mass() && constant_mass_into(model, &mut m)) {
+    if !(model.mass_structure().is_diagonal() && constant_mass_into(model, evaluator, &mut m)) {
         return None;
     }
     let d: Vec<f64> = (0..n).map(|i| m[(i, i)]).collect();
@@ -84,30 +73,31 @@ fn constant_divisors<D: Vectors, M: Model + ?Sized>(model: &M) -> Option<D::Vect
     D::from_slice("the mass matrix's diagonal", &d).ok()
 }
 
-impl<D: Vectors> Dynamics<D> {
-    /// The workspace for `model`.
-    pub fn new<M: Model + ?Sized>(model: &M) -> Self {
-        let n = model.dof();
-        Dynamics {
+impl<W, D: Vectors> Acceleration<W, D> {
+    /// The scratch space for `n` coordinates with the model's `workspace`,
+    /// dividing when the mass matrix is `diagonal`.
+    pub fn new(workspace: W, n: usize, diagonal: bool) -> Self {
+        Acceleration {
             m: DMatrix::zeros(n, n),
-            solver: if model.diagonal_mass() {
+            solver: if diagonal {
                 LinearSolver::diagonal_of_size(n)
             } else {
                 LinearSolver::of_size(n)
             },
-            workspace: model.workspace(),
-            divisors: constant_divisors::<D, M>(model),
+            workspace,
         }
     }
 
     /// Writes `a(q, qd)` with the input `u` on the coordinates `actuated`
-    /// into `acc`. A domain error, a singular mass matrix or a non-finite
-    /// acceleration is a fault.
+    /// into `acc`, dividing by `divisors` when they are given
+    /// ([`constant_divisors`]). A domain error, a singular mass matrix or
+    /// a non-finite acceleration is a fault.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    pub fn acceleration<M: Model + ?Sized>(
+    pub fn acceleration<M: HeldModel<Workspace = W>>(
         &mut self,
         model: &M,
+        divisors: &Option<D::Vector>,
         actuated: &[usize],
         q: &[f64],
         qd: &[f64],
@@ -115,10 +105,11 @@ impl<D: Vectors> Dynamics<D> {
         acc: &mut [f64],
     ) -> Result<(), Fault> {
         // acc = B u - h
-        if self.divisors.is_some() {
-            model.bias(q, qd, acc)
+        let ws = &mut self.workspace;
+        if divisors.is_some() {
+            model.evaluate_in(ws, q, qd, Terms::Bias(acc))
         } else {
-            model.mass_and_bias_in(&mut self.workspace, q, qd, &mut self.m, acc)
+            model.evaluate_in(ws, q, qd, Terms::MassAndBias(&mut self.m, acc))
         }
         .map_err(|e| Fault::new(e.message))?;
         let n = size::<D>(acc.len());
@@ -128,7 +119,7 @@ impl<D: Vectors> Dynamics<D> {
         for (&i, &ui) in actuated.iter().zip(u) {
             acc[i] += ui;
         }
-        if let Some(d) = &self.divisors {
+        if let Some(d) = divisors {
             for (a, d) in acc[..n].iter_mut().zip(d.as_ref()) {
                 *a /= d;
             }
@@ -178,25 +169,20 @@ impl<D: Vectors> Stages<D> {
             stage_q: D::zeros(rk),
         }
     }
-
-    /// The same buffers for dimension `E`, with the values of `a1`.
-    pub fn resized<E: Vectors>(&self, n: usize, method: Integrator) -> Result<Stages<E>, String> {
-        let mut s = Stages::<E>::new(n, method);
-        s.a1 = E::from_slice("the plant's acceleration", self.a1.as_ref())?;
-        Ok(s)
-    }
 }
 
-/// What one step needs: the model, the held input, the workspace.
-pub(crate) struct Step<'a, M: Model + ?Sized, D: Vectors> {
+/// What one step needs: the model, the held input, the plan's divisors,
+/// the scratch space.
+pub(crate) struct Step<'a, M: HeldModel, D: Vectors> {
     pub model: &'a M,
     pub actuated: &'a [usize],
     pub u: &'a [f64],
-    pub dynamics: &'a mut Dynamics<D>,
+    pub divisors: &'a Option<D::Vector>,
+    pub acceleration: &'a mut Acceleration<M::Workspace, D>,
     pub stages: &'a mut Stages<D>,
 }
 
-impl<M: Model + ?Sized, D: Vectors> Step<'_, M, D> {
+impl<M: HeldModel, D: Vectors> Step<'_, M, D> {
     /// One step of length `h` of `method` from `(q, qd)` into
     /// `(next_q, next_qd)`.
     #[inline(always)]
@@ -209,7 +195,7 @@ impl<M: Model + ?Sized, D: Vectors> Step<'_, M, D> {
         next_q: &mut [f64],
         next_qd: &mut [f64],
     ) -> Result<(), Fault> {
-        let (model, act, u) = (self.model, self.actuated, self.u);
+        let (model, act, u, d) = (self.model, self.actuated, self.u, self.divisors);
         let n = size::<D>(q.len());
         let (q, qd) = (&q[..n], &qd[..n]);
         let (next_q, next_qd) = (&mut next_q[..n], &mut next_qd[..n]);
@@ -217,7 +203,8 @@ impl<M: Model + ?Sized, D: Vectors> Step<'_, M, D> {
         match method {
             Integrator::Euler => {
                 let a1 = s.a1.as_mut();
-                self.dynamics.acceleration(model, act, q, qd, u, a1)?;
+                self.acceleration
+                    .acceleration(model, d, act, q, qd, u, a1)?;
                 for i in 0..n {
                     next_q[i] = q[i] + h * qd[i];
                     next_qd[i] = qd[i] + h * a1[i];
@@ -225,7 +212,8 @@ impl<M: Model + ?Sized, D: Vectors> Step<'_, M, D> {
             }
             Integrator::SemiImplicitEuler => {
                 let a1 = s.a1.as_mut();
-                self.dynamics.acceleration(model, act, q, qd, u, a1)?;
+                self.acceleration
+                    .acceleration(model, d, act, q, qd, u, a1)?;
                 for i in 0..n {
                     next_qd[i] = qd[i] + h * a1[i];
                     next_q[i] = q[i] + h * next_qd[i];
@@ -246,29 +234,29 @@ impl<M: Model + ?Sized, D: Vectors> Step<'_, M, D> {
                     &mut s.v4.as_mut()[..n],
                     &mut s.stage_q.as_mut()[..n],
                 );
-                self.dynamics
-                    .acceleration(model, act, q, qd, u, a1)
+                self.acceleration
+                    .acceleration(model, d, act, q, qd, u, a1)
                     .map_err(stage(1))?;
                 for i in 0..n {
                     stage_q[i] = q[i] + half * qd[i];
                     v2[i] = qd[i] + half * a1[i];
                 }
-                self.dynamics
-                    .acceleration(model, act, stage_q, v2, u, a2)
+                self.acceleration
+                    .acceleration(model, d, act, stage_q, v2, u, a2)
                     .map_err(stage(2))?;
                 for i in 0..n {
                     stage_q[i] = q[i] + half * v2[i];
                     v3[i] = qd[i] + half * a2[i];
                 }
-                self.dynamics
-                    .acceleration(model, act, stage_q, v3, u, a3)
+                self.acceleration
+                    .acceleration(model, d, act, stage_q, v3, u, a3)
                     .map_err(stage(3))?;
                 for i in 0..n {
                     stage_q[i] = q[i] + h * v3[i];
                     v4[i] = qd[i] + h * a3[i];
                 }
-                self.dynamics
-                    .acceleration(model, act, stage_q, v4, u, a4)
+                self.acceleration
+                    .acceleration(model, d, act, stage_q, v4, u, a4)
                     .map_err(stage(4))?;
                 let sixth = h / 6.0;
                 for i in 0..n {

@@ -7,4 +7,4 @@ mod integrator;
 mod plant;
 
 pub use integrator::Integrator;
-pub use plant::{Plant, PlantStructure};
+pub use plant::{Plant, PlantParams, PlantState, PlantStructure};

@@ -1,14 +1,16 @@
 //! `Plant`: a mechanical model integrated over its period by Euler (the
 //! paper's), semi-implicit Euler or RK4, in one or more substeps.
 
-use super::integrator::{Dynamics, Integrator, Stages, Step, not_finite_input};
+use super::integrator::{
+    Acceleration, Integrator, Stages, Step, constant_divisors, not_finite_input,
+};
 use crate::blocks::{all_finite, copy_values};
 use crate::dims::{self, Vectors};
 use crate::engine::{
     Block, Cycle, Fault, FromPrepared, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem,
     PortProblem, RunTime, Setup, Signal, Structure, StructureSource,
 };
-use crate::models::{Model, check_indices, check_model};
+use crate::models::{Dynamics, HeldModel, Model, check_indices, check_model};
 use nalgebra::Dyn;
 use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
@@ -34,8 +36,10 @@ use std::marker::PhantomData;
 /// any other method or more substeps, `qdd` shows the mean acceleration over
 /// the last period, `(qd(k) - qd(k-1)) / T` (zeros at `k = 0`). `M^-1` is
 /// applied by [`crate::linalg::LinearSolver`], or by a division when the
-/// model's mass matrix is diagonal ([`Model::diagonal_mass`]; the same
-/// values).
+/// model's mass matrix is diagonal
+/// ([`MassStructure::is_diagonal`](crate::models::MassStructure::is_diagonal);
+/// the same values), by a constant diagonal evaluated once when it is
+/// also constant.
 ///
 /// A domain error of the model (a spring length `<= 0`), a singular mass
 /// matrix or a non-finite input, acceleration or next state is a [`Fault`]
@@ -43,7 +47,8 @@ use std::marker::PhantomData;
 /// several (the engine adds the block, the cycle and the time); the state
 /// is then left unchanged.
 ///
-/// - Parameters: `model` (a [`Model`], e.g. `{"Arm3": (...)}`), `actuated`
+/// - Parameters ([`PlantParams`], the block's serialised form): `model` (a
+///   [`Model`], e.g. `{"Arm3": (...)}`), `actuated`
 ///   (0-based indices of the actuated coordinates, distinct), `q0`, `qd0`
 ///   (initial state, one value per coordinate), `integrator` (`Euler`,
 ///   `SemiImplicitEuler` or `Rk4`; default `Euler`), `substeps` (>= 1,
@@ -52,32 +57,49 @@ use std::marker::PhantomData;
 ///   `actuated` is empty).
 /// - Outputs: `q` (position), `qd` (velocity), `qdd` (acceleration), each of
 ///   the model's dimension `n`, none feedthrough.
-/// - State: `q`, `qd`, and `qdd` of the previous period.
+/// - State ([`PlantState`]): `q`, `qd`, and `qdd` of the previous period.
 ///
-/// `Plant` alone is the engine's form, `Plant<dyn Model, Dyn, RunTime>`:
-/// any model, sizes and method known at run time. A compiled graph holds
+/// The block is four parts: its parameters, its state, the plan its
+/// `prepare` derives (the period, the substep, a constant diagonal mass
+/// matrix) and its scratch space (the model's workspace, `M` and its
+/// solver, the integrator's stages), so that it derives `Clone` and a
+/// compiled graph takes it over part by part.
+///
+/// `Plant` alone is the engine's form, `Plant<Box<dyn Model>, Dyn,
+/// RunTime>`: any model (evaluated through the
+/// [`Evaluator`](crate::models::Evaluator) it makes when the block is
+/// prepared), sizes and method known at run time. A compiled graph holds
 /// `Plant<M, Const<n>, S>` ([`Block::type_args`], [`FromPrepared`]): the
-/// model's type `M` and its dimension fixed, so that the model's methods
-/// and the solve are called statically and the state is on the stack, and
+/// model's type `M` (its Rust path declared where it is registered) and its
+/// dimension fixed, so that the model's evaluation and the solve are called
+/// statically and the state is on the stack, and
 /// its structure `S` fixed (a [`PlantStructure`]: `actuated`, the method
 /// and the substeps), so that the loop over `actuated` has known indices and
 /// the method's branches are decided by the compiler; the same code, so the
 /// same values bit for bit.
-#[derive(Debug, Serialize, Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    bound(
-        serialize = "Box<M>: Serialize",
-        deserialize = "Box<M>: Deserialize<'de>"
-    )
-)]
+#[derive(Debug, Clone)]
 pub struct Plant<
-    M: Model + ?Sized = dyn Model,
+    M: HeldModel = Box<dyn Model>,
     D: Vectors = Dyn,
     S: Structure<PlantStructure<'static>> = RunTime,
 > {
+    /// The parameters, as graph files write them.
+    pub params: PlantParams<M>,
+    /// The state.
+    pub state: PlantState<D>,
+    plan: Plan<D>,
+    scratch: Scratch<M::Workspace, D>,
+    fixed: PhantomData<S>,
+}
+
+/// The parameters of a [`Plant`]: its serialised form
+/// (`{"Plant": (model: {"Arm3": (...)}, actuated: [0, 1], q0: [...],
+/// qd0: [...])}`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(rename = "Plant", deny_unknown_fields)]
+pub struct PlantParams<M = Box<dyn Model>> {
     /// The model, with its exact parameters.
-    pub model: Box<M>,
+    pub model: M,
     /// Indices (0-based) of the actuated coordinates, in the order of `u`.
     pub actuated: Vec<usize>,
     /// Initial coordinates `q(0)`.
@@ -90,29 +112,101 @@ pub struct Plant<
     /// Steps of the method per period (>= 1).
     #[serde(default = "one")]
     pub substeps: usize,
-    /// State: coordinates `q(k)`.
-    #[serde(skip, default = "dims::empty::<D>")]
+}
+
+impl PlantParams {
+    /// The same parameters with the model as its concrete type `M` (an
+    /// error if it is another).
+    pub fn downcast<M: Dynamics>(self) -> Result<PlantParams<M>, String> {
+        Ok(PlantParams {
+            model: crate::models::downcast::<M>(self.model)?,
+            actuated: self.actuated,
+            q0: self.q0,
+            qd0: self.qd0,
+            integrator: self.integrator,
+            substeps: self.substeps,
+        })
+    }
+}
+
+/// The state of a [`Plant`] of dimension `D`.
+#[derive(Debug, Clone)]
+pub struct PlantState<D: Vectors = Dyn> {
+    /// Coordinates `q(k)`.
     pub q: D::Vector,
-    /// State: velocities `qd(k)`.
-    #[serde(skip, default = "dims::empty::<D>")]
+    /// Velocities `qd(k)`.
     pub qd: D::Vector,
-    /// State: the acceleration of the previous period (zeros at `k = 0`).
-    #[serde(skip, default = "dims::empty::<D>")]
+    /// The acceleration of the previous period (zeros at `k = 0`).
     pub qdd: D::Vector,
-    #[serde(skip)]
-    dynamics: Dynamics<D>,
-    #[serde(skip)]
+}
+
+impl<D: Vectors> PlantState<D> {
+    /// Zeros for `n` coordinates.
+    fn zeros(n: usize) -> Self {
+        PlantState {
+            q: D::zeros(n),
+            qd: D::zeros(n),
+            qdd: D::zeros(n),
+        }
+    }
+
+    /// The same values in vectors of dimension `E`.
+    fn to_dim<E: Vectors>(&self) -> Result<PlantState<E>, String> {
+        let v =
+            |what: &str, x: &D::Vector| E::from_slice(&format!("the plant's {what}"), x.as_ref());
+        Ok(PlantState {
+            q: v("q", &self.q)?,
+            qd: v("qd", &self.qd)?,
+            qdd: v("qdd", &self.qdd)?,
+        })
+    }
+}
+
+/// What `prepare` derives from the parameters, the model and `dt`.
+#[derive(Debug, Clone)]
+struct Plan<D: Vectors> {
+    /// The plant's period `T`.
+    period: f64,
+    /// The length of one substep, `period / substeps`.
+    step: f64,
+    /// The diagonal of a constant diagonal mass matrix whose pivot tests
+    /// pass ([`constant_divisors`]).
+    divisors: Option<D::Vector>,
+}
+
+impl<D: Vectors> Plan<D> {
+    /// The same plan with vectors of dimension `E`.
+    fn to_dim<E: Vectors>(&self) -> Result<Plan<E>, String> {
+        Ok(Plan {
+            period: self.period,
+            step: self.step,
+            divisors: match &self.divisors {
+                Some(d) => Some(E::from_slice("the mass matrix's diagonal", d.as_ref())?),
+                None => None,
+            },
+        })
+    }
+}
+
+/// The scratch space of the update: every value is written before it is
+/// read.
+#[derive(Debug, Clone)]
+struct Scratch<W, D: Vectors> {
+    acceleration: Acceleration<W, D>,
     stages: Stages<D>,
     /// Two buffer pairs the substeps alternate between.
-    #[serde(skip, default = "empty_pairs::<D>")]
     next: [(D::Vector, D::Vector); 2],
-    #[serde(skip)]
-    period: f64,
-    /// The length of one substep, `period / substeps` (set with `period`).
-    #[serde(skip)]
-    step: f64,
-    #[serde(skip)]
-    fixed: PhantomData<S>,
+}
+
+impl<W, D: Vectors> Scratch<W, D> {
+    /// For `n` coordinates, a mass matrix diagonal or not and `method`.
+    fn new(workspace: W, n: usize, diagonal: bool, method: Integrator) -> Self {
+        Scratch {
+            acceleration: Acceleration::new(workspace, n, diagonal),
+            stages: Stages::new(n, method),
+            next: [(D::zeros(n), D::zeros(n)), (D::zeros(n), D::zeros(n))],
+        }
+    }
 }
 
 /// The structure of a [`Plant`]: its actuated coordinates, its integration
@@ -145,39 +239,6 @@ fn structure_of<S: Structure<PlantStructure<'static>>>(
     }
 }
 
-/// The unprepared `next` buffers.
-fn empty_pairs<D: Vectors>() -> [(D::Vector, D::Vector); 2] {
-    [
-        (dims::empty::<D>(), dims::empty::<D>()),
-        (dims::empty::<D>(), dims::empty::<D>()),
-    ]
-}
-
-impl<M: Model + ?Sized, D: Vectors, S: Structure<PlantStructure<'static>>> Clone for Plant<M, D, S>
-where
-    Box<M>: Clone,
-{
-    fn clone(&self) -> Self {
-        Plant {
-            model: self.model.clone(),
-            actuated: self.actuated.clone(),
-            q0: self.q0.clone(),
-            qd0: self.qd0.clone(),
-            integrator: self.integrator,
-            substeps: self.substeps,
-            q: self.q.clone(),
-            qd: self.qd.clone(),
-            qdd: self.qdd.clone(),
-            dynamics: self.dynamics.clone(),
-            stages: self.stages.clone(),
-            next: self.next.clone(),
-            period: self.period,
-            step: self.step,
-            fixed: PhantomData,
-        }
-    }
-}
-
 fn one() -> usize {
     1
 }
@@ -186,56 +247,128 @@ impl Plant {
     /// A plant of `model` actuated on the coordinates `actuated`, starting
     /// at `q0`, `qd0`, integrated by one Euler step per period.
     pub fn new(model: Box<dyn Model>, actuated: Vec<usize>, q0: Vec<f64>, qd0: Vec<f64>) -> Self {
-        Plant {
+        Plant::from_params(PlantParams {
             model,
             actuated,
             q0,
             qd0,
             integrator: Integrator::Euler,
             substeps: 1,
-            q: Vec::new(),
-            qd: Vec::new(),
-            qdd: Vec::new(),
-            dynamics: Dynamics::default(),
-            stages: Stages::default(),
-            next: Default::default(),
-            period: 0.0,
-            step: 0.0,
-            fixed: PhantomData,
-        }
+        })
     }
 
     /// The same plant integrated by `substeps` steps of `integrator` per
     /// period.
     pub fn with_integrator(mut self, integrator: Integrator, substeps: usize) -> Self {
-        self.integrator = integrator;
-        self.substeps = substeps;
+        self.params.integrator = integrator;
+        self.params.substeps = substeps;
         self
+    }
+
+    /// The plant of these parameters, not prepared.
+    pub fn from_params(params: PlantParams) -> Self {
+        let scratch = Scratch::new(params.model.make_workspace(), 0, false, params.integrator);
+        Plant {
+            params,
+            state: PlantState::zeros(0),
+            plan: Plan {
+                period: 0.0,
+                step: 0.0,
+                divisors: None,
+            },
+            scratch,
+            fixed: PhantomData,
+        }
     }
 }
 
-impl<M: Model + ?Sized, D: Vectors, S: Structure<PlantStructure<'static>>> Plant<M, D, S> {
+/// The engine's form is serialised as its parameters.
+impl Serialize for Plant {
+    fn serialize<Z: serde::Serializer>(&self, s: Z) -> Result<Z::Ok, Z::Error> {
+        self.params.serialize(s)
+    }
+}
+
+/// The engine's form is read from its parameters, not prepared.
+impl<'de> Deserialize<'de> for Plant {
+    fn deserialize<Z: serde::Deserializer<'de>>(d: Z) -> Result<Self, Z::Error> {
+        PlantParams::deserialize(d).map(Plant::from_params)
+    }
+}
+
+impl<M: HeldModel, D: Vectors, S: Structure<PlantStructure<'static>>> Plant<M, D, S> {
     /// The plant's structure: `S`'s when fixed, else read from its
     /// parameters.
     #[inline(always)]
     pub fn structure(&self) -> PlantStructure<'_> {
-        structure_of::<S>(&self.actuated, self.integrator, self.substeps)
+        structure::<S, M>(&self.params)
     }
 
-    /// Several steps of the method over one period with `u` held; the
-    /// result in `self.next[last]`, which is returned.
+    /// Restores the initial state ([`Block::reset`]).
+    #[inline]
+    pub fn reset(&mut self) {
+        let (s, p) = (&mut self.state, &self.params);
+        s.q.as_mut().copy_from_slice(&p.q0);
+        s.qd.as_mut().copy_from_slice(&p.qd0);
+        s.qdd.as_mut().fill(0.0);
+    }
+
+    /// The outputs `q`, `qd`, `qdd` ([`Block::output`]).
+    #[inline(always)]
+    pub fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
+        copy_values(y.get_mut(0), self.state.q.as_ref());
+        copy_values(y.get_mut(1), self.state.qd.as_ref());
+        copy_values(y.get_mut(2), self.state.qdd.as_ref());
+        Ok(())
+    }
+
+    /// Advances the state over one period ([`Block::update`]).
+    #[inline(always)]
+    pub fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
+        let u = if self.structure().actuated.is_empty() {
+            &[][..]
+        } else {
+            u.get(0)
+        };
+        if !all_finite(u) {
+            return Err(not_finite_input(u));
+        }
+        let last = self.substeps(u)?;
+        let st = structure::<S, M>(&self.params);
+        let (state, scratch) = (&mut self.state, &mut self.scratch);
+        let (q, qd) = &mut scratch.next[last];
+        if st.integrator == Integrator::Euler && st.substeps == 1 {
+            // the paper's: the acceleration of the one Euler step
+            std::mem::swap(&mut state.qdd, &mut scratch.stages.a1);
+        } else {
+            // the mean acceleration over the period
+            let old = state.qd.as_ref();
+            for ((a, new), old) in state.qdd.as_mut().iter_mut().zip(qd.as_ref()).zip(old) {
+                *a = (new - old) / self.plan.period;
+            }
+        }
+        std::mem::swap(&mut state.q, q);
+        std::mem::swap(&mut state.qd, qd);
+        Ok(())
+    }
+
+    /// Several steps of the method over one period from the state with
+    /// `u` held; the result in `scratch.next[last]`, and `last` is
+    /// returned.
     #[inline(always)]
     fn substeps(&mut self, u: &[f64]) -> Result<usize, Fault> {
-        let st = structure_of::<S>(&self.actuated, self.integrator, self.substeps);
-        let (n, h) = (st.substeps, self.step);
+        let st = structure::<S, M>(&self.params);
+        let (n, h) = (st.substeps, self.plan.step);
+        let s = &mut self.scratch;
         let mut step = Step {
-            model: self.model.as_ref(),
+            model: &self.params.model,
             actuated: st.actuated,
             u,
-            dynamics: &mut self.dynamics,
-            stages: &mut self.stages,
+            divisors: &self.plan.divisors,
+            acceleration: &mut s.acceleration,
+            stages: &mut s.stages,
         };
-        let [a, b] = &mut self.next;
+        let [a, b] = &mut s.next;
         let named = |s: usize| {
             move |f: Fault| {
                 if n == 1 {
@@ -248,8 +381,8 @@ impl<M: Model + ?Sized, D: Vectors, S: Structure<PlantStructure<'static>>> Plant
         step.take(
             st.integrator,
             h,
-            self.q.as_ref(),
-            self.qd.as_ref(),
+            self.state.q.as_ref(),
+            self.state.qd.as_ref(),
             a.0.as_mut(),
             a.1.as_mut(),
         )
@@ -272,59 +405,24 @@ impl<M: Model + ?Sized, D: Vectors, S: Structure<PlantStructure<'static>>> Plant
         }
         Ok((n - 1) % 2)
     }
-
-    /// Restores the initial state ([`Block::reset`]).
-    #[inline]
-    pub fn reset(&mut self) {
-        self.q.as_mut().copy_from_slice(&self.q0);
-        self.qd.as_mut().copy_from_slice(&self.qd0);
-        self.qdd.as_mut().fill(0.0);
-    }
-
-    /// The outputs `q`, `qd`, `qdd` ([`Block::output`]).
-    #[inline(always)]
-    pub fn output(&mut self, _: &Cycle, _: &Inputs<'_>, y: &mut Outputs<'_>) -> Result<(), Fault> {
-        copy_values(y.get_mut(0), self.q.as_ref());
-        copy_values(y.get_mut(1), self.qd.as_ref());
-        copy_values(y.get_mut(2), self.qdd.as_ref());
-        Ok(())
-    }
-
-    /// Advances the state over one period ([`Block::update`]).
-    #[inline(always)]
-    pub fn update(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        let u = if self.structure().actuated.is_empty() {
-            &[][..]
-        } else {
-            u.get(0)
-        };
-        if !all_finite(u) {
-            return Err(not_finite_input(u));
-        }
-        let last = self.substeps(u)?;
-        let (q, qd) = &mut self.next[last];
-        let st = structure_of::<S>(&self.actuated, self.integrator, self.substeps);
-        if st.integrator == Integrator::Euler && st.substeps == 1 {
-            // the paper's: the acceleration of the one Euler step
-            std::mem::swap(&mut self.qdd, &mut self.stages.a1);
-        } else {
-            // the mean acceleration over the period
-            let old = self.qd.as_ref();
-            for ((a, new), old) in self.qdd.as_mut().iter_mut().zip(qd.as_ref()).zip(old) {
-                *a = (new - old) / self.period;
-            }
-        }
-        std::mem::swap(&mut self.q, q);
-        std::mem::swap(&mut self.qd, qd);
-        Ok(())
-    }
 }
 
-impl<M: Model + 'static, D: Vectors, S: Structure<PlantStructure<'static>>> FromPrepared<Plant>
+/// The structure of a plant of parameters `params`: `S`'s when it fixes
+/// one.
+#[inline(always)]
+fn structure<S: Structure<PlantStructure<'static>>, M>(
+    params: &PlantParams<M>,
+) -> PlantStructure<'_> {
+    structure_of::<S>(&params.actuated, params.integrator, params.substeps)
+}
+
+impl<M: Dynamics, D: Vectors, S: Structure<PlantStructure<'static>>> FromPrepared<Plant>
     for Plant<M, D, S>
 {
+    /// The parameters with the model downcast to `M`, the state and the
+    /// plan in vectors of dimension `D`, and scratch space for `M` and `D`.
     fn from_prepared(p: Plant) -> Result<Self, String> {
-        let n = p.model.dof();
+        let n = p.params.model.dof();
         dims::check::<D>("the plant's dimension (its model's dof)", n)?;
         if let Some(fixed) = S::FIXED
             && fixed != p.structure()
@@ -334,27 +432,14 @@ impl<M: Model + 'static, D: Vectors, S: Structure<PlantStructure<'static>>> From
                 p.structure()
             ));
         }
-        let model = crate::models::downcast::<M>(p.model)?;
-        let v = |what: &str, x: &[f64]| D::from_slice(&format!("the plant's {what}"), x);
+        let diagonal = p.params.model.mass_structure().is_diagonal();
+        let params = p.params.downcast::<M>()?;
+        let scratch = Scratch::new(params.model.workspace(), n, diagonal, params.integrator);
         Ok(Plant {
-            actuated: p.actuated,
-            q0: p.q0,
-            qd0: p.qd0,
-            integrator: p.integrator,
-            substeps: p.substeps,
-            q: v("q", &p.q)?,
-            qd: v("qd", &p.qd)?,
-            qdd: v("qdd", &p.qdd)?,
-            // scratch space only: made again, with the solver, for `D`
-            dynamics: Dynamics::new(model.as_ref()),
-            stages: p.stages.resized(n, p.integrator)?,
-            next: [
-                (v("q", &p.next[0].0)?, v("qd", &p.next[0].1)?),
-                (v("q", &p.next[1].0)?, v("qd", &p.next[1].1)?),
-            ],
-            period: p.period,
-            step: p.step,
-            model,
+            state: p.state.to_dim()?,
+            plan: p.plan.to_dim()?,
+            scratch,
+            params,
             fixed: PhantomData,
         })
     }
@@ -363,17 +448,17 @@ impl<M: Model + 'static, D: Vectors, S: Structure<PlantStructure<'static>>> From
 #[typetag::serde]
 impl Block for Plant {
     fn inputs(&self) -> Vec<InputPort> {
-        if self.actuated.is_empty() {
+        if self.params.actuated.is_empty() {
             return Vec::new();
         }
         vec![InputPort::typed(
             "u",
-            Signal::new(self.actuated.len(), Kind::Force),
+            Signal::new(self.params.actuated.len(), Kind::Force),
         )]
     }
 
     fn outputs(&self, _: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem> {
-        let n = self.model.dof();
+        let n = self.params.model.dof();
         Ok(vec![
             OutputPort::state("q", Some(Signal::new(n, Kind::Position))),
             OutputPort::state("qd", Some(Signal::new(n, Kind::Velocity))),
@@ -383,17 +468,18 @@ impl Block for Plant {
 
     fn check_parameters(&self) -> Vec<ParamProblem> {
         let mut p = Vec::new();
-        let n = self.model.dof();
-        check_model(self.model.as_ref(), &mut p);
-        check_indices("actuated", &self.actuated, n, &mut p);
-        if self.substeps == 0 {
+        let params = &self.params;
+        let n = params.model.dof();
+        check_model(params.model.as_ref(), &mut p);
+        check_indices("actuated", &params.actuated, n, &mut p);
+        if params.substeps == 0 {
             p.push(ParamProblem::new(
                 "substeps",
                 "must be at least 1 (steps of the integrator per period)",
             ));
         }
         let mut state_ok = true;
-        for (name, v) in [("q0", &self.q0), ("qd0", &self.qd0)] {
+        for (name, v) in [("q0", &params.q0), ("qd0", &params.qd0)] {
             if v.len() != n {
                 state_ok = false;
                 p.push(ParamProblem::new(
@@ -413,7 +499,8 @@ impl Block for Plant {
         // the initial state must be inside the model's domain
         if p.is_empty() && state_ok {
             let mut h = vec![0.0; n];
-            if let Err(e) = self.model.bias(&self.q0, &self.qd0, &mut h) {
+            let mut evaluator = params.model.evaluator();
+            if let Err(e) = evaluator.bias(&params.q0, &params.qd0, &mut h) {
                 p.push(ParamProblem::new(
                     "q0",
                     format!("is outside the model's domain: {e}"),
@@ -424,33 +511,39 @@ impl Block for Plant {
     }
 
     fn prepare(&mut self, setup: &Setup<'_>) -> Result<(), String> {
-        let n = self.model.dof();
-        self.period = setup.dt;
-        self.step = if self.substeps == 1 {
-            self.period
-        } else {
-            self.period / self.substeps as f64
+        let p = &self.params;
+        let n = p.model.dof();
+        let period = setup.dt;
+        let mut workspace = p.model.make_workspace();
+        self.plan = Plan {
+            period,
+            step: if p.substeps == 1 {
+                period
+            } else {
+                period / p.substeps as f64
+            },
+            divisors: constant_divisors::<Dyn>(p.model.as_ref(), workspace.as_mut()),
         };
-        self.q = vec![0.0; n];
-        self.qd = vec![0.0; n];
-        self.qdd = vec![0.0; n];
-        self.next = [(vec![0.0; n], vec![0.0; n]), (vec![0.0; n], vec![0.0; n])];
-        self.dynamics = Dynamics::new(self.model.as_ref());
-        self.stages = Stages::new(n, self.integrator);
+        let diagonal = p.model.mass_structure().is_diagonal();
+        self.scratch = Scratch::new(workspace, n, diagonal, p.integrator);
+        self.state = PlantState::zeros(n);
         self.reset();
         Ok(())
     }
 
     crate::blocks::generic_cycle!();
 
-    /// `<M, Const<n>>` for fpiac's own models ([`crate::models::type_path`]).
+    /// `<M, Const<n>>`, with the Rust path of the model's type declared
+    /// where it is registered ([`crate::models::rust_path`]); `None` for a
+    /// model type that is not registered (kept as `dyn Model`).
     fn type_args(&self) -> Option<String> {
-        let model = crate::models::type_path(self.model.as_ref())?;
-        Some(format!("<{model}, {}>", dims::fixed(self.model.dof())))
+        let model = self.params.model.as_ref();
+        let path = crate::models::rust_path(model)?;
+        Some(format!("<{path}, {}>", dims::fixed(model.dof())))
     }
 
     /// [`PlantStructure`]: `actuated`, the method and the substeps (with
-    /// [`Block::type_args`]: a model of fpiac's own).
+    /// [`Block::type_args`]: a registered model).
     fn structure_source(&self) -> Option<StructureSource> {
         self.type_args()?;
         let st = self.structure();

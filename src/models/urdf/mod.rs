@@ -5,9 +5,8 @@ mod load;
 
 use super::rigid_body::spatial::Vec3;
 use super::rigid_body::{RigidBodyTree, TreeData, crba, rnea};
-use super::{DomainError, Model, Workspace, check_finite, check_positive};
+use super::{DomainError, Dynamics, MassStructure, Model, Terms, check_finite, check_positive};
 use crate::engine::ParamProblem;
-use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -214,17 +213,11 @@ impl Urdf {
     pub fn file(&self) -> &str {
         &self.spec.file
     }
-
-    fn with_data<R>(&self, workspace: &mut Workspace, f: impl FnOnce(&mut TreeData) -> R) -> R {
-        match workspace.get_mut::<TreeData>() {
-            Some(d) if d.up.len() == self.tree.len() => f(d),
-            _ => f(&mut self.tree.data()),
-        }
-    }
 }
 
 crate::register_model!(
     Urdf,
+    path: "fpiac::models::Urdf",
     summary: "a fixed-base robot read from a URDF file: M(q) by the composite-rigid-body algorithm, h(q, qd) by recursive Newton-Euler; M(q) qdd + h(q, qd) = tau",
     coordinates: "one per movable joint, in the order of the file (`fpiac dynamics` prints their names): revolute and continuous joints an angle (rad), prismatic joints a displacement (m), about/along the joint's axis; forces are joint torques (N m) or forces (N); fixed joints merge their child into the parent",
     gravity: "the vector `gravity` in the base frame, by default [0.0, 0.0, -9.81]: down along the base's -z",
@@ -277,70 +270,45 @@ impl Model for Urdf {
         p
     }
 
-    fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<(), DomainError> {
-        let mut d = self.tree.data();
-        self.tree.joint_transforms(q, &mut d);
-        crba(&self.tree, &mut d, m);
-        Ok(())
-    }
-
-    fn bias(&self, q: &[f64], qd: &[f64], h: &mut [f64]) -> Result<(), DomainError> {
-        let mut d = self.tree.data();
-        self.tree.joint_transforms(q, &mut d);
-        rnea(&self.tree, &mut d, qd, None, h);
-        Ok(())
-    }
-
     fn coordinates(&self) -> Vec<String> {
         self.joints.clone()
     }
 
-    fn workspace(&self) -> Workspace {
-        Workspace::new(self.tree.data())
+    /// `M` by CRBA, and [`Terms::InverseDynamics`] by one RNEA pass.
+    fn mass_structure(&self) -> MassStructure {
+        MassStructure::Recursive
+    }
+}
+
+impl Dynamics for Urdf {
+    type Workspace = TreeData;
+
+    /// The tree's per-body data ([`RigidBodyTree::data`]).
+    fn workspace(&self) -> TreeData {
+        self.tree.data()
     }
 
-    fn mass_and_bias_in(
+    /// The transforms of `q` ([`RigidBodyTree::joint_transforms`]), then
+    /// `h` by RNEA with `qdd = 0` and `M` by CRBA, or `M qdd + h` by RNEA.
+    /// `workspace` must be this model's (of its number of bodies).
+    #[inline(always)]
+    fn evaluate(
         &self,
-        workspace: &mut Workspace,
+        d: &mut TreeData,
         q: &[f64],
         qd: &[f64],
-        m: &mut DMatrix<f64>,
-        h: &mut [f64],
+        terms: Terms<'_>,
     ) -> Result<(), DomainError> {
-        self.with_data(workspace, |d| {
-            self.tree.joint_transforms(q, d);
-            rnea(&self.tree, d, qd, None, h);
-            crba(&self.tree, d, m);
-        });
-        Ok(())
-    }
-
-    fn mass_and_bias(
-        &self,
-        q: &[f64],
-        qd: &[f64],
-        m: &mut DMatrix<f64>,
-        h: &mut [f64],
-    ) -> Result<(), DomainError> {
-        self.mass_and_bias_in(&mut Workspace::default(), q, qd, m, h)
-    }
-
-    fn recursive_inverse_dynamics(&self) -> bool {
-        true
-    }
-
-    fn inverse_dynamics(
-        &self,
-        workspace: &mut Workspace,
-        q: &[f64],
-        qd: &[f64],
-        qdd: &[f64],
-        tau: &mut [f64],
-    ) -> Result<(), DomainError> {
-        self.with_data(workspace, |d| {
-            self.tree.joint_transforms(q, d);
-            rnea(&self.tree, d, qd, Some(qdd), tau);
-        });
+        self.tree.joint_transforms(q, d);
+        match terms {
+            Terms::Mass(m) => crba(&self.tree, d, m),
+            Terms::Bias(h) => rnea(&self.tree, d, qd, None, h),
+            Terms::MassAndBias(m, h) => {
+                rnea(&self.tree, d, qd, None, h);
+                crba(&self.tree, d, m);
+            }
+            Terms::InverseDynamics { qdd, tau } => rnea(&self.tree, d, qd, Some(qdd), tau),
+        }
         Ok(())
     }
 }
