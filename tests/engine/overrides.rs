@@ -131,3 +131,29 @@ fn set_through_the_tree_is_exact_for_every_block() {
     let gain = ron::to_string(&g.block("gain").unwrap()).unwrap();
     assert_eq!(gain, "{\"Gain\":(k:3.0)}");
 }
+
+/// A plant and an inverse dynamics serialise as their parameters, as graph
+/// files write them, and `--set` reaches into their models.
+#[test]
+fn set_changes_a_model_parameter_of_a_plant_and_an_inverse_dynamics() {
+    let mut g = Graph::load("graphs/fig13_springs_affine.ron").unwrap();
+    let plant = ron::to_string(&g.block("plant").unwrap()).unwrap();
+    assert_eq!(
+        plant,
+        "{\"Plant\":(model:{\"CoupledSprings\":(l1:1.0,l2:1.5,m1:1.5,m2:2.0,k1:100.0,k2:200.0,b1:2.5,b2:3.0,g:9.81)},actuated:[0],q0:[1.0,2.5],qd0:[0.0,0.0],integrator:Euler,substeps:1)}"
+    );
+    g.set("plant.model.m1", "2.0").unwrap();
+    g.set("response.model.k2", "150.0").unwrap();
+    let plant = ron::to_string(&g.block("plant").unwrap()).unwrap();
+    assert!(plant.contains("m1:2.0,"), "{plant}");
+    let response = ron::to_string(&g.block("response").unwrap()).unwrap();
+    assert!(
+        response.starts_with("{\"InverseDynamics\":(model:{\"CoupledSprings\":(")
+            && response.contains("k2:150.0,")
+            && response.ends_with(",prescribed:[0],actuated:[0])}"),
+        "{response}"
+    );
+    let e = g.set("plant.model.mass", "1.0").unwrap_err().to_string();
+    assert!(e.contains("mass"), "{e}");
+    g.build().unwrap().run().unwrap();
+}
