@@ -313,15 +313,11 @@ impl Grid {
         for (a, v) in self.axes.iter().zip(&point) {
             if a.is_parameter() {
                 // the value comes from `--grid`: say so, not `--set`
-                g.set(&a.name, v.as_ref()).map_err(|mut e| {
-                    let set = format!("--set {}={}", a.name, v);
-                    for p in &mut e.problems {
-                        if let Some(rest) = p.message.strip_prefix(&set) {
-                            p.message = format!("--grid {}: value {v}{rest}", a.name);
-                        }
-                    }
-                    e
-                })?;
+                g.set_said(
+                    &a.name,
+                    v.as_ref(),
+                    &format!("--grid {}: value {v}", a.name),
+                )?;
             }
         }
         for (path, template) in &self.templates {

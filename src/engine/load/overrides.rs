@@ -31,8 +31,14 @@ impl Graph {
     /// `rates.NAME` sets the rate of block or subsystem `NAME` (unless the
     /// graph has a block named `rates`).
     pub fn set(&mut self, path: &str, value: &str) -> Result<(), LoadError> {
+        self.set_said(path, value, &format!("--set {path}={value}"))
+    }
+
+    /// [`Graph::set`], its problems introduced by `said` (where the value
+    /// comes from: `--grid NAME: value V`) instead of `--set PATH=VALUE`.
+    pub fn set_said(&mut self, path: &str, value: &str, said: &str) -> Result<(), LoadError> {
         let file = self.source.file.clone();
-        self.set_within(path, "", path, value, &file)
+        self.set_within(said, "", path, value, &file)
     }
 
     /// [`Graph::set`] for each `PATH=VALUE` of `sets` (as `--set` gives
@@ -81,18 +87,17 @@ impl Graph {
         Ok(g)
     }
 
-    /// [`Graph::set`] of `path` (what is left of `full` below `prefix`).
+    /// [`Graph::set`] of `path` (what is left below `prefix`), its
+    /// problems introduced by `said`.
     fn set_within(
         &mut self,
-        full: &str,
+        said: &str,
         prefix: &str,
         path: &str,
         value: &str,
         file: &str,
     ) -> Result<(), LoadError> {
-        let err = |msg: String| {
-            LoadError::single(Problem::new(file, format!("--set {full}={value}: {msg}")))
-        };
+        let err = |msg: String| LoadError::single(Problem::new(file, format!("{said}: {msg}")));
         let Some((name, param)) = path.split_once('.') else {
             return Err(err("the path must be `block.param`".into()));
         };
@@ -118,7 +123,7 @@ impl Graph {
         let target: &mut Box<dyn Block> = match &mut slot.node {
             Node::Subsystem(sub) => {
                 let prefix = format!("{prefix}{name}.");
-                return sub.graph.set_within(full, &prefix, param, value, file);
+                return sub.graph.set_within(said, &prefix, param, value, file);
             }
             Node::Block(b) => b,
         };
