@@ -78,12 +78,9 @@ fn load_model(path: &Path, file: &str) -> Result<Box<dyn Model>, Box<Problem>> {
         )
     })?;
     let dir = path.parent().unwrap_or(Path::new(""));
-    let resolved = fpiac::engine::resolve_paths(&text, &Spans::of(&text), dir);
-    let parsed = fpiac::engine::ron_options().from_str::<Box<dyn Model>>(&resolved.text);
-    parsed.map_err(|e| {
+    fpiac::engine::from_str_in::<Box<dyn Model>>(&text, &Spans::of(&text), dir).map_err(|e| {
         let source = Source::new(file, Some(text.clone()));
-        let (line, col) = resolved.original_position(e.span.start.line, e.span.start.col);
-        Box::new(source.at(line, col, e.code.to_string()))
+        Box::new(source.at(e.span.start.line, e.span.start.col, e.code.to_string()))
     })
 }
 

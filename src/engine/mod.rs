@@ -104,7 +104,7 @@ mod run;
 mod system;
 mod text;
 
-pub use load::paths::{PathField, Resolved, normalize, relative_to, resolve_paths};
+pub use load::paths::{PathField, Resolved, from_str_in, normalize, relative_to, resolve_paths};
 pub use load::section::{SectionInfo, parse_section, registered_sections};
 pub use record::log::{Recorder, SignalLog, write_atomically, write_number};
 pub use record::stream::{FLUSH_BYTES, FLUSH_INTERVAL, StreamLog, partial_path};

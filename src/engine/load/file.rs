@@ -2,7 +2,7 @@
 //! used as subsystems are loaded here too, relative to the including file,
 //! with their `set` overrides applied and include cycles refused.
 
-use crate::engine::load::paths::{normalize, resolve_paths};
+use crate::engine::load::paths::{from_str_in, relative_to, resolve_paths};
 use crate::engine::system::block::Block;
 use crate::engine::system::graph::Subsystem;
 use crate::engine::system::graph::{Graph, NamedBlock, Node, Rate, Wire};
@@ -68,17 +68,8 @@ fn from_text(text: &str, file: &str, dir: &Path, chain: &[Including]) -> Result<
     let source = Source::new(file, Some(text.to_string()));
     // parsed for its positions once, before the graph is cloned (a sweep
     // builds a clone for every grid point)
-    let spans = source.spans();
-    let resolved = resolve_paths(text, &spans, dir);
-    let raw: GraphFile = crate::engine::text::ron::ron_options()
-        .from_str(&resolved.text)
-        .map_err(|mut e| {
-            let (l, c) = resolved.original_position(e.span.start.line, e.span.start.col);
-            (e.span.start.line, e.span.start.col) = (l, c);
-            let (l, c) = resolved.original_position(e.span.end.line, e.span.end.col);
-            (e.span.end.line, e.span.end.col) = (l, c);
-            LoadError::single(crate::engine::load::parse::syntax_problem(&source, &e))
-        })?;
+    let raw: GraphFile = from_str_in(text, &source.spans(), dir)
+        .map_err(|e| LoadError::single(crate::engine::load::parse::syntax_problem(&source, &e)))?;
     let mut graph = Graph {
         name: raw.name.unwrap_or_else(|| {
             Path::new(file)
@@ -163,13 +154,9 @@ fn include(
         Some(l) => format!("{}:{l}", outer.file),
         None => outer.file.clone(),
     };
-    let dir = Path::new(&outer.file)
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty());
-    let path = normalize(&match dir {
-        Some(d) => d.join(&spec.file),
-        None => PathBuf::from(&spec.file),
-    });
+    // relative to the including file's folder, as every path in it
+    let dir = Path::new(&outer.file).parent().unwrap_or(Path::new(""));
+    let path = relative_to(dir, &spec.file);
     let canonical = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
     if let Some(i) = chain.iter().position(|c| c.canonical == canonical) {
         let mut walk: Vec<&str> = chain[i..].iter().map(|c| c.shown.as_str()).collect();
@@ -217,8 +204,7 @@ fn include(
     for (param, value) in &spec.set.0 {
         // a path in the value is relative to the including file's folder
         let value = value.trim().get_ron();
-        let outer_dir = Path::new(&outer.file).parent().unwrap_or(Path::new(""));
-        let value = resolve_paths(value, &Spans::of(value), outer_dir).text;
+        let value = resolve_paths(value, &Spans::of(value), dir).text;
         if let Err(e) = graph.set(param, &value) {
             for mut p in e.problems {
                 p.file = outer.file.clone();

@@ -13,7 +13,10 @@
 //! original text with [`Resolved::original_position`], so messages point
 //! where the user's file has the token.
 
+use crate::engine::text::ron::ron_options;
 use crate::engine::text::spans::Spans;
+use ron::error::SpannedError;
+use serde::de::DeserializeOwned;
 use std::borrow::Cow;
 use std::path::{Component, Path, PathBuf};
 
@@ -57,14 +60,9 @@ pub fn normalize(path: &Path) -> PathBuf {
 }
 
 /// `path` (as written in a file in `dir`) relative to the working
-/// directory: joined to `dir` and normalised when relative.
+/// directory: joined to `dir` when relative, and normalised.
 pub fn relative_to(dir: &Path, path: &str) -> PathBuf {
-    let p = Path::new(path);
-    if p.is_relative() {
-        normalize(&dir.join(p))
-    } else {
-        p.to_path_buf()
-    }
+    normalize(&dir.join(path))
 }
 
 /// One replaced path: where it was in the original text and how long it
@@ -153,6 +151,23 @@ pub fn resolve_paths<'t>(text: &'t str, spans: &Spans, dir: &Path) -> Resolved<'
         text: Cow::Owned(out),
         edits,
     }
+}
+
+/// Deserialises `text`, the text of a file in `dir` walked as `spans`, with
+/// its registered paths resolved ([`resolve_paths`]); the positions of an
+/// error are those of `text`.
+pub fn from_str_in<T: DeserializeOwned>(
+    text: &str,
+    spans: &Spans,
+    dir: &Path,
+) -> Result<T, SpannedError> {
+    let resolved = resolve_paths(text, spans, dir);
+    ron_options().from_str(&resolved.text).map_err(|mut e| {
+        for at in [&mut e.span.start, &mut e.span.end] {
+            (at.line, at.col) = resolved.original_position(at.line, at.col);
+        }
+        e
+    })
 }
 
 #[cfg(test)]
