@@ -21,7 +21,12 @@ mod tests {
     #[test]
     fn every_bundled_graph_loads_with_the_features_built_in() {
         let mut files = Vec::new();
-        for dir in ["graphs", "graphs/controllers", "graphs/control"] {
+        for dir in [
+            "graphs",
+            "graphs/controllers",
+            "graphs/control",
+            "graphs/comparison",
+        ] {
             for e in std::fs::read_dir(dir).unwrap() {
                 let p = e.unwrap().path();
                 if p.extension().is_some_and(|x| x == "ron") {

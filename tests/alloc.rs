@@ -34,13 +34,19 @@ fn cycle_loop_does_not_allocate() {
     // Every graph under graphs/ runs without a single allocation, and so do
     // the control library's examples (graphs/control/) and those of
     // tests/compiled/ (with the nonlinear, math and routing blocks and the
-    // discrete integrators).
-    let mut graphs: Vec<_> = ["graphs", "graphs/control", "tests/compiled"]
-        .iter()
-        .flat_map(|folder| std::fs::read_dir(folder).unwrap())
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-        .collect();
+    // discrete integrators) and the controller comparison's
+    // (graphs/comparison/).
+    let mut graphs: Vec<_> = [
+        "graphs",
+        "graphs/control",
+        "graphs/comparison",
+        "tests/compiled",
+    ]
+    .iter()
+    .flat_map(|folder| std::fs::read_dir(folder).unwrap())
+    .map(|e| e.unwrap().path())
+    .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+    .collect();
     graphs.sort();
     assert!(!graphs.is_empty());
     for g in graphs {

@@ -52,10 +52,12 @@ fn runnable_in(folder: &str) -> Vec<PathBuf> {
     v
 }
 
-/// The graphs under `graphs/` and `graphs/control/` that build.
+/// The graphs under `graphs/`, `graphs/control/` and `graphs/comparison/`
+/// that build.
 fn runnable_graphs() -> Vec<PathBuf> {
     let mut v = runnable_in("graphs");
     v.extend(runnable_in("graphs/control"));
+    v.extend(runnable_in("graphs/comparison"));
     v
 }
 

@@ -12,7 +12,7 @@
 //! | [`deformation`] | `AbstractRotation`, `LinearIteration`, `Rfpt`: the adaptive deformation laws |
 //! | [`linear`] | `TransferFunction`, `StateSpace` (continuous, discretised at the block's period), `DiscreteTransferFunction`, `DiscreteStateSpace`, `Integrator` (discrete, by [`DiscreteIntegration`]) |
 //! | [`nonlinear`] | `Saturation`, `RateLimiter`, `DeadZone`, `Quantizer`, `Lookup1D`: static and rate nonlinearities, component by component |
-//! | [`control`] | `Pid`: discrete PID controller, parallel form, with setpoint weights, a filtered derivative, output limits and anti-windup ([`AntiWindup`]) (Simulink's Discrete PID Controller) |
+//! | [`control`] | `Pid`: discrete PID controller, parallel form, with setpoint weights, a filtered derivative, output limits and anti-windup ([`AntiWindup`]) (Simulink's Discrete PID Controller); the robot controllers `PdGravity`, `SlidingMode`, `SlotineLi` |
 //! | [`expression`] | `Expression`: a formula of named inputs and parameters |
 //! | [`math`] | `Product` (element-wise multiply and divide), `MatrixGain` (`y = K u`) |
 //! | [`plant`] | `Plant`: the controlled system, integrated by Euler, semi-implicit Euler or RK4 ([`PlantIntegrator`]) |
@@ -41,7 +41,7 @@ pub mod routing;
 pub mod signals;
 pub mod sources;
 
-pub use control::{AntiWindup, Pid};
+pub use control::{AntiWindup, PdGravity, Pid, SlidingMode};
 pub use deformation::*;
 pub use dynamics::*;
 pub use expression::Expression;

@@ -1,6 +1,7 @@
 //! Each block driven alone (bdsim style), mirroring `src/blocks`.
 
 mod control;
+mod control_robots;
 mod deformation;
 mod dynamics;
 mod expression;
