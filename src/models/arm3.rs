@@ -127,6 +127,17 @@ impl Model for Arm3 {
         );
         p
     }
+
+    /// `[Theta, m2, m3]` (kg m^2, kg, kg): `M` and `h` are linear in them
+    /// with `L2`, `L3` and `g` known (`arm3_regressor.rs`).
+    fn regressor_parameters(&self) -> Option<Vec<f64>> {
+        Some(vec![self.theta, self.m2, self.m3])
+    }
+
+    /// `theta`, `m2`, `m3`.
+    fn regressor_parameter_names(&self) -> Vec<String> {
+        ["theta", "m2", "m3"].map(String::from).to_vec()
+    }
 }
 
 impl Dynamics for Arm3 {
@@ -156,6 +167,8 @@ impl Dynamics for Arm3 {
             Terms::InverseDynamics { .. } => {
                 return Err(DomainError::no_recursive_inverse_dynamics());
             }
+            Terms::Coriolis(c) => self.coriolis_into(q, qd, c),
+            Terms::Regressor { v, a, y } => self.regressor_into(q, qd, v, a, y),
         }
         Ok(())
     }

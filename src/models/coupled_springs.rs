@@ -63,6 +63,11 @@ pub fn spring_stiffness(k: f64, rest: f64, x: f64) -> f64 {
 /// - Domain: both spring lengths must be positive; `h` at a length `<= 0` is
 ///   a [`DomainError`] naming the spring and its length.
 ///
+/// No regressor form ([`Terms::Coriolis`] and [`Terms::Regressor`] answer
+/// [`DomainError::no_regressor`]): the damping `b qd` is dissipative, no
+/// `C(q, qd) qd` with `Mdot - 2C` skew-symmetric, and the rest lengths
+/// enter non-linearly.
+///
 /// Serialised as `CoupledSprings(l1, l2, m1, m2, k1, k2, b1, b2, g)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -280,6 +285,9 @@ impl Dynamics for CoupledSprings {
             }
             Terms::InverseDynamics { .. } => {
                 return Err(DomainError::no_recursive_inverse_dynamics());
+            }
+            Terms::Coriolis(_) | Terms::Regressor { .. } => {
+                return Err(DomainError::no_regressor());
             }
         }
         Ok(())

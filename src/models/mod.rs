@@ -8,6 +8,31 @@
 //! M(q) qdd + h(q, qd) = tau
 //! ```
 //!
+//! A model whose parameters `theta` enter its equations linearly
+//! ([`Model::regressor_parameters`]: [`Arm3`], [`PlanarArm`], [`Urdf`])
+//! also gives its Coriolis matrix `C(q, qd)` ([`Terms::Coriolis`]) and
+//! Slotine and Li's regressor `Y(q, qd, v, a)` ([`Terms::Regressor`]), for
+//! a reference velocity `v` and its derivative `a`:
+//!
+//! ```text
+//! Y(q, qd, v, a) theta = M(q) a + C(q, qd) v + g(q)
+//! C(q, qd) qd + g(q) = h(q, qd),   Mdot - 2C skew-symmetric
+//! ```
+//!
+//! where `g(q)` is, for every model, `h(q, 0)` (there is no `Terms`
+//! variant for it: ask for [`Terms::Bias`] at `qd = 0`). `Y` is `n x p`,
+//! `p` the length of `theta`, whose components
+//! [`Model::regressor_parameter_names`] names: `[Theta, m2, m3]` for
+//! [`Arm3`], the masses for [`PlanarArm`], and for [`Urdf`] the 10
+//! standard inertial parameters of every body in the tree's order,
+//! `[m, m c_x, m c_y, m c_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz]` in the
+//! body's (joint's) frame with the inertia about its origin (Pinocchio's
+//! `toDynamicParameters`; [`rigid_body`] has the recursion and the `C`,
+//! Pinocchio's `computeCoriolisMatrix`). At `v = qd`, `a = qdd`,
+//! `Y theta = M qdd + h`. [`CoupledSprings`] has none (its damping is no
+//! Coriolis term and its rest lengths enter non-linearly): it answers
+//! [`DomainError::no_regressor`].
+//!
 //! The same model code serves the *exact* plant and the *approximate*
 //! controller model; only the parameter values differ. A model type
 //! implements two traits: [`Model`], what it is (its size, its parameter
@@ -40,9 +65,11 @@
 //!   Newton-Euler ([`rigid_body`]).
 
 mod arm3;
+mod arm3_regressor;
 mod coupled_springs;
 mod object;
 mod planar_arm;
+mod planar_arm_regressor;
 mod registry;
 pub mod rigid_body;
 #[cfg(feature = "urdf")]
@@ -96,6 +123,15 @@ impl DomainError {
              ask for M and h",
         )
     }
+
+    /// The answer of a model without a regressor form to Terms::Regressor / Terms::Coriolis.
+    #[cold]
+    pub fn no_regressor() -> Self {
+        DomainError::new(
+            "the model has no regressor form (its parameters do not enter its equations \
+             linearly): ask for M and h",
+        )
+    }
 }
 
 /// What one evaluation of a model writes ([`Dynamics::evaluate`]): `M(q)`,
@@ -122,6 +158,19 @@ pub enum Terms<'a> {
         qdd: &'a [f64],
         /// Where `tau` goes (`n` components).
         tau: &'a mut [f64],
+    },
+    /// The Coriolis matrix C(q, qd) (n x n) with Mdot - 2C skew-symmetric and
+    /// C(q, qd) qd + g(q) = h(q, qd) (Pinocchio's computeCoriolisMatrix).
+    Coriolis(&'a mut DMatrix<f64>),
+    /// Slotine and Li's regressor: Y (n x p, p = theta's length) with
+    /// Y(q, qd, v, a) theta = M(q) a + C(q, qd) v + g(q).
+    Regressor {
+        /// The reference velocity v (n components).
+        v: &'a [f64],
+        /// Its derivative a (n components).
+        a: &'a [f64],
+        /// Where Y goes (n x p, every entry written).
+        y: &'a mut DMatrix<f64>,
     },
 }
 
@@ -225,6 +274,19 @@ pub trait Model: ModelObject + fmt::Debug + Send + Sync {
         h: &mut [f64],
     ) -> Result<(), DomainError> {
         self.evaluator().mass_and_bias(q, qd, m, h)
+    }
+
+    /// The parameter vector theta of the regressor form (Terms::Regressor), in the model's
+    /// units, or None when the model's parameters do not enter its equations linearly
+    /// (then Terms::Regressor and Terms::Coriolis answer DomainError::no_regressor()).
+    fn regressor_parameters(&self) -> Option<Vec<f64>> {
+        None
+    }
+
+    /// The names of theta's components, in order (empty when there is none), e.g.
+    /// "upper_arm_link.m", "upper_arm_link.mc_x", ..., "upper_arm_link.I_zz", or "theta", "m2".
+    fn regressor_parameter_names(&self) -> Vec<String> {
+        Vec::new()
     }
 }
 

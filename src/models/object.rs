@@ -87,6 +87,20 @@ pub trait Evaluator: fmt::Debug + Send + Sync {
         tau: &mut [f64],
     ) -> Result<(), DomainError>;
 
+    /// [`Terms::Coriolis`] at `(q, qd)`.
+    fn coriolis(&mut self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) -> Result<(), DomainError>;
+
+    /// [`Terms::Regressor`] at `(q, qd)` with the reference velocity `v`
+    /// and its derivative `a`.
+    fn regressor(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        v: &[f64],
+        a: &[f64],
+        y: &mut DMatrix<f64>,
+    ) -> Result<(), DomainError>;
+
     /// A boxed copy (the model and its workspace).
     fn clone_box(&self) -> Box<dyn Evaluator>;
 }
@@ -100,6 +114,8 @@ impl dyn Evaluator {
             Terms::Bias(h) => self.bias(q, qd, h),
             Terms::MassAndBias(m, h) => self.mass_and_bias(q, qd, m, h),
             Terms::InverseDynamics { qdd, tau } => self.inverse_dynamics(q, qd, qdd, tau),
+            Terms::Coriolis(c) => self.coriolis(q, qd, c),
+            Terms::Regressor { v, a, y } => self.regressor(q, qd, v, a, y),
         }
     }
 }
@@ -156,6 +172,25 @@ impl<T: Dynamics> Evaluator for Bound<T> {
             qd,
             Terms::InverseDynamics { qdd, tau },
         )
+    }
+
+    #[inline]
+    fn coriolis(&mut self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) -> Result<(), DomainError> {
+        self.model
+            .evaluate(&mut self.workspace, q, qd, Terms::Coriolis(c))
+    }
+
+    #[inline]
+    fn regressor(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        v: &[f64],
+        a: &[f64],
+        y: &mut DMatrix<f64>,
+    ) -> Result<(), DomainError> {
+        self.model
+            .evaluate(&mut self.workspace, q, qd, Terms::Regressor { v, a, y })
     }
 
     fn clone_box(&self) -> Box<dyn Evaluator> {

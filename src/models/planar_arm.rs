@@ -88,7 +88,7 @@ impl PlanarArm {
     }
 
     /// Fraction of its own length at which a link's mass sits.
-    fn own_lever(&self) -> f64 {
+    pub(super) fn own_lever(&self) -> f64 {
         match self.link_mass {
             LinkMass::Point => 1.0,
             LinkMass::Rod => 0.5,
@@ -167,6 +167,20 @@ impl Model for PlanarArm {
         check_finite("g", self.g, &mut p);
         p
     }
+
+    /// The masses `[m_0, ..., m_{N-1}]` (kg): `M` and `h` are linear in
+    /// them with the lengths, `g` and `link_mass` known
+    /// (`planar_arm_regressor.rs`).
+    fn regressor_parameters(&self) -> Option<Vec<f64>> {
+        Some(self.masses.clone())
+    }
+
+    /// `masses[0]`, `masses[1]`, ...
+    fn regressor_parameter_names(&self) -> Vec<String> {
+        (0..self.masses.len())
+            .map(|i| format!("masses[{i}]"))
+            .collect()
+    }
 }
 
 impl Dynamics for PlanarArm {
@@ -192,6 +206,8 @@ impl Dynamics for PlanarArm {
             Terms::InverseDynamics { .. } => {
                 return Err(DomainError::no_recursive_inverse_dynamics());
             }
+            Terms::Coriolis(c) => self.coriolis_into(q, qd, c),
+            Terms::Regressor { v, a, y } => self.regressor_into(q, qd, v, a, y),
         }
         Ok(())
     }
@@ -309,11 +325,12 @@ impl PlanarArm {
 
 /// Number of links up to which the mass matrix keeps the links' `sin_cos`
 /// on the stack.
-const STACK_LINKS: usize = 256;
+pub(super) const STACK_LINKS: usize = 256;
 
-/// `S^T D S` in place for a symmetric column-major `D`: entry `(a, b)`
-/// becomes `sum_{i >= a, j >= b} D_ij`.
-fn suffix_sums(n: usize, d: &mut [f64]) {
+/// `S^T D S` in place for a column-major `D` (the mass matrix's, symmetric,
+/// or the Coriolis matrix's): entry `(a, b)` becomes
+/// `sum_{i >= a, j >= b} D_ij`.
+pub(super) fn suffix_sums(n: usize, d: &mut [f64]) {
     // along rows (i), within each column: d[j][a] <- sum_{i >= a} d[j][i]
     for col in d.chunks_exact_mut(n) {
         let mut s = 0.0;

@@ -85,6 +85,9 @@ impl Dynamics for ConstantMass {
             Terms::InverseDynamics { .. } => {
                 return Err(DomainError::no_recursive_inverse_dynamics());
             }
+            Terms::Coriolis(_) | Terms::Regressor { .. } => {
+                return Err(DomainError::no_regressor());
+            }
         }
         Ok(())
     }

@@ -3,6 +3,7 @@
 mod arm3;
 mod coupled_springs;
 mod planar_arm;
+mod regressor;
 mod urdf;
 
 /// A small deterministic generator (splitmix64) for reproducible random

@@ -203,6 +203,37 @@ impl Inertia {
         }
     }
 
+    /// The 10 standard inertial parameters, in Pinocchio's order
+    /// (`Inertia::toDynamicParameters`):
+    /// `[m, h_x, h_y, h_z, Ī_xx, Ī_xy, Ī_yy, Ī_xz, Ī_yz, Ī_zz]`, `h = m c` and
+    /// `Ī` about the frame's origin. `I v` is linear in them
+    /// ([`super::regressor::parameter_map`]).
+    pub fn parameters(&self) -> [f64; 10] {
+        let (h, r) = (&self.h, &self.rot);
+        [
+            self.mass,
+            h.x,
+            h.y,
+            h.z,
+            r[(0, 0)],
+            r[(0, 1)],
+            r[(1, 1)],
+            r[(0, 2)],
+            r[(1, 2)],
+            r[(2, 2)],
+        ]
+    }
+
+    /// The inertia of the 10 parameters of [`Inertia::parameters`] (`Ī`
+    /// symmetric from its 6 entries).
+    pub fn from_parameters(p: &[f64; 10]) -> Self {
+        Inertia {
+            mass: p[0],
+            h: Vec3::new(p[1], p[2], p[3]),
+            rot: Mat3::new(p[4], p[5], p[7], p[5], p[6], p[8], p[7], p[8], p[9]),
+        }
+    }
+
     /// `I v` (a momentum): `[Ī ω + h × v; m v - h × ω]`.
     #[inline]
     pub fn apply(&self, v: &Motion) -> Force {

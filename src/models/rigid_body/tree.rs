@@ -93,6 +93,11 @@ pub struct TreeData {
     pub f: Vec<Force>,
     /// Composite inertias `I^c_i` of the subtrees.
     pub composite: Vec<Inertia>,
+    /// Reference velocities `v_ri` of the regressor's and the Coriolis
+    /// matrix's passes ([`super::regressor`], [`super::coriolis`]).
+    pub vr: Vec<Motion>,
+    /// Reference accelerations `a_ri` of those passes.
+    pub ar: Vec<Motion>,
 }
 
 impl RigidBodyTree {
@@ -115,6 +120,8 @@ impl RigidBodyTree {
             a: vec![Motion::zero(); n],
             f: vec![Force::zero(); n],
             composite: vec![Inertia::zero(); n],
+            vr: vec![Motion::zero(); n],
+            ar: vec![Motion::zero(); n],
         }
     }
 

@@ -119,6 +119,9 @@ pub struct Loaded {
     pub joints: Vec<String>,
     /// Every link of the file, in file order.
     pub links: Vec<String>,
+    /// The link of every body (the child of its movable joint), in the
+    /// tree's order: the names of the regressor's parameters.
+    pub body_links: Vec<String>,
 }
 
 /// Builds the tree of `robot` (parsed from `text`, the file `file`).
@@ -228,6 +231,7 @@ pub fn build(
     // depth first from the root: every link's body and its pose there
     let mut bodies: Vec<Body> = Vec::new();
     let mut placed = vec![false; robot.links.len()];
+    let mut body_links: Vec<String> = Vec::new();
     let mut stack = vec![(root, None::<usize>, Mat3::identity(), Vec3::zeros())];
     while let Some((l, body, r, p)) = stack.pop() {
         placed[l] = true;
@@ -258,6 +262,7 @@ pub fn build(
                 tree: Transform::from_pose(&rc, &pc),
                 inertia: Inertia::zero(),
             });
+            body_links.push(joint.child.link.clone());
             stack.push((c, Some(bodies.len() - 1), Mat3::identity(), Vec3::zeros()));
         }
     }
@@ -272,6 +277,7 @@ pub fn build(
         tree: RigidBodyTree { bodies, gravity },
         joints,
         links: robot.links.iter().map(|l| l.name.clone()).collect(),
+        body_links,
     })
 }
 

@@ -4,7 +4,7 @@ mod lines;
 mod load;
 
 use super::rigid_body::spatial::Vec3;
-use super::rigid_body::{RigidBodyTree, TreeData, crba, rnea};
+use super::rigid_body::{RigidBodyTree, TreeData, coriolis, crba, regressor, rnea};
 use super::{DomainError, Dynamics, MassStructure, Model, Terms, check_finite, check_positive};
 use crate::engine::ParamProblem;
 use serde::{Deserialize, Serialize};
@@ -52,6 +52,7 @@ pub struct Urdf {
     tree: RigidBodyTree,
     joints: Vec<String>,
     links: Vec<String>,
+    body_links: Vec<String>,
 }
 
 /// A per-link change of an approximate model.
@@ -184,6 +185,7 @@ impl Urdf {
             tree: loaded.tree,
             joints: loaded.joints,
             links: loaded.links,
+            body_links: loaded.body_links,
         })
     }
 
@@ -266,6 +268,28 @@ impl Model for Urdf {
     fn mass_structure(&self) -> MassStructure {
         MassStructure::Recursive
     }
+
+    /// The 10 inertial parameters of every body in the tree's order
+    /// ([`crate::models::rigid_body`]): `[m, m c_x, m c_y, m c_z, I_xx,
+    /// I_xy, I_yy, I_xz, I_yz, I_zz]` in the body's (joint's) frame, the
+    /// inertia about its origin, with the links fixed to it merged and the
+    /// masses perturbed (kg, kg m, kg m^2).
+    fn regressor_parameters(&self) -> Option<Vec<f64>> {
+        let p = self.tree.bodies.iter();
+        Some(p.flat_map(|b| b.inertia.parameters()).collect())
+    }
+
+    /// `LINK.m`, `LINK.mc_x`, ..., `LINK.I_zz` per body, `LINK` the child
+    /// link of its movable joint.
+    fn regressor_parameter_names(&self) -> Vec<String> {
+        const NAMES: [&str; 10] = [
+            "m", "mc_x", "mc_y", "mc_z", "I_xx", "I_xy", "I_yy", "I_xz", "I_yz", "I_zz",
+        ];
+        let links = self.body_links.iter();
+        links
+            .flat_map(|l| NAMES.iter().map(move |n| format!("{l}.{n}")))
+            .collect()
+    }
 }
 
 impl Dynamics for Urdf {
@@ -277,7 +301,8 @@ impl Dynamics for Urdf {
     }
 
     /// The transforms of `q` ([`RigidBodyTree::joint_transforms`]), then
-    /// `h` by RNEA with `qdd = 0` and `M` by CRBA, or `M qdd + h` by RNEA.
+    /// `h` by RNEA with `qdd = 0` and `M` by CRBA, or `M qdd + h` by RNEA,
+    /// `C` by [`coriolis()`], `Y` by [`regressor()`].
     /// `workspace` must be this model's (of its number of bodies).
     #[inline(always)]
     fn evaluate(
@@ -296,6 +321,8 @@ impl Dynamics for Urdf {
                 crba(&self.tree, d, m);
             }
             Terms::InverseDynamics { qdd, tau } => rnea(&self.tree, d, qd, Some(qdd), tau),
+            Terms::Coriolis(c) => coriolis(&self.tree, d, qd, c),
+            Terms::Regressor { v, a, y } => regressor(&self.tree, d, qd, v, a, y),
         }
         Ok(())
     }
