@@ -4,7 +4,7 @@
 //! and the whole standard error). `UPDATE_EXPECTED=1 cargo test --test
 //! robots_cli` rewrites the expected files; read the diff before committing.
 
-use fpiac::models::{Arm3, Model, Urdf};
+use fpiac::models::{Arm3, Model, ModelObject, Urdf};
 use nalgebra::DMatrix;
 use std::collections::BTreeMap;
 use std::process::Command;
@@ -115,5 +115,85 @@ fn bad_inputs_have_their_pinned_messages_and_exit_code_2() {
         failures.is_empty(),
         "messages differ (UPDATE_EXPECTED=1 rewrites them):\n{}",
         failures.join("\n")
+    );
+}
+
+/// `g`, `C` and, with `--regressor`, `Y`, `theta` and `theta_names`: the
+/// model's own values, bit for bit; `--v` defaults to `qd`, `--a` to 0.
+#[test]
+fn dynamics_prints_g_c_and_the_regressor() {
+    let (q, qd, v, a) = (
+        [0.3, -1.1, 2.2],
+        [1.5, -0.25, 0.125],
+        [0.5, 1.0, -2.0],
+        [3.0, -1.0, 0.25],
+    );
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "dynamics",
+            "tests/robots_cli/models/arm3.ron",
+            "--q",
+            "[0.3, -1.1, 2.2]",
+            "--qd",
+            "[1.5, -0.25, 0.125]",
+        ];
+        args.extend_from_slice(extra);
+        let o = fpiac(&args);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        ron::from_str::<BTreeMap<String, ron::Value>>(&String::from_utf8(o.stdout).unwrap())
+            .unwrap()
+    };
+    let rows = |v: &ron::Value| -> Vec<Vec<f64>> { v.clone().into_rust().unwrap() };
+    let flat = |m: &DMatrix<f64>| -> Vec<Vec<f64>> {
+        (0..m.nrows())
+            .map(|r| (0..m.ncols()).map(|c| m[(r, c)]).collect())
+            .collect()
+    };
+    let arm = Arm3::exact();
+    let mut e = arm.evaluator();
+    let mut g = vec![0.0; 3];
+    e.bias(&q, &[0.0; 3], &mut g).unwrap();
+    let mut c = DMatrix::zeros(3, 3);
+    e.coriolis(&q, &qd, &mut c).unwrap();
+    let mut y = DMatrix::zeros(3, 3);
+    let mut y0 = DMatrix::zeros(3, 3);
+    e.regressor(&q, &qd, &v, &a, &mut y).unwrap();
+    e.regressor(&q, &qd, &qd, &[0.0; 3], &mut y0).unwrap();
+    let plain = run(&[]);
+    let got_g: Vec<f64> = plain["g"].clone().into_rust().unwrap();
+    assert_eq!(bits(&got_g), bits(&g));
+    assert_eq!(rows(&plain["C"]), flat(&c));
+    assert!(!plain.contains_key("Y") && !plain.contains_key("theta"));
+    let full = run(&[
+        "--regressor",
+        "--v",
+        "[0.5, 1.0, -2.0]",
+        "--a",
+        "[3.0, -1.0, 0.25]",
+    ]);
+    assert_eq!(rows(&full["Y"]), flat(&y));
+    let theta: Vec<f64> = full["theta"].clone().into_rust().unwrap();
+    assert_eq!(theta, [50.0, 10.0, 20.0]);
+    let names: Vec<String> = full["theta_names"].clone().into_rust().unwrap();
+    assert_eq!(names, ["theta", "m2", "m3"]);
+    assert_eq!(rows(&run(&["--regressor"])["Y"]), flat(&y0));
+    // a model without a regressor form prints g but no C
+    let o = fpiac(&[
+        "dynamics",
+        "tests/robots_cli/models/springs.ron",
+        "--q",
+        "[1.0, 2.5]",
+        "--qd",
+        "[0.5, 0.0]",
+    ]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("\"g\": [") && !text.contains("\"C\""),
+        "{text}"
     );
 }

@@ -1,9 +1,11 @@
-//! `fpiac dynamics MODEL --q "[...]" --qd "[...]"`: a model's `M(q)` and
-//! `h(q, qd)` at one state, as JSON.
+//! `fpiac dynamics MODEL --q "[...]" --qd "[...]" [--regressor [--v "[...]"
+//! --a "[...]"]]`: a model's `M(q)`, `h(q, qd)`, `g(q) = h(q, 0)`, its
+//! Coriolis matrix `C(q, qd)` and regressor `Y(q, qd, v, a)` at one state,
+//! as JSON.
 
 use super::EXIT_INPUT;
 use fpiac::engine::{Problem, ProblemKind, Source, Spans};
-use fpiac::models::Model;
+use fpiac::models::{DomainError, Model};
 use nalgebra::DMatrix;
 use std::path::{Path, PathBuf};
 
@@ -19,9 +21,29 @@ pub struct DynamicsArgs {
     /// The velocities qd, a list like q.
     #[arg(long, allow_hyphen_values = true)]
     qd: String,
+    /// Also print Slotine and Li's regressor Y(q, qd, v, a) (with
+    /// Y theta = M a + C v + g), theta and theta's names: for a model whose
+    /// parameters enter its equations linearly.
+    #[arg(long)]
+    regressor: bool,
+    /// The reference velocity v of the regressor, a list like q (default: qd).
+    #[arg(long, allow_hyphen_values = true, requires = "regressor")]
+    v: Option<String>,
+    /// The reference acceleration a of the regressor, a list like q (default: zeros).
+    #[arg(long, allow_hyphen_values = true, requires = "regressor")]
+    a: Option<String>,
 }
 
-/// Prints `{"joints": [...], "M": [[...], ...], "h": [...]}` (every number
+/// What the regressor adds: `Y`, `theta` and its names.
+struct Regressor {
+    y: DMatrix<f64>,
+    theta: Vec<f64>,
+    names: Vec<String>,
+}
+
+/// Prints `{"joints": [...], "M": [[...], ...], "h": [...], "g": [...]}`,
+/// with `"C"` (rows) when the model has a regressor form and, with
+/// `--regressor`, `"Y"` (rows), `"theta"` and `"theta_names"` (every number
 /// in the shortest form that reads back to the same `f64`); exit code 0,
 /// or 2 with the problem on standard error.
 pub fn main(args: DynamicsArgs) -> i32 {
@@ -56,19 +78,63 @@ fn evaluate(args: &DynamicsArgs) -> Result<String, Box<Problem>> {
     let names = model.coordinates();
     let q = vector("--q", &args.q, n, &names, &file)?;
     let qd = vector("--qd", &args.qd, n, &names, &file)?;
+    let theta = model.regressor_parameters();
+    if args.regressor && theta.is_none() {
+        return fail(Problem::new(
+            ProblemKind::Override,
+            "--regressor",
+            format!(
+                "the model of {file} ({}) has no regressor form: its parameters do not enter its \
+                 equations linearly",
+                model.typetag_name()
+            ),
+        ));
+    }
+    let v = match &args.v {
+        Some(text) => vector("--v", text, n, &names, &file)?,
+        None => qd.clone(),
+    };
+    let a = match &args.a {
+        Some(text) => vector("--a", text, n, &names, &file)?,
+        None => vec![0.0; n],
+    };
+    let outside = |e: DomainError| {
+        Problem::new(
+            ProblemKind::Override,
+            &file,
+            format!("the state is outside the model's domain: {e}"),
+        )
+    };
     let mut m = DMatrix::zeros(n, n);
-    let mut h = vec![0.0; n];
+    let (mut h, mut g) = (vec![0.0; n], vec![0.0; n]);
     let mut evaluator = model.evaluator();
     evaluator
         .mass_and_bias(&q, &qd, &mut m, &mut h)
-        .map_err(|e| {
-            Problem::new(
-                ProblemKind::Override,
-                &file,
-                format!("the state is outside the model's domain: {e}"),
-            )
-        })?;
-    Ok(to_json(&names, &m, &h))
+        .map_err(outside)?;
+    evaluator.bias(&q, &vec![0.0; n], &mut g).map_err(outside)?;
+    let mut c = None;
+    let mut regressor = None;
+    if let Some(theta) = theta {
+        let mut cm = DMatrix::zeros(n, n);
+        evaluator.coriolis(&q, &qd, &mut cm).map_err(outside)?;
+        c = Some(cm);
+        if args.regressor {
+            let mut y = DMatrix::zeros(n, theta.len());
+            evaluator
+                .regressor(&q, &qd, &v, &a, &mut y)
+                .map_err(outside)?;
+            let names = model.regressor_parameter_names();
+            regressor = Some(Regressor { y, theta, names });
+        }
+    }
+    let values = m.iter().chain(&h).chain(&g).chain(c.iter().flatten());
+    let reg = regressor.iter().flat_map(|r| r.y.iter().chain(&r.theta));
+    if values.chain(reg).any(|x| !x.is_finite()) {
+        return fail(outside(DomainError::new(
+            "the model's values there are not finite",
+        )));
+    }
+    Ok(to_json(&names, &m, &h, &g, c.as_ref(), regressor.as_ref()))
 }
 
 fn fail<T>(p: Problem) -> Result<T, Box<Problem>> {
@@ -136,21 +202,49 @@ fn vector(
 
 /// The JSON object; `{:?}` of an `f64` is its shortest round-trip form
 /// (`1.0`, `0.1`, `1e-20`), which JSON reads.
-fn to_json(names: &[String], m: &DMatrix<f64>, h: &[f64]) -> String {
-    let quoted: Vec<String> = names.iter().map(|n| json_string(n)).collect();
+/// Every number is finite (checked before).
+fn to_json(
+    names: &[String],
+    m: &DMatrix<f64>,
+    h: &[f64],
+    g: &[f64],
+    c: Option<&DMatrix<f64>>,
+    regressor: Option<&Regressor>,
+) -> String {
+    let strings = |s: &[String]| {
+        let quoted: Vec<String> = s.iter().map(|n| json_string(n)).collect();
+        format!("[{}]", quoted.join(", "))
+    };
     let list = |v: &mut dyn Iterator<Item = f64>| {
         let items: Vec<String> = v.map(|x| format!("{x:?}")).collect();
         format!("[{}]", items.join(", "))
     };
-    let rows: Vec<String> = (0..m.nrows())
-        .map(|r| list(&mut (0..m.ncols()).map(|c| m[(r, c)])))
-        .collect();
-    format!(
-        "{{\"joints\": [{}], \"M\": [{}], \"h\": {}}}",
-        quoted.join(", "),
-        rows.join(", "),
-        list(&mut h.iter().copied())
-    )
+    let rows = |m: &DMatrix<f64>| {
+        let rows: Vec<String> = (0..m.nrows())
+            .map(|r| list(&mut (0..m.ncols()).map(|c| m[(r, c)])))
+            .collect();
+        format!("[{}]", rows.join(", "))
+    };
+    let mut out = format!(
+        "{{\"joints\": {}, \"M\": {}, \"h\": {}, \"g\": {}",
+        strings(names),
+        rows(m),
+        list(&mut h.iter().copied()),
+        list(&mut g.iter().copied())
+    );
+    if let Some(c) = c {
+        out.push_str(&format!(", \"C\": {}", rows(c)));
+    }
+    if let Some(r) = regressor {
+        out.push_str(&format!(
+            ", \"Y\": {}, \"theta\": {}, \"theta_names\": {}",
+            rows(&r.y),
+            list(&mut r.theta.iter().copied()),
+            strings(&r.names)
+        ));
+    }
+    out.push('}');
+    out
 }
 
 fn json_string(s: &str) -> String {
