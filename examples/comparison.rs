@@ -3,7 +3,8 @@
 //! adaptive control and sliding-mode control, on the UR5 with
 //! `graphs/ur5_fpiac.ron`'s wrong model and on the fully actuated arm of
 //! Fig. 1 (`graphs/fig01_fpiac_arm.ron`), every controller tuned by the
-//! rule written in its graph file (`graphs/comparison/`).
+//! rule written in its graph file (`graphs/comparison/`); and FPIAC with
+//! its response measured (`*_fpiac_measured_response.ron`).
 //!
 //! 1. The table: RMS and maximum tracking error over the last half, the
 //!    maximum torque, and the torque's total variation per second over the
@@ -33,6 +34,51 @@ struct Controller {
     model: Option<&'static str>,
     /// Its torque signal.
     force: &'static str,
+    /// More `--set` values for a measurement noise `sigma` (rad), given
+    /// the graph.
+    noisy: fn(&str, f64) -> Vec<(String, String)>,
+    /// Whether the model-error sweep and the tracking figure draw it.
+    drawn: bool,
+}
+
+fn nothing(_: &str, _: f64) -> Vec<(String, String)> {
+    Vec::new()
+}
+
+/// Slotine-Li control against noise: a dead zone for a noise `sigma`, the
+/// 95th percentile of `|s|` that the noise alone causes on the UR5 with
+/// the estimates frozen (`adaptive: false`, last half: 1.14 rad/s at 1e-4
+/// rad and 5.15 rad/s at 1e-3 rad, rounded up), and the projection onto
+/// the box `theta_0 +- (|theta_0| + 0.01)` around the model's parameters
+/// `theta_0` (each mass between 0 and twice the model's).
+fn robust(graph: &str, sigma: f64) -> Vec<(String, String)> {
+    let d = if sigma >= 1e-3 {
+        5.2
+    } else if sigma > 0.0 {
+        1.2
+    } else {
+        0.0
+    };
+    let mut g = Graph::load(graph).expect("graph loads");
+    g.duration = Some(g.dt.expect("the graph has a dt"));
+    let mut sim = g.build().expect("graph builds");
+    sim.run().expect("one cycle runs");
+    let theta0: Vec<f64> = columns(sim.log(), "controller.theta")
+        .iter()
+        .map(|c| c[0])
+        .collect();
+    let list = |sign: f64| {
+        let v: Vec<String> = theta0
+            .iter()
+            .map(|t| format!("{:?}", t + sign * (t.abs() + 0.01)))
+            .collect();
+        format!("[{}]", v.join(", "))
+    };
+    vec![
+        ("controller.dead_zone".into(), format!("{d:?}")),
+        ("controller.lower".into(), list(-1.0)),
+        ("controller.upper".into(), list(1.0)),
+    ]
 }
 
 /// A robot of the comparison.
@@ -61,6 +107,17 @@ fn controllers(robot: &'static str) -> Vec<Controller> {
             blocks: &["kinematic", "deformation", "delay", "model"],
             model: Some("model.model"),
             force: "model.u",
+            noisy: nothing,
+            drawn: true,
+        },
+        Controller {
+            label: "FPIAC, measured qdd",
+            graph: file("fpiac_measured_response"),
+            blocks: &["kinematic", "deformation", "delay", "model"],
+            model: Some("model.model"),
+            force: "model.u",
+            noisy: nothing,
+            drawn: true,
         },
         Controller {
             label: "computed torque",
@@ -68,6 +125,8 @@ fn controllers(robot: &'static str) -> Vec<Controller> {
             blocks: &["kinematic", "model"],
             model: Some("model.model"),
             force: "model.u",
+            noisy: nothing,
+            drawn: true,
         },
         Controller {
             label: "PD + gravity",
@@ -75,6 +134,8 @@ fn controllers(robot: &'static str) -> Vec<Controller> {
             blocks: &["controller"],
             model: Some("controller.model"),
             force: "controller.u",
+            noisy: nothing,
+            drawn: true,
         },
         Controller {
             label: "PID per joint",
@@ -82,6 +143,8 @@ fn controllers(robot: &'static str) -> Vec<Controller> {
             blocks: &["controller"],
             model: None,
             force: "controller.u",
+            noisy: nothing,
+            drawn: true,
         },
         Controller {
             label: "Slotine-Li",
@@ -89,6 +152,17 @@ fn controllers(robot: &'static str) -> Vec<Controller> {
             blocks: &["controller"],
             model: Some("controller.model"),
             force: "controller.u",
+            noisy: nothing,
+            drawn: true,
+        },
+        Controller {
+            label: "Slotine-Li, dead zone, bounds",
+            graph: file("slotine_li"),
+            blocks: &["controller"],
+            model: Some("controller.model"),
+            force: "controller.u",
+            noisy: robust,
+            drawn: false,
         },
         Controller {
             label: "sliding mode",
@@ -96,6 +170,8 @@ fn controllers(robot: &'static str) -> Vec<Controller> {
             blocks: &["controller"],
             model: Some("controller.model"),
             force: "controller.u",
+            noisy: nothing,
+            drawn: true,
         },
     ]
 }
@@ -187,6 +263,7 @@ fn with_rate(c: &Controller, rate: usize, sigma: f64) -> Vec<(String, String)> {
     for b in c.blocks {
         set.push((format!("rates.{b}"), rate.to_string()));
     }
+    set.extend((c.noisy)(c.graph, sigma));
     set
 }
 
@@ -235,7 +312,7 @@ fn model_error(robot: &Robot) -> Vec<Series> {
     }
     println!("\n|---|{}", "---|".repeat(scales.len()));
     let mut series = Vec::new();
-    for c in &robot.controllers {
+    for c in robot.controllers.iter().filter(|c| c.drawn) {
         print!("| {} |", c.label);
         let mut points = Vec::new();
         for &s in &scales {
@@ -261,6 +338,7 @@ fn tracking(robot: &Robot) -> Vec<Series> {
     robot
         .controllers
         .iter()
+        .filter(|c| c.drawn)
         .map(|c| {
             let (log, _) = run(c.graph, &[]);
             let errors = columns(&log, "tracking_error.y");
@@ -269,9 +347,10 @@ fn tracking(robot: &Robot) -> Vec<Series> {
                 .into_iter()
                 .enumerate()
                 .step_by(10)
+                .filter(|(_, t)| *t >= 0.1)
                 .map(|(k, t)| {
                     let norm = errors.iter().map(|v| v[k] * v[k]).sum::<f64>().sqrt();
-                    (t, Some(norm.max(1e-7)))
+                    (t, Some(norm))
                 })
                 .collect();
             (c.label.to_string(), points)
@@ -279,8 +358,9 @@ fn tracking(robot: &Robot) -> Vec<Series> {
         .collect()
 }
 
-const COLOURS: [RGBColor; 6] = [
+const COLOURS: [RGBColor; 7] = [
     RGBColor(214, 39, 40),
+    RGBColor(247, 129, 191),
     RGBColor(31, 119, 180),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
@@ -315,7 +395,7 @@ where
         xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
     );
     let lo = ys.iter().cloned().fold(f64::INFINITY, f64::min) / 2.0;
-    let hi = ys.iter().cloned().fold(0.0, f64::max) * 2.0;
+    let hi = ys.iter().cloned().fold(0.0, f64::max) * 8.0;
     let mut chart = ChartBuilder::on(area)
         .caption(title, (font, 18))
         .margin(12)
@@ -327,6 +407,7 @@ where
         .configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
+        .y_label_formatter(&|y| format!("{y:.0e}"))
         .label_style((font, 14))
         .axis_desc_style((font, 15))
         .draw()
@@ -354,7 +435,7 @@ where
         .label_font((font, 13))
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(160, 160, 160))
-        .position(SeriesLabelPosition::UpperRight)
+        .position(SeriesLabelPosition::UpperMiddle)
         .draw()
         .map_err(e)?;
     Ok(())
@@ -372,7 +453,14 @@ fn figure(
     fpiac::plot::ensure_font()?;
     let dir = std::path::Path::new("docs/figures/comparison");
     std::fs::create_dir_all(dir)?;
-    let size = (560 * panels.len() as u32, 480);
+    let size = (
+        if panels.len() == 1 {
+            900
+        } else {
+            600 * panels.len() as u32
+        },
+        500,
+    );
     let svg = dir.join(format!("{name}.svg"));
     {
         let root = SVGBackend::new(&svg, size).into_drawing_area();

@@ -41,7 +41,7 @@ pub mod routing;
 pub mod signals;
 pub mod sources;
 
-pub use control::{AntiWindup, PdGravity, Pid, SlidingMode};
+pub use control::{AntiWindup, PdGravity, Pid, SlidingMode, SlotineLi};
 pub use deformation::*;
 pub use dynamics::*;
 pub use expression::Expression;

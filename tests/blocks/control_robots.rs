@@ -4,7 +4,7 @@
 //! its adaptation step, projection, dead zone and reset; and their
 //! parameter checks.
 
-use fpiac::blocks::{PdGravity, SlidingMode};
+use fpiac::blocks::{PdGravity, SlidingMode, SlotineLi};
 use fpiac::engine::{Block, Kind, Probe, Signal};
 use fpiac::models::{Arm3, CoupledSprings, Model};
 use nalgebra::DMatrix;
@@ -122,5 +122,188 @@ fn the_controllers_check_their_gains_against_the_models_joints() {
             "phi: must be finite and > 0 (rad/s), got NaN",
         ]
     );
-    let _ = CoupledSprings::exact;
+    let springs = SlotineLi::new(
+        Box::new(CoupledSprings::exact()),
+        vec![1.0],
+        vec![1.0],
+        vec![1.0],
+    );
+    let text: Vec<String> = springs
+        .check_parameters()
+        .iter()
+        .map(|p| format!("{}: {}", p.param, p.message))
+        .collect();
+    assert_eq!(text.len(), 1, "{text:?}");
+    assert!(
+        text[0].starts_with("model: the model `CoupledSprings`"),
+        "{}",
+        text[0]
+    );
+    assert!(text[0].contains("has no regressor form"), "{}", text[0]);
+    let mut b = SlotineLi::new(model(), vec![6.0], vec![1.0], vec![1.0, 2.0]);
+    b.upper = vec![100.0, 100.0, 10.0];
+    let text: Vec<String> = b
+        .check_parameters()
+        .iter()
+        .map(|p| format!("{}: {}", p.param, p.message))
+        .collect();
+    assert_eq!(
+        text,
+        [
+            "upper: has 3 values but `gamma` has 2: give one value (for every component) or one per component",
+            "gamma: has 2 values but the model has 3 parameters: give one value (for every parameter) or 3",
+        ]
+    );
+    b.gamma = vec![1.0];
+    let text: Vec<String> = b
+        .check_parameters()
+        .iter()
+        .map(|p| format!("{}: {}", p.param, p.message))
+        .collect();
+    assert_eq!(
+        text,
+        [
+            "upper: the model's parameter 2 (m3) = 25 is outside [-inf, 10]: the initial estimates must lie within the bounds (bound 10)"
+        ]
+    );
+}
+
+/// The model's regressor `Y(q, qd, v, a)`.
+fn regressor(model: &dyn Model, q: &[f64], qd: &[f64], v: &[f64], a: &[f64]) -> DMatrix<f64> {
+    let p = model.regressor_parameters().unwrap().len();
+    let mut y = DMatrix::zeros(model.dof(), p);
+    model.evaluator().regressor(q, qd, v, a, &mut y).unwrap();
+    y
+}
+
+#[test]
+fn slotine_li_on_the_nominal_motion_is_the_models_inverse_dynamics() {
+    // q = q_n, qd = qd_n: e = 0, v = qd, a = qdd_n, s = 0 and
+    // u = Y theta = M qdd_n + C qd qd + g = M qdd_n + h(q, qd)
+    let model = Arm3::approximate();
+    let block = SlotineLi::new(Box::new(model.clone()), vec![6.0], vec![500.0], vec![1.0]);
+    let mut p = Probe::new(block, &signals(3, true), T).unwrap();
+    let ports: Vec<_> = p
+        .ports()
+        .iter()
+        .map(|o| (o.name.clone(), o.signal, o.feedthrough))
+        .collect();
+    assert_eq!(
+        ports,
+        [
+            ("u".to_string(), Some(Signal::new(3, Kind::Force)), true),
+            ("s".to_string(), Some(Signal::new(3, Kind::Velocity)), true),
+            (
+                "theta".to_string(),
+                Some(Signal::new(3, Kind::Scalar)),
+                false
+            ),
+        ]
+    );
+    let y = p.step(&[&Q, &QD, &Q, &QD, &QDDN]).unwrap();
+    let (m, h) = terms(&model, &Q, &QD);
+    for i in 0..3 {
+        let want: f64 = (0..3).map(|j| m[(i, j)] * QDDN[j]).sum::<f64>() + h[i];
+        assert!(close(y[0][i], want), "u[{i}]: {} vs {want}", y[0][i]);
+        assert_eq!(y[1][i], 0.0);
+    }
+    assert_eq!(y[2], [60.0, 15.0, 25.0]);
+}
+
+#[test]
+fn slotine_li_adapts_by_its_law_with_projection_dead_zone_and_reset() {
+    let model = Arm3::approximate();
+    let (lambda, kd, gamma) = ([6.0, 5.0, 4.0], [300.0, 200.0, 100.0], [2.0, 3.0, 4.0]);
+    let make = || {
+        SlotineLi::new(
+            Box::new(model.clone()),
+            lambda.to_vec(),
+            kd.to_vec(),
+            gamma.to_vec(),
+        )
+    };
+    let v: Vec<f64> = (0..3)
+        .map(|i| QDN[i] - lambda[i] * (Q[i] - QN[i]))
+        .collect();
+    let a: Vec<f64> = (0..3)
+        .map(|i| QDDN[i] - lambda[i] * (QD[i] - QDN[i]))
+        .collect();
+    let s: Vec<f64> = (0..3).map(|i| QD[i] - v[i]).collect();
+    let yr = regressor(&model, &Q, &QD, &v, &a);
+    let theta0 = [60.0, 15.0, 25.0];
+    let inputs: [&[f64]; 5] = [&Q, &QD, &QN, &QDN, &QDDN];
+    let mut p = Probe::new(make(), &signals(3, true), T).unwrap();
+    let first = p.step(&inputs).unwrap();
+    for i in 0..3 {
+        let want: f64 = (0..3).map(|j| yr[(i, j)] * theta0[j]).sum::<f64>() - kd[i] * s[i];
+        assert!(
+            close(first[0][i], want),
+            "u[{i}]: {} vs {want}",
+            first[0][i]
+        );
+        assert!(close(first[1][i], s[i]), "s[{i}]");
+    }
+    let next = p.step(&inputs).unwrap();
+    let stepped: Vec<f64> = (0..3)
+        .map(|j| theta0[j] - T * gamma[j] * (0..3).map(|i| yr[(i, j)] * s[i]).sum::<f64>())
+        .collect();
+    for j in 0..3 {
+        assert!(
+            close(next[2][j], stepped[j]),
+            "theta[{j}]: {} vs {}",
+            next[2][j],
+            stepped[j]
+        );
+        assert_ne!(next[2][j], theta0[j]);
+    }
+    p.reset();
+    assert_eq!(p.step(&inputs).unwrap()[2], theta0);
+    // projection onto [lower, upper]: each estimate clamped
+    let mut b = make();
+    b.lower = stepped
+        .iter()
+        .zip(&theta0)
+        .map(|(s, t)| s.max(*t) - 1e-9)
+        .collect::<Vec<_>>();
+    b.lower = b
+        .lower
+        .iter()
+        .zip(&theta0)
+        .map(|(l, t)| l.min(*t))
+        .collect();
+    b.upper = stepped
+        .iter()
+        .zip(&theta0)
+        .map(|(s, t)| s.min(*t) + 1e-9)
+        .collect::<Vec<_>>();
+    b.upper = b
+        .upper
+        .iter()
+        .zip(&theta0)
+        .map(|(u, t)| u.max(*t))
+        .collect();
+    let (lo, hi) = (b.lower.clone(), b.upper.clone());
+    let mut p = Probe::new(b, &signals(3, true), T).unwrap();
+    p.step(&inputs).unwrap();
+    let clamped = p.step(&inputs).unwrap().remove(2);
+    for j in 0..3 {
+        assert_eq!(clamped[j], stepped[j].clamp(lo[j], hi[j]), "theta[{j}]");
+    }
+    // the dead zone: |s| at or below it freezes the estimates
+    let norm = s.iter().map(|x| x * x).sum::<f64>().sqrt();
+    for (dead_zone, frozen) in [(norm, true), (norm * 0.999, false)] {
+        let mut b = make();
+        b.dead_zone = dead_zone;
+        let mut p = Probe::new(b, &signals(3, true), T).unwrap();
+        p.step(&inputs).unwrap();
+        let theta = p.step(&inputs).unwrap().remove(2);
+        assert_eq!(theta == theta0, frozen, "dead zone {dead_zone}");
+    }
+    // adaptive: false keeps the model's parameters
+    let mut b = make();
+    b.adaptive = false;
+    let mut p = Probe::new(b, &signals(3, true), T).unwrap();
+    for _ in 0..3 {
+        assert_eq!(p.step(&inputs).unwrap()[2], theta0);
+    }
 }

@@ -10,9 +10,9 @@ mod joint_space;
 mod pd_gravity;
 mod pid;
 mod sliding_mode;
-// mod slotine_li;
+mod slotine_li;
 
 pub use pd_gravity::PdGravity;
 pub use pid::{AntiWindup, Pid, PreparedPid};
 pub use sliding_mode::SlidingMode;
-// pub use slotine_li::SlotineLi;
+pub use slotine_li::SlotineLi;

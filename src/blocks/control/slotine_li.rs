@@ -206,10 +206,10 @@ impl Block for SlotineLi {
             p.push(ParamProblem::new(
                 "model",
                 format!(
-                    "{:?} has no regressor form (its parameters do not enter its equations linearly): \
+                    "the model `{}` has no regressor form (its parameters do not enter its equations linearly): \
                      Slotine-Li control needs a model whose `fpiac dynamics --regressor` works \
-                     (a URDF robot or Arm3)",
-                    self.model
+                     (a URDF robot, Arm3 or PlanarArm)",
+                    self.model.typetag_name()
                 ),
             ));
             return p;
@@ -243,11 +243,18 @@ impl Block for SlotineLi {
         }
         if p.is_empty() {
             let names = self.model.regressor_parameter_names();
-            let (lo, hi) = (per_component(&self.lower, np), per_component(&self.upper, np));
+            let (lo, hi) = (
+                per_component(&self.lower, np),
+                per_component(&self.upper, np),
+            );
             for (i, &t) in theta.iter().enumerate() {
                 let name = names.get(i).map_or(String::new(), |s| format!(" ({s})"));
                 if t < lo[i] || t > hi[i] {
-                    let (which, bound) = if t < lo[i] { ("lower", lo[i]) } else { ("upper", hi[i]) };
+                    let (which, bound) = if t < lo[i] {
+                        ("lower", lo[i])
+                    } else {
+                        ("upper", hi[i])
+                    };
                     p.push(ParamProblem::new(
                         which,
                         format!(
@@ -331,7 +338,12 @@ impl Block for SlotineLi {
             return Ok(());
         }
         let n = sc.s.len();
-        let each = sc.theta.iter_mut().zip(&sc.gamma).zip(&sc.lower).zip(&sc.upper);
+        let each = sc
+            .theta
+            .iter_mut()
+            .zip(&sc.gamma)
+            .zip(&sc.lower)
+            .zip(&sc.upper);
         for (col, (((t, &g), &lo), &hi)) in sc.y.as_slice().chunks_exact(n.max(1)).zip(each) {
             let yts: f64 = col.iter().zip(&sc.s).map(|(a, b)| a * b).sum();
             *t = (*t - sc.t * g * yts).clamp(lo, hi);
@@ -355,7 +367,7 @@ crate::register_block!(
         vec![10.0],
     )),
     params: [
-        crate::engine::ParamInfo::new("model", "", "a valid model with a regressor form (a URDF robot, Arm3), every coordinate actuated", "the controller's model; its parameters are the initial estimates"),
+        crate::engine::ParamInfo::new("model", "", "a valid model with a regressor form (a URDF robot, Arm3, PlanarArm), every coordinate actuated", "the controller's model; its parameters are the initial estimates"),
         crate::engine::ParamInfo::new("lambda", "1/s", "> 0, finite; one value or one per joint", "slopes of the reference velocity v = qd_n - Lambda e"),
         crate::engine::ParamInfo::new("kd", "N m s/rad", ">= 0, finite; one value or one per joint", "gains K_D on s"),
         crate::engine::ParamInfo::new("gamma", "", ">= 0, finite; one value or one per parameter", "adaptation gains").or("[1.0]"),
