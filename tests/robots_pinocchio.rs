@@ -1,6 +1,7 @@
-//! `scripts/check_pinocchio.py`: `fpiac dynamics` against Pinocchio (the
-//! reference library) on the robots under `robots/`, hundreds of random
-//! states, 1e-9 relative. It runs when `python3` can import `pinocchio`
+//! `scripts/check_pinocchio.py`: `fpiac dynamics --regressor` against
+//! Pinocchio (the reference library) on the robots under `robots/`,
+//! hundreds of random states, 1e-9 relative: `M`, `h`, `g`, `C`, the
+//! regressor `Y` at `v = qd`, `theta`, and `Y theta` at a random `v`. It runs when `python3` can import `pinocchio`
 //! (`.ci/run` installs it, and under `CI=true` its absence is a failure);
 //! elsewhere the test says that it did not run.
 
@@ -37,7 +38,11 @@ fn fpiac_dynamics_matches_pinocchio_on_the_shipped_robots() {
     assert!(o.status.success(), "the Pinocchio check failed:\n{out}");
     let summary = out.lines().last().unwrap_or_default();
     assert!(
-        summary.contains("5 robots, 1000 states") && summary.ends_with(": ok"),
+        summary.contains("5 robots, 1000 states")
+            && ["M ", "h ", "g ", "C ", "Y ", "theta ", "Y theta "]
+                .iter()
+                .all(|k| summary.contains(k))
+            && summary.ends_with(": ok"),
         "{summary}"
     );
 }
