@@ -78,8 +78,9 @@ pub struct RigidBodyTree {
 }
 
 /// The workspace of one evaluation (Pinocchio's `Data`): per body, the
-/// transform from the parent, velocity, acceleration, force and composite
-/// inertia. Made once by [`RigidBodyTree::data`]; the algorithms do not
+/// transform from the parent, velocity, acceleration, force, composite
+/// inertia and the reference velocity and acceleration of the regressor. Made
+/// once by [`RigidBodyTree::data`]; the algorithms do not
 /// allocate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TreeData {
