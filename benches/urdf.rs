@@ -1,8 +1,8 @@
 //! Cost of the rigid-body dynamics of the shipped robots (`robots/*.urdf`):
 //! `M` by CRBA, `h` by RNEA, both at once (what `Plant` calls) and the
 //! inverse dynamics `M qdd + h` by one RNEA pass (what `InverseDynamics`
-//! calls when every coordinate is prescribed), in ns per call at fixed
-//! random states; and the per-cycle cost of the UR5 graphs
+//! calls when every coordinate is prescribed), the Coriolis matrix `C` and
+//! the regressor `Y`, in ns per call at fixed random states; and the per-cycle cost of the UR5 graphs
 //! (`graphs/ur5_*.ron`, logging off). `docs/ROBOTS.md` compares the
 //! numbers with Pinocchio's, measured on the same machine
 //! (`scripts/time_pinocchio.py`).
@@ -86,6 +86,42 @@ fn inverse_dynamics(bencher: Bencher, name: &str) {
         let terms = Terms::InverseDynamics {
             qdd: &qdd,
             tau: &mut tau,
+        };
+        u.evaluate(&mut ws, divan::black_box(&q), &qd, terms)
+            .unwrap();
+    });
+}
+
+/// The Coriolis matrix `C(q, qd)` through the `Model` trait
+/// ([`Terms::Coriolis`]: `n` reference passes).
+#[divan::bench(args = ROBOTS)]
+fn coriolis_matrix(bencher: Bencher, name: &str) {
+    let (u, q, qd) = robot(name);
+    let n = u.dof();
+    let mut ws = u.workspace();
+    let mut c = DMatrix::zeros(n, n);
+    bencher.bench_local(|| {
+        let terms = Terms::Coriolis(&mut c);
+        u.evaluate(&mut ws, divan::black_box(&q), &qd, terms)
+            .unwrap();
+    });
+}
+
+/// Slotine and Li's regressor `Y(q, qd, v, a)` (`n x 10 n`) through the
+/// `Model` trait ([`Terms::Regressor`]).
+#[divan::bench(args = ROBOTS)]
+fn regressor(bencher: Bencher, name: &str) {
+    let (u, q, qd) = robot(name);
+    let n = u.dof();
+    let v: Vec<f64> = (0..n).map(|i| 0.2 + 0.17 * i as f64).collect();
+    let a: Vec<f64> = (0..n).map(|i| 1.0 - 0.3 * i as f64).collect();
+    let mut ws = u.workspace();
+    let mut y = DMatrix::zeros(n, 10 * n);
+    bencher.bench_local(|| {
+        let terms = Terms::Regressor {
+            v: &v,
+            a: &a,
+            y: &mut y,
         };
         u.evaluate(&mut ws, divan::black_box(&q), &qd, terms)
             .unwrap();

@@ -48,4 +48,30 @@ fn cycle_loop_does_not_allocate() {
         assert_eq!(recorded, 0, "{}: allocations while recording", g.display());
         assert_eq!(silent, 0, "{}: allocations without recording", g.display());
     }
+    // the regressor form evaluates without allocating: Terms::Coriolis
+    // and Terms::Regressor of a URDF tree, the arm and the planar arm
+    regressor_form_does_not_allocate();
+}
+
+/// `Terms::Coriolis` and `Terms::Regressor` with evaluators and buffers
+/// made beforehand.
+fn regressor_form_does_not_allocate() {
+    use fpiac::models::{Arm3, LinkMass, Model, PlanarArm, Urdf};
+    use nalgebra::DMatrix;
+    let models: Vec<Box<dyn Model>> = vec![
+        Box::new(Urdf::from_file("robots/panda.urdf").unwrap()),
+        Box::new(Arm3::exact()),
+        Box::new(PlanarArm::uniform(5, 0.5, 1.0, 9.81, LinkMass::Rod)),
+    ];
+    for model in models {
+        let n = model.dof();
+        let p = model.regressor_parameters().unwrap().len();
+        let mut e = model.evaluator();
+        let (mut c, mut y) = (DMatrix::zeros(n, n), DMatrix::zeros(n, p));
+        let (q, qd, v, a) = (vec![0.3; n], vec![-0.7; n], vec![0.2; n], vec![1.1; n]);
+        let before = allocations();
+        e.coriolis(&q, &qd, &mut c).unwrap();
+        e.regressor(&q, &qd, &v, &a, &mut y).unwrap();
+        assert_eq!(allocations() - before, 0, "{model:?}: allocations");
+    }
 }

@@ -34,8 +34,8 @@
 //!
 //! where `K(w)` is the map `π -> I(π) w` ([`parameter_map`]). The joints
 //! carry the forces of their subtrees, so the rows of `Y` for body `i`'s
-//! columns are `Y[j, i] = S_j^T (j_X_i^* Y_i)` for every ancestor-or-self
-//! `j` of `i`, zero elsewhere.
+//! columns are `Y[j, i] = S_j^T (j_X_i^* Y_i) = (i_X_j S_j)^T Y_i` for
+//! every ancestor-or-self `j` of `i`, zero elsewhere.
 
 use super::spatial::{Force, Motion, Vec3};
 use super::tree::{RigidBodyTree, TreeData};
@@ -135,8 +135,11 @@ pub fn body_regressor(v: &Motion, vr: &Motion, ar: &Motion) -> [Force; PARAMETER
 /// `10 i .. 10 i + 10` are body `i`'s parameters
 /// ([`super::spatial::Inertia::parameters`], bodies in the tree's order),
 /// so that `Y theta = M(q) a + C(q, qd) v + g(q)`. The transforms
-/// `data.up` must be those of `q`. `O(n d)` body operations for a tree of
-/// depth `d`. Does not allocate.
+/// `data.up` must be those of `q`. Instead of moving body `i`'s 10 columns
+/// up its path (`j_X_i^* Y_i`), each ancestor's `S_j` is moved down once,
+/// `i_X_j S_j = i_X_λ (λ_X_j S_j)` (`data.subspaces`), and
+/// `Y[j, i] = (i_X_j S_j)^T Y_i`: per pair of a body and an ancestor one
+/// motion transform and 10 dot products. Does not allocate.
 pub fn regressor(
     tree: &RigidBodyTree,
     data: &mut TreeData,
@@ -146,21 +149,29 @@ pub fn regressor(
     y: &mut DMatrix<f64>,
 ) {
     reference_pass(tree, data, qd, v, a, true);
+    let n = tree.len();
     y.fill(0.0);
-    for i in 0..tree.len() {
-        let mut cols = body_regressor(&data.v[i], &data.vr[i], &data.ar[i]);
-        let mut j = i;
-        loop {
-            let bj = &tree.bodies[j];
-            let s = bj.subspace();
+    for (i, b) in tree.bodies.iter().enumerate() {
+        // i_X_j S_j for every ancestor-or-self j, from the parent's row
+        let (before, after) = data.subspaces.split_at_mut(i * n);
+        let mine = &mut after[..n];
+        mine[i] = b.subspace();
+        if let Some(p) = b.parent {
+            let parent = &before[p * n..(p + 1) * n];
+            let mut up = Some(p);
+            while let Some(j) = up {
+                mine[j] = data.up[i].apply_motion(&parent[j]);
+                up = tree.bodies[j].parent;
+            }
+        }
+        let cols = body_regressor(&data.v[i], &data.vr[i], &data.ar[i]);
+        let mut at = Some(i);
+        while let Some(j) = at {
+            let (s, row) = (&mine[j], tree.bodies[j].coordinate);
             for (p, f) in cols.iter().enumerate() {
-                y[(bj.coordinate, PARAMETERS * i + p)] = s.dot(f);
+                y[(row, PARAMETERS * i + p)] = s.dot(f);
             }
-            let Some(parent) = bj.parent else { break };
-            for f in &mut cols {
-                *f = data.up[j].inv_apply_force(f);
-            }
-            j = parent;
+            at = tree.bodies[j].parent;
         }
     }
 }

@@ -79,7 +79,8 @@ pub struct RigidBodyTree {
 
 /// The workspace of one evaluation (Pinocchio's `Data`): per body, the
 /// transform from the parent, velocity, acceleration, force, composite
-/// inertia and the reference velocity and acceleration of the regressor. Made
+/// inertia, and the reference velocity and acceleration and the ancestors'
+/// motion subspaces of the regressor. Made
 /// once by [`RigidBodyTree::data`]; the algorithms do not
 /// allocate.
 #[derive(Debug, Clone, PartialEq)]
@@ -99,6 +100,10 @@ pub struct TreeData {
     pub vr: Vec<Motion>,
     /// Reference accelerations `a_ri` of those passes.
     pub ar: Vec<Motion>,
+    /// `n x n`, row-major: entry `(i, j)` is `i_X_j S_j`, the motion
+    /// subspace of an ancestor-or-self `j` of body `i` in `i`'s frame (the
+    /// regressor's; other entries are not read).
+    pub subspaces: Vec<Motion>,
 }
 
 impl RigidBodyTree {
@@ -123,6 +128,7 @@ impl RigidBodyTree {
             composite: vec![Inertia::zero(); n],
             vr: vec![Motion::zero(); n],
             ar: vec![Motion::zero(); n],
+            subspaces: vec![Motion::zero(); n * n],
         }
     }
 
