@@ -1,7 +1,7 @@
 //! The Coriolis matrix `C(q, qd)` of a kinematic tree, with `Mdot - 2C`
 //! skew-symmetric and `C(q, qd) qd + g(q) = h(q, qd)`: the one of
 //! Pinocchio's `computeCoriolisMatrix` (Echeandia and Wensing 2021), the
-//! `C` of the regressor's factorisation ([`super::regressor`]).
+//! `C` of the regressor's factorisation ([`mod@super::regressor`]).
 
 use super::spatial::{Force, Inertia, Motion, Vec3};
 use super::tree::{RigidBodyTree, TreeData};
@@ -10,7 +10,7 @@ use nalgebra::DMatrix;
 /// The force `I a_r + B(I, v) v_r` of a body of inertia `I`, velocity
 /// `v`, reference velocity `v_r` and reference acceleration `a_r`, with
 /// `B(I, v) u = 1/2 [ v ×* (I u) + u ×* (I v) - I (v × u) ]`
-/// ([`super::regressor`]'s module docs).
+/// ([`mod@super::regressor`]'s module docs).
 #[inline]
 pub fn reference_force(inertia: &Inertia, v: &Motion, vr: &Motion, ar: &Motion) -> Force {
     let f = inertia.apply(&ar.plus(&v.cross_motion(vr).scaled(-0.5)));
@@ -24,7 +24,7 @@ pub fn reference_force(inertia: &Inertia, v: &Motion, vr: &Motion, ar: &Motion) 
 }
 
 /// Writes `C(q, qd)` into `c` (`n x n`, every entry written). Column `k`
-/// is the joint force of the reference pass ([`super::regressor`]'s
+/// is the joint force of the reference pass ([`mod@super::regressor`]'s
 /// module docs) with `v = e_k`, `a = 0` and no gravity: the body
 /// velocities `v_i` once, then per column a forward pass
 /// (`v_ri = i_X_λ v_rλ + S_i δ_ik`, `a_ri = i_X_λ a_rλ + v_i × S_i δ_ik`)

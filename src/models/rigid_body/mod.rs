@@ -20,7 +20,7 @@
 //!   `Y` is `n x 10 n`, row `k` the coordinate `k`.
 //! - `C` is Pinocchio's (`computeCoriolisMatrix`): per body
 //!   `B(I, v) = 1/2 [(v ×*) I + (I v) x̄* - I (v ×)]`, the factorisation of
-//!   Echeandia and Wensing (2021) ([`regressor`]'s module docs). At
+//!   Echeandia and Wensing (2021) ([`mod@regressor`]'s module docs). At
 //!   `v = qd`, `a = qdd` the regressor's pass is RNEA, so
 //!   `Y(q, qd, qd, qdd) = pinocchio.computeJointTorqueRegressor`.
 //!

@@ -96,7 +96,7 @@ pub struct TreeData {
     /// Composite inertias `I^c_i` of the subtrees.
     pub composite: Vec<Inertia>,
     /// Reference velocities `v_ri` of the regressor's and the Coriolis
-    /// matrix's passes ([`super::regressor`], [`super::coriolis`]).
+    /// matrix's passes ([`mod@super::regressor`], [`mod@super::coriolis`]).
     pub vr: Vec<Motion>,
     /// Reference accelerations `a_ri` of those passes.
     pub ar: Vec<Motion>,
