@@ -404,3 +404,66 @@ fn a_reader_that_leaves_early_is_no_error() {
     assert!(dir.join("signals.csv").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The README's main command prints its metrics in the summary line: the
+/// RMS and maximum of the graph's tracking error from `min(3 s, duration /
+/// 2)` and its largest control force, the numbers that the written CSV
+/// gives; without adaptivity the error is larger (the method's benefit is
+/// in the first line a newcomer sees).
+#[test]
+fn the_summary_line_gives_the_graphs_metrics() {
+    let mut rms = Vec::new();
+    for adaptive in ["true", "false"] {
+        let dir = temp_dir(&format!("metrics-{adaptive}"));
+        let (code, out, err) = fpiac(&[
+            "run",
+            "graphs/ur5_fpiac.ron",
+            "--out",
+            dir.to_str().unwrap(),
+            "--duration",
+            "4",
+            "--set",
+            &format!("deformation.adaptive={adaptive}"),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let line = out.lines().next().unwrap();
+        let csv = std::fs::read_to_string(dir.join("signals.csv")).unwrap();
+        let mut lines = csv.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        let cols = |prefix: &str| -> Vec<usize> {
+            (0..header.len())
+                .filter(|&i| header[i].starts_with(prefix))
+                .collect()
+        };
+        let (errors, forces) = (cols("tracking_error.y["), cols("model.u["));
+        let settled: Vec<f64> = rows
+            .iter()
+            .filter(|r| r[0] >= 2.0 - 1e-9)
+            .flat_map(|r| errors.iter().map(|&i| r[i]).collect::<Vec<_>>())
+            .collect();
+        let r = (settled.iter().map(|e| e * e).sum::<f64>() / settled.len() as f64).sqrt();
+        let max = settled.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+        let force = rows
+            .iter()
+            .flat_map(|r| forces.iter().map(|&i| r[i]).collect::<Vec<_>>())
+            .fold(0.0f64, |m, f| m.max(f.abs()));
+        let want = format!(
+            " cycles/s; tracking error RMS {r:.3e}, max {max:.3e} for t >= 2 s; max force {force:.1}"
+        );
+        assert!(
+            line.starts_with("ur5_fpiac: 4000 cycles, 4 s simulated, "),
+            "{line}"
+        );
+        assert!(line.ends_with(&want), "{line}\nwanted the end {want}");
+        rms.push(r);
+    }
+    assert!(
+        rms[1] > 3.0 * rms[0],
+        "adaptive {:.3e}, not {:.3e}",
+        rms[0],
+        rms[1]
+    );
+}

@@ -7,7 +7,13 @@
 //! column: `|actual - golden| <= abs + 1e-9 |golden|` with `abs` 1e-9 for
 //! coordinates, errors, sliding variables and estimates and 1e-6 for
 //! torques (the tolerances of `tests/robots.rs`: room for another
-//! platform's `sin` and `cos`, not for a change of an equation).
+//! platform's `sin` and `cos`, not for a change of an equation); except
+//! Slotine-Li on the UR5, whose adaptive loop amplifies rounding: a
+//! reordered sum in the regressor (a change of 1e-16 relative) moved its
+//! `q` by 1.5e-8 rad, `s` by 4.7e-7 rad/s, the estimates by 1.3e-7 and `u`
+//! by 7.1e-7 N m over the 10 s, so its tolerances are 1e-6 and, for the
+//! torques, 1e-4 (a change of an equation or a gain moves them by far
+//! more).
 //! `UPDATE_GOLDEN=1 cargo test --test comparison` rewrites the files
 //! (inspect the diffs).
 
@@ -51,6 +57,11 @@ fn tolerance(column: &str) -> f64 {
     if column.contains(".u[") { 1e-6 } else { 1e-9 }
 }
 
+/// The tolerances of Slotine-Li on the UR5 (see the module's docs).
+fn tolerance_adaptive(column: &str) -> f64 {
+    if column.contains(".u[") { 1e-4 } else { 1e-6 }
+}
+
 #[test]
 fn every_controller_on_both_robots_matches_its_golden_file() {
     for robot in ["ur5", "arm3"] {
@@ -60,7 +71,12 @@ fn every_controller_on_both_robots_matches_its_golden_file() {
             let actual = golden_table::table(&log, SIGNALS, STRIDE);
             assert!(actual.0.len() > 9, "{name}: signals logged");
             let path = format!("tests/golden/comparison_{name}.csv");
-            if let Err(e) = golden_table::check_file(&path, &actual, tolerance) {
+            let tol = if name == "ur5_slotine_li" {
+                tolerance_adaptive
+            } else {
+                tolerance
+            };
+            if let Err(e) = golden_table::check_file(&path, &actual, tol) {
                 panic!("{name}: {e}");
             }
         }

@@ -198,6 +198,7 @@ pub fn run<S: Stepper>(
             .map_err(|e| RunError::write(&csv, e))?;
         drop(sim.set_recorder(Box::new(stream)));
     }
+    let (tapped, settle) = tap_metrics(&mut sim, &graph, recording);
     let start = Instant::now();
     hooks.start(sim.cycles(), sim.dt());
     let result = run_until_stop(&mut sim, &mut stepper, stop, |k| hooks.tick(k));
@@ -222,10 +223,11 @@ pub fn run<S: Stepper>(
         lines.push(line);
     };
     let summary = format!(
-        "{}{}: {}",
+        "{}{}: {}{}",
         sim.name(),
         front.label(),
-        run_summary(cycles, sim.dt(), wall)
+        run_summary(cycles, sim.dt(), wall),
+        metrics_text(tapped.as_ref(), settle)
     );
     let rows = sim.recorder().rows();
     let width = sim.recorder().columns().len() + 1;
@@ -285,6 +287,60 @@ pub fn run<S: Stepper>(
         panels: drawn,
         lines,
     })
+}
+
+/// When the run records: its recorder behind a [`MetricsTap`] measuring
+/// the graph's metrics for the summary line (the tracking error from
+/// `min(3 s, duration / 2)`, the default `--settle` of a sweep), the handle
+/// that reads them and that time.
+#[cfg(feature = "sweep")]
+fn tap_metrics(
+    sim: &mut Simulation,
+    graph: &Graph,
+    recording: bool,
+) -> (
+    Option<std::sync::Arc<std::sync::Mutex<crate::sweep::Tapped>>>,
+    f64,
+) {
+    let settle = 3.0f64.min(sim.cycles() as f64 * sim.dt() / 2.0);
+    if !recording {
+        return (None, settle);
+    }
+    let inner = sim.set_recorder(Box::new(crate::engine::SignalLog::with_capacity(
+        Vec::new(),
+        0,
+    )));
+    match crate::sweep::MetricsTap::new(inner, graph, settle) {
+        Ok((tap, tapped)) => {
+            drop(sim.set_recorder(Box::new(tap)));
+            (Some(tapped), settle)
+        }
+        Err(inner) => {
+            drop(sim.set_recorder(inner));
+            (None, settle)
+        }
+    }
+}
+
+/// Without the `sweep` feature the summary has no metrics.
+#[cfg(not(feature = "sweep"))]
+fn tap_metrics(_: &mut Simulation, _: &Graph, _: bool) -> (Option<()>, f64) {
+    (None, 0.0)
+}
+
+/// The metrics part of the summary line (empty when none were measured).
+#[cfg(feature = "sweep")]
+fn metrics_text(tapped: Option<&crate::sweep::TapHandle>, settle: f64) -> String {
+    tapped.map_or_else(String::new, |t| {
+        let m = *t.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        crate::sweep::summary_metrics(&m, crate::engine::round_time(settle))
+    })
+}
+
+/// Without the `sweep` feature the summary has no metrics.
+#[cfg(not(feature = "sweep"))]
+fn metrics_text(_: Option<&()>, _: f64) -> String {
+    String::new()
 }
 
 /// The panels `plots` draws (none without it).

@@ -145,6 +145,16 @@ impl MetricSignals {
         })
     }
 
+    /// The tracking error's columns.
+    pub fn error_columns(&self) -> &[String] {
+        &self.error
+    }
+
+    /// The control force's columns.
+    pub fn force_columns(&self) -> &[String] {
+        &self.force
+    }
+
     /// The metrics of a (complete or stopped) run's log.
     pub fn compute(&self, log: &SignalLog, settle: f64) -> Metrics {
         let t = log.time();

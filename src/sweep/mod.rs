@@ -12,6 +12,7 @@ mod precheck;
 mod row;
 mod run;
 mod table;
+mod tap;
 
 pub use crate::run::manifest::fingerprint;
 pub use grid::{Axis, Grid, GridError, ListProblem, RangeProblem, Shard, Values, format_number};
@@ -26,3 +27,4 @@ pub use precheck::{
 pub use row::{Outcome, Status, SweepRow};
 pub use run::{Ended, SweepOptions, header, metric_signals, run, run_points, shard_len};
 pub use table::{SweepTable, TableError, complete_prefix, push_record};
+pub use tap::{MetricsTap, TapHandle, Tapped, summary_metrics};
