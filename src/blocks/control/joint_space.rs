@@ -3,7 +3,7 @@
 //! gains and the input check of their cycle.
 
 use crate::blocks::all_finite;
-use crate::engine::{Fault, InputPort, Kind, ParamProblem, Signal};
+use crate::engine::{Fault, InputPort, Kind, ParamInfo, ParamProblem, Signal};
 
 /// The ports `q`, `qd` (the measured or filtered state) and `nominal_q`,
 /// `nominal_qd` and, when `accelerations`, `nominal_qdd` (the nominal
@@ -101,3 +101,21 @@ pub(crate) fn not_prepared(block: &str) -> Fault {
         "{block} was not prepared: Block::prepare makes its scratch space"
     ))
 }
+
+/// The listing of a controller's `model` whose every coordinate is
+/// actuated (`fpiac blocks`).
+pub(crate) const MODEL: ParamInfo = ParamInfo::new(
+    "model",
+    "",
+    "a valid model (see `fpiac models`), every coordinate actuated",
+    "the controller's model M(q) qdd + h(q, qd) = u, usually with wrong parameters",
+);
+
+/// The listing of the slopes `Lambda` of a sliding variable
+/// `s = ed + Lambda e` (`fpiac blocks`).
+pub(crate) const LAMBDA: ParamInfo = ParamInfo::new(
+    "lambda",
+    "1/s",
+    "> 0, finite; one value or one per joint",
+    "slopes Lambda of s = (qd - qd_n) + Lambda (q - q_n)",
+);

@@ -142,7 +142,7 @@ crate::register_block!(
         vec![300.0],
     )),
     params: [
-        crate::engine::ParamInfo::new("model", "", "a valid model (see `fpiac models`), every coordinate actuated", "the controller's model, whose h(q, 0) is compensated"),
+        super::joint_space::MODEL,
         crate::engine::ParamInfo::new("kp", "N m/rad", ">= 0, finite; one value or one per joint", "proportional gains"),
         crate::engine::ParamInfo::new("kd", "N m s/rad", ">= 0, finite; one value or one per joint", "derivative gains"),
     ],

@@ -178,8 +178,8 @@ crate::register_block!(
         vec![0.05],
     )),
     params: [
-        crate::engine::ParamInfo::new("model", "", "a valid model (see `fpiac models`), every coordinate actuated", "the controller's model M(q) qdd + h(q, qd) = u"),
-        crate::engine::ParamInfo::new("lambda", "1/s", "> 0, finite; one value or one per joint", "slopes of the sliding surface s = ed + Lambda e"),
+        super::joint_space::MODEL,
+        super::joint_space::LAMBDA,
         crate::engine::ParamInfo::new("k", "N m", ">= 0, finite; one value or one per joint", "switching gains (a bound of the model's error force)"),
         crate::engine::ParamInfo::new("phi", "rad/s", "> 0, finite; one value or one per joint", "half-widths of the boundary layer"),
     ],

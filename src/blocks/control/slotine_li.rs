@@ -368,7 +368,7 @@ crate::register_block!(
     )),
     params: [
         crate::engine::ParamInfo::new("model", "", "a valid model with a regressor form (a URDF robot, Arm3, PlanarArm), every coordinate actuated", "the controller's model; its parameters are the initial estimates"),
-        crate::engine::ParamInfo::new("lambda", "1/s", "> 0, finite; one value or one per joint", "slopes of the reference velocity v = qd_n - Lambda e"),
+        super::joint_space::LAMBDA,
         crate::engine::ParamInfo::new("kd", "N m s/rad", ">= 0, finite; one value or one per joint", "gains K_D on s"),
         crate::engine::ParamInfo::new("gamma", "", ">= 0, finite; one value or one per parameter", "adaptation gains").or("[1.0]"),
         crate::engine::ParamInfo::new("lower", "units of each parameter", "below inf, <= upper; one value or one per parameter; the model's parameters within", "lower bounds of the estimates (projection)").or("[-inf]: none"),
