@@ -113,9 +113,42 @@ fn filter_parameter_problems() {
         [
             "order: must be from 1 to 16 (the paper uses 3 for the arm, 4 for the springs), got 0",
             "lambda: must be positive (a non-positive cut-off makes the filter unstable), got -1",
-            "initial: must have at least one component"
         ]
     );
+    // an empty `initial` is allowed (the first input), a non-finite one not
+    let p = ChainFilter::new(2, 1.0, vec![f64::NAN]).check_parameters();
+    assert_eq!(p[0].message, "must be finite, got NaN");
+}
+
+#[test]
+fn filter_without_initial_starts_from_its_first_input() {
+    // no `initial`: the dimension comes from the wire, q(0) = u(0), and the
+    // run is the one of a filter given `initial: u(0)`
+    let inputs: Vec<[f64; 2]> = (0..50)
+        .map(|k| [2.0 + (k as f64 * 0.1).sin(), -1.0 + 0.01 * k as f64])
+        .collect();
+    let mut free = Probe::new(ChainFilter::new(3, 50.0, vec![]), &[pos(2)], 1e-3).unwrap();
+    let mut given = Probe::new(
+        ChainFilter::new(3, 50.0, inputs[0].to_vec()),
+        &[pos(2)],
+        1e-3,
+    )
+    .unwrap();
+    for round in 0..2 {
+        for (k, u) in inputs.iter().enumerate() {
+            let (a, b) = (free.step(&[u]).unwrap(), given.step(&[u]).unwrap());
+            assert_eq!(a, b, "round {round}, cycle {k}");
+            if k == 0 {
+                assert_eq!(a[0], u.to_vec());
+                assert_eq!(a[1], vec![0.0, 0.0]);
+            }
+        }
+        // a reset starts from the first input again
+        free.block.reset();
+        given.block.reset();
+    }
+    let dims: Vec<usize> = free.ports().iter().map(|p| p.signal.unwrap().dim).collect();
+    assert_eq!(dims, [2, 2, 2]);
 }
 
 #[test]

@@ -28,8 +28,13 @@ use std::marker::PhantomData;
 /// settings.
 ///
 /// - Parameters: `order` (`n >= 1`), `lambda` (1/s, > 0), `initial`
-///   (`q(0)`, one per component; the derivatives start at 0).
-/// - Inputs: `u` (dimension of `initial`, any motion kind).
+///   (`q(0)`, one per component; the derivatives start at 0). Without
+///   `initial` (or with `initial: []`) the filter starts from its first
+///   input: `q(0) = u(0)`, the derivatives 0, so that its outputs at cycle 0
+///   are exactly `[u(0), 0, ..]` (a filter of a plant's `q` starts from the
+///   plant's `q0`, stated once).
+/// - Inputs: `u` (dimension of `initial`, or of its wire without one; any
+///   motion kind).
 /// - Outputs: `q`, `qd`, `qdd`, `qddd`, then `q4`, `q5`, ... (`n` in all;
 ///   kinds shifted from the input's), all feedthrough.
 /// - State: `z` (`n` values per component).
@@ -44,7 +49,8 @@ pub struct ChainFilter<D: Dim = Dyn, O: Dim = Dyn> {
     pub order: usize,
     /// Cut-off `lambda` (1/s).
     pub lambda: f64,
-    /// Initial value of `q`, per component.
+    /// Initial value of `q`, per component; empty: the first input.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub initial: Vec<f64>,
     /// State `z`, component-major (`z[i*n + j]` is derivative `j` of
     /// component `i`).
@@ -52,6 +58,13 @@ pub struct ChainFilter<D: Dim = Dyn, O: Dim = Dyn> {
     pub z: Vec<f64>,
     #[serde(skip)]
     coeff: Vec<f64>,
+    /// The dimension (of `initial`, or of the input without it).
+    #[serde(skip)]
+    dim: usize,
+    /// Whether the state is still to be taken from the first input
+    /// (`initial` empty, before the first `output`).
+    #[serde(skip)]
+    from_input: bool,
     #[serde(skip)]
     gain: f64,
     #[serde(skip)]
@@ -121,11 +134,13 @@ impl ChainFilter {
     /// A filter of order `order` and cut-off `lambda` starting at `initial`.
     pub fn new(order: usize, lambda: f64, initial: Vec<f64>) -> Self {
         ChainFilter {
+            dim: initial.len(),
             order,
             lambda,
             initial,
             z: Vec::new(),
             coeff: Vec::new(),
+            from_input: false,
             gain: 0.0,
             dt: 0.0,
             next: Vec::new(),
@@ -146,6 +161,7 @@ impl<D: Dim, O: Dim> ChainFilter<D, O> {
         for (i, q0) in self.initial.iter().enumerate() {
             self.z[i * n] = *q0;
         }
+        self.from_input = self.initial.is_empty();
         self.next_valid = false;
     }
 
@@ -171,8 +187,16 @@ impl<D: Dim, O: Dim> ChainFilter<D, O> {
         u: &Inputs<'_>,
         y: &mut Outputs<'_>,
     ) -> Result<(), Fault> {
-        let (dim, n) = (size::<D2>(self.initial.len()), size::<O2>(self.order));
+        let (dim, n) = (size::<D2>(self.dim), size::<O2>(self.order));
         let u = &u.get(0)[..dim];
+        if self.from_input {
+            // no `initial`: q(0) = u(0), the derivatives 0 (the state
+            // starts here, once: `update` stores z+ of this state)
+            for (i, &ui) in u.iter().enumerate() {
+                self.z[i * n] = ui;
+            }
+            self.from_input = false;
+        }
         steps::<D2, O2>(&self.z, &self.coeff, self.gain, self.dt, u, &mut self.next);
         copy_values(&mut self.next_for[..dim], u);
         self.next_valid = true;
@@ -190,7 +214,7 @@ impl<D: Dim, O: Dim> ChainFilter<D, O> {
     /// [`ChainFilter::update`] for dimension `D2` and order `O2`.
     #[inline(always)]
     fn update_for<D2: Dim, O2: Dim>(&mut self, _: &Cycle, u: &Inputs<'_>) -> Result<(), Fault> {
-        let dim = size::<D2>(self.initial.len());
+        let dim = size::<D2>(self.dim);
         let u = &u.get(0)[..dim];
         // the outputs of this cycle already computed z+ (for this input)
         if !(self.next_valid && self.next_for[..dim] == *u) {
@@ -204,7 +228,7 @@ impl<D: Dim, O: Dim> ChainFilter<D, O> {
 
 impl<D: Dim, O: Dim> FromPrepared<ChainFilter> for ChainFilter<D, O> {
     fn from_prepared(f: ChainFilter) -> Result<Self, FormError> {
-        dims::check::<D>("the dimension", f.initial.len())?;
+        dims::check::<D>("the dimension", f.dim)?;
         dims::check::<O>("the order", f.order)?;
         Ok(ChainFilter {
             order: f.order,
@@ -212,6 +236,8 @@ impl<D: Dim, O: Dim> FromPrepared<ChainFilter> for ChainFilter<D, O> {
             initial: f.initial,
             z: f.z,
             coeff: f.coeff,
+            dim: f.dim,
+            from_input: f.from_input,
             gain: f.gain,
             dt: f.dt,
             next: f.next,
@@ -259,14 +285,26 @@ fn step(z: &[f64], coeff: &[f64], gain: f64, dt: f64, u: f64, next: &mut [f64]) 
 #[typetag::serde]
 impl Block for ChainFilter {
     fn inputs(&self) -> Vec<InputPort> {
-        vec![InputPort::any("u").with_dim(self.initial.len())]
+        let u = InputPort::any("u");
+        if self.initial.is_empty() {
+            vec![u]
+        } else {
+            vec![u.with_dim(self.initial.len())]
+        }
     }
     fn outputs(&self, inputs: &[Option<Signal>]) -> Result<Vec<OutputPort>, PortProblem> {
         // derivatives past `jerk` have no named kind: they are `scalar`
-        let kind = inputs[0].map(|s| s.kind);
+        let input = inputs[0];
+        let dim = |s: Signal| {
+            if self.initial.is_empty() {
+                s.dim
+            } else {
+                self.initial.len()
+            }
+        };
         Ok((0..self.order)
             .map(|j| {
-                let s = kind.map(|k| derivative_signal(self.initial.len(), k, j));
+                let s = input.map(|s| derivative_signal(dim(s), s.kind, j));
                 OutputPort::feedthrough(port_name(j), s)
             })
             .collect())
@@ -292,19 +330,26 @@ impl Block for ChainFilter {
                 ),
             ));
         }
-        check_vector("initial", &self.initial, &mut p);
+        if !self.initial.is_empty() {
+            check_vector("initial", &self.initial, &mut p);
+        }
         p
     }
     fn prepare(&mut self, setup: &Setup<'_>) -> Result<(), ParamProblem> {
         let n = self.order;
         self.dt = setup.dt;
+        if self.initial.is_empty() {
+            self.dim = setup.inputs[0].dim;
+        } else {
+            self.dim = self.initial.len();
+        }
         self.gain = self.lambda.powi(n as i32);
         self.coeff = (0..n)
             .map(|j| binomial(n, j) * self.lambda.powi((n - j) as i32))
             .collect();
-        self.z = vec![0.0; n * self.initial.len()];
+        self.z = vec![0.0; n * self.dim];
         self.next = self.z.clone();
-        self.next_for = vec![0.0; self.initial.len()];
+        self.next_for = vec![0.0; self.dim];
         self.kernel = crate::by_size!(dims::KernelSize::of::<Dyn>(n), |O| Kernel(
             Self::output_for::<Dyn, O>,
             Self::update_for::<Dyn, O>
@@ -329,7 +374,7 @@ impl Block for ChainFilter {
 impl CompiledForm for ChainFilter {
     /// `[Const<d>, Const<n>]`: the dimension and the order.
     fn type_args(&self) -> Vec<GenericArg> {
-        vec![dims::fixed(self.initial.len()), dims::fixed(self.order)]
+        vec![dims::fixed(self.dim), dims::fixed(self.order)]
     }
 }
 
@@ -340,7 +385,7 @@ crate::register_block!(
     params: [
         crate::engine::ParamInfo::new("order", "", "in 1..=16", "order `n` of the chain (the paper: 3 for the arm, Eq. 10; 4 for the springs, Eq. 17)"),
         crate::engine::ParamInfo::new("lambda", "1/s", "> 0 (finite)", "cut-off `lambda`; `lambda dt = 1` settles exactly in `n` cycles"),
-        crate::engine::ParamInfo::new("initial", "units of the signal", "at least one component, each finite", "`q(0)` per component (the derivatives start at 0); its length is the dimension of `u`"),
+        crate::engine::ParamInfo::new("initial", "units of the signal", "each finite (optional)", "`q(0)` per component (the derivatives start at 0); its length is the dimension of `u`; without it the filter starts from its first input (`q(0) = u(0)`)"),
     ],
-    ports: "the outputs are `q`, `qd`, `qdd`, `qddd`, then `q4` .. (`order` in all); `u` has the dimension of `initial`"
+    ports: "the outputs are `q`, `qd`, `qdd`, `qddd`, then `q4` .. (`order` in all); `u` has the dimension of `initial` (of its wire without one)"
 );
