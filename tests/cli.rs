@@ -139,6 +139,13 @@ fn blocks_lists_every_type_with_ports() {
         );
     }
     assert!(out.contains("  inputs:  u: any[2]\n  outputs: q: (as inputs), qd: (as inputs), qdd: (as inputs), qddd: (as inputs)\n"));
+    // an output's own kind is shown even where its dimension follows the
+    // inputs; Gain's example states its kind
+    assert!(out.contains("  inputs:  desired: any[n]\n  outputs: u: force[n]\n"));
+    assert!(out.contains(
+        "  example: (k: 2.0, kind: Force)\n  inputs:  u: any[n]\n  outputs: y: force[n]\n"
+    ));
+    assert!(out.contains("  outputs: y: (as inputs)\n"));
 }
 
 #[test]

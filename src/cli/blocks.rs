@@ -1,7 +1,7 @@
 //! `fpiac blocks`: every registered block type, its parameters (with units
 //! and valid ranges) and ports.
 
-use fpiac::engine::{ParamInfo, registered_blocks};
+use fpiac::engine::{Block, Kind, ParamInfo, Signal, registered_blocks};
 
 /// A value in RON on one line, with a space after each `:` and `,`
 /// (`{"Gain": (k: 2.0)}`), as a graph file would write it.
@@ -59,17 +59,11 @@ pub fn list() {
                 format!("{}: {kind}[{dim}]", p.name)
             })
             .collect();
-        let unknown = vec![None; b.inputs().len()];
-        let outs: Vec<String> = b
-            .outputs(&unknown)
-            .unwrap_or_default()
-            .iter()
-            .map(|p| {
-                let ty = p
-                    .signal
-                    .map_or("(as inputs)".to_string(), |s| s.to_string());
-                let ft = if p.feedthrough { "" } else { " (state)" };
-                format!("{}: {ty}{ft}", p.name)
+        let outs: Vec<String> = output_types(b.as_ref())
+            .into_iter()
+            .map(|(name, ty, feedthrough)| {
+                let ft = if feedthrough { "" } else { " (state)" };
+                format!("{name}: {ty}{ft}")
             })
             .collect();
         outln!(
@@ -85,4 +79,68 @@ pub fn list() {
             outln!("  ports depend on the parameters: {}", info.ports);
         }
     }
+}
+
+/// The kinds an input of any kind is tried with, to tell an output's own
+/// kind from one that follows the inputs.
+const PROBE_KINDS: [Kind; 7] = [
+    Kind::Position,
+    Kind::Velocity,
+    Kind::Acceleration,
+    Kind::Jerk,
+    Kind::Force,
+    Kind::Angle,
+    Kind::Scalar,
+];
+
+/// Every output of the block with its type as a graph will see it
+/// (`force[2]`; `force[n]` when the dimension follows the inputs; `(as
+/// inputs)` when the kind does) and whether it is feedthrough. The inputs
+/// that take any kind or dimension are tried with several (the example's
+/// declared ones kept), and what does not change across them is the
+/// output's own.
+fn output_types(b: &dyn Block) -> Vec<(String, String, bool)> {
+    let unknown = vec![None; b.inputs().len()];
+    let ports = b.outputs(&unknown).unwrap_or_default();
+    // the outputs for every probe kind and dimension that the block accepts
+    let mut tried: Vec<Vec<Option<Signal>>> = Vec::new();
+    for kind in PROBE_KINDS {
+        for dim in [1, 3] {
+            let inputs: Vec<Option<Signal>> = b
+                .inputs()
+                .iter()
+                .map(|p| Some(Signal::new(p.dim.unwrap_or(dim), p.kind.unwrap_or(kind))))
+                .collect();
+            if let Ok(outs) = b.outputs(&inputs)
+                && outs.len() == ports.len()
+            {
+                tried.push(outs.iter().map(|o| o.signal).collect());
+            }
+        }
+    }
+    ports
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let ty = match p.signal {
+                Some(s) => s.to_string(),
+                None => {
+                    let seen: Vec<Signal> = tried.iter().filter_map(|o| o[i]).collect();
+                    let same = |f: fn(&Signal) -> usize| seen.iter().all(|s| f(s) == f(&seen[0]));
+                    match seen.first() {
+                        Some(s0) if seen.iter().all(|s| s.kind == s0.kind) => {
+                            let dim = if same(|s| s.dim) {
+                                s0.dim.to_string()
+                            } else {
+                                "n".to_string()
+                            };
+                            format!("{}[{dim}]", s0.kind)
+                        }
+                        _ => "(as inputs)".to_string(),
+                    }
+                }
+            };
+            (p.name.clone(), ty, p.feedthrough)
+        })
+        .collect()
 }

@@ -46,6 +46,12 @@ fn select_mux_gain_sum() {
         g.step(&[&[1.0, 0.0, -1.5]]).unwrap()[0],
         vec![-2.0, -0.0, 3.0]
     );
+    // the output has the input's kind unless `kind` states another
+    assert_eq!(g.ports()[0].signal, Some(s));
+    let p = Signal::new(2, Kind::Position);
+    let mut k = Probe::new(Gain::with_kind(50.0, Kind::Force), &[p], 0.1).unwrap();
+    assert_eq!(k.ports()[0].signal, Some(Signal::new(2, Kind::Force)));
+    assert_eq!(k.step(&[&[0.1, -0.2]]).unwrap()[0], vec![5.0, -10.0]);
     let mut sum = Probe::new(Sum::new(vec![1.0, -1.0]), &[s, s], 0.1).unwrap();
     assert_eq!(
         sum.step(&[&[1.0, 2.0, 3.0], &[0.5, 0.5, 0.5]]).unwrap()[0],

@@ -76,6 +76,7 @@ fn dimension_and_kind_mismatch_name_both_ends() {
 error: tests/engine/graphs/type_mismatch.ron:13: wire (\"force.q\", \"d.u\"): kind mismatch: `force.q` is a force signal but `d.u` takes a position signal
     |
  13 |         (\"force.q\", \"d.u\"),
+  help: where a factor makes the force signal a position, state the kind: a `Gain` with `kind: Position` between them (`{\"Gain\": (k: 1.0, kind: Position)}`)
 2 problems found in tests/engine/graphs/type_mismatch.ron"
     );
 }

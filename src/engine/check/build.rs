@@ -10,6 +10,7 @@ use crate::engine::check::schedule;
 use crate::engine::run::simulation::Simulation;
 use crate::engine::system::block::PortProblem;
 use crate::engine::system::graph::Graph;
+use crate::engine::system::signal::Kind;
 use crate::engine::text::error::{LoadError, Problem, ProblemKind, closest};
 
 pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
@@ -398,6 +399,16 @@ fn infer_types(c: &mut Checker<'_>) {
     }
 }
 
+/// `a force`, `an acceleration`, `an angle`.
+fn with_article(k: Kind) -> String {
+    let s = k.to_string();
+    if s.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        format!("an {s}")
+    } else {
+        format!("a {s}")
+    }
+}
+
 fn check_types(c: &mut Checker<'_>, wiring_ok: bool) {
     // wires: selections in range, dimensions and kinds as declared
     for b in 0..c.ins.len() {
@@ -446,14 +457,25 @@ fn check_types(c: &mut Checker<'_>, wiring_ok: bool) {
             if let Some(k) = decl.kind
                 && k != got.kind
             {
-                c.problems.push(c.flat.wire_problem(
-                    ProblemKind::Wiring,
-                    f.wire,
-                    format!(
-                        "{here}: kind mismatch: `{}` is a {} signal but `{}` takes a {k} signal",
-                        w.from, got.kind, w.to
-                    ),
-                ));
+                c.problems.push(
+                    c.flat
+                        .wire_problem(
+                            ProblemKind::Wiring,
+                            f.wire,
+                            format!(
+                                "{here}: kind mismatch: `{}` is {} signal but `{}` takes {} signal",
+                                w.from,
+                                with_article(got.kind),
+                                w.to,
+                                with_article(k)
+                            ),
+                        )
+                        .with_help(format!(
+                            "where a factor makes the {} signal {}, state the kind: a `Gain` with `kind: {k:?}` between them (`{{\"Gain\": (k: 1.0, kind: {k:?})}}`)",
+                            got.kind,
+                            with_article(k)
+                        )),
+                );
             }
         }
     }
