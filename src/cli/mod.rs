@@ -6,6 +6,7 @@ mod dynamics;
 mod error;
 mod figures;
 mod models;
+mod new;
 mod resume;
 mod run;
 mod sweep;
@@ -65,6 +66,11 @@ enum Command {
         #[command(flatten)]
         graph: GraphArgs,
     },
+    /// Write a graph file that runs at once, from a template: `fpiac new
+    /// robot URDF --out my_robot.ron` (FPIAC on the robot of a URDF file),
+    /// `pid`, `figure13` (the Fig. 13 controller around a plant of your
+    /// own), `empty`.
+    New(new::NewArgs),
     /// List every registered block type with its parameters and ports.
     Blocks,
     /// List every model type (`model:` of Plant, InverseDynamics) with its parameters.
@@ -129,6 +135,7 @@ pub fn main() -> i32 {
         ),
         Command::Dynamics(args) => dynamics::main(args),
         Command::Compile(args) => compile::main(&args),
+        Command::New(args) => new::main(&args),
         Command::Blocks => {
             blocks::list();
             0
