@@ -68,6 +68,21 @@ fn select_mux_gain_sum() {
         e,
         "input `u1`: is acceleration[2] but the first input is acceleration[3]: a sum adds signals of one kind and dimension"
     );
+    // a P and a D term of other kinds: the message names `kind:` on a Gain
+    let e = Probe::new(
+        Sum::new(vec![1.0, 1.0]),
+        &[
+            Signal::new(1, Kind::Position),
+            Signal::new(1, Kind::Velocity),
+        ],
+        0.1,
+    )
+    .unwrap_err()
+    .to_string();
+    assert_eq!(
+        e,
+        "input `u1`: is velocity[1] but the first input is position[1]: a sum adds signals of one kind and dimension; where gains make the terms one kind (a P and a D term a force), state it with `kind:` on each `Gain` (`{\"Gain\": (k: ..., kind: Force)}`)"
+    );
 }
 
 /// The three criteria of Simulink's Switch, written out by ordering (a NaN

@@ -56,10 +56,16 @@ impl Block for Sum {
             if let (Some(s), Some(f)) = (s, first)
                 && *s != f
             {
+                // a different kind only: the way out where gains mean one
+                let hint = if s.dim == f.dim {
+                    "; where gains make the terms one kind (a P and a D term a force), state it with `kind:` on each `Gain` (`{\"Gain\": (k: ..., kind: Force)}`)"
+                } else {
+                    ""
+                };
                 return Err(PortProblem::new(
                     format!("u{i}"),
                     format!(
-                        "is {s} but the first input is {f}: a sum adds signals of one kind and dimension"
+                        "is {s} but the first input is {f}: a sum adds signals of one kind and dimension{hint}"
                     ),
                 ));
             }

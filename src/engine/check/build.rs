@@ -470,11 +470,21 @@ fn check_types(c: &mut Checker<'_>, wiring_ok: bool) {
                                 with_article(k)
                             ),
                         )
-                        .with_help(format!(
-                            "where a factor makes the {} signal {}, state the kind: a `Gain` with `kind: {k:?}` between them (`{{\"Gain\": (k: 1.0, kind: {k:?})}}`)",
-                            got.kind,
-                            with_article(k)
-                        )),
+                        .with_help(if c.types[f.block] == "Gain" {
+                            // the case: a gain meant as a stiffness
+                            format!(
+                                "where the factor of `{}` makes the {} signal {}, state the kind there: `kind: {k:?}` in its parameters (`{{\"Gain\": (k: ..., kind: {k:?})}}`)",
+                                c.name(f.block),
+                                got.kind,
+                                with_article(k)
+                            )
+                        } else {
+                            format!(
+                                "where a factor makes the {} signal {}, state the kind: a `Gain` with `kind: {k:?}` between them (`{{\"Gain\": (k: 1.0, kind: {k:?})}}`)",
+                                got.kind,
+                                with_article(k)
+                            )
+                        }),
                 );
             }
         }
