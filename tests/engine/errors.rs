@@ -194,3 +194,23 @@ fn every_problem_says_what_it_is_about() {
     let e = g.set("nothing.k", "1.0").unwrap_err();
     assert_eq!(e.problems[0].kind, Override);
 }
+
+#[test]
+fn a_gain_with_kind_force_feeds_a_plant() {
+    // the mismatch of tests/bad_inputs/cases/kind_mismatch_gain.ron, with
+    // the way out its help names: a P loop on a position error into a force
+    let text = std::fs::read_to_string("tests/bad_inputs/cases/kind_mismatch_gain.ron").unwrap();
+    assert!(Graph::from_ron(&text, "case.ron").unwrap().build().is_err());
+    let fixed = text.replace(
+        r#"{"Gain": (k: 50.0)}"#,
+        r#"{"Gain": (k: 50.0, kind: Force)}"#,
+    );
+    assert_ne!(fixed, text);
+    let mut sim = Graph::from_ron(&fixed, "case.ron")
+        .unwrap()
+        .build()
+        .unwrap();
+    sim.run().unwrap();
+    let u = sim.log().column("pd.y[0]").unwrap();
+    assert!(u.iter().any(|u| *u != 0.0));
+}
