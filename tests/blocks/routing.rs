@@ -46,6 +46,12 @@ fn select_mux_gain_sum() {
         g.step(&[&[1.0, 0.0, -1.5]]).unwrap()[0],
         vec![-2.0, -0.0, 3.0]
     );
+    // the output has the input's kind unless `kind` states another
+    assert_eq!(g.ports()[0].signal, Some(s));
+    let p = Signal::new(2, Kind::Position);
+    let mut k = Probe::new(Gain::with_kind(50.0, Kind::Force), &[p], 0.1).unwrap();
+    assert_eq!(k.ports()[0].signal, Some(Signal::new(2, Kind::Force)));
+    assert_eq!(k.step(&[&[0.1, -0.2]]).unwrap()[0], vec![5.0, -10.0]);
     let mut sum = Probe::new(Sum::new(vec![1.0, -1.0]), &[s, s], 0.1).unwrap();
     assert_eq!(
         sum.step(&[&[1.0, 2.0, 3.0], &[0.5, 0.5, 0.5]]).unwrap()[0],
@@ -61,6 +67,21 @@ fn select_mux_gain_sum() {
     assert_eq!(
         e,
         "input `u1`: is acceleration[2] but the first input is acceleration[3]: a sum adds signals of one kind and dimension"
+    );
+    // a P and a D term of other kinds: the message names `kind:` on a Gain
+    let e = Probe::new(
+        Sum::new(vec![1.0, 1.0]),
+        &[
+            Signal::new(1, Kind::Position),
+            Signal::new(1, Kind::Velocity),
+        ],
+        0.1,
+    )
+    .unwrap_err()
+    .to_string();
+    assert_eq!(
+        e,
+        "input `u1`: is velocity[1] but the first input is position[1]: a sum adds signals of one kind and dimension; where gains make the terms one kind (a P and a D term a force), state it with `kind:` on each `Gain` (`{\"Gain\": (k: ..., kind: Force)}`)"
     );
 }
 

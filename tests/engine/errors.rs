@@ -76,6 +76,7 @@ fn dimension_and_kind_mismatch_name_both_ends() {
 error: tests/engine/graphs/type_mismatch.ron:13: wire (\"force.q\", \"d.u\"): kind mismatch: `force.q` is a force signal but `d.u` takes a position signal
     |
  13 |         (\"force.q\", \"d.u\"),
+  help: where a factor makes the force signal a position, state the kind: a `Gain` with `kind: Position` between them (`{\"Gain\": (k: 1.0, kind: Position)}`)
 2 problems found in tests/engine/graphs/type_mismatch.ron"
     );
 }
@@ -192,4 +193,24 @@ fn every_problem_says_what_it_is_about() {
     let mut g = Graph::load("tests/engine/graphs/feedback_delay.ron").unwrap();
     let e = g.set("nothing.k", "1.0").unwrap_err();
     assert_eq!(e.problems[0].kind, Override);
+}
+
+#[test]
+fn a_gain_with_kind_force_feeds_a_plant() {
+    // the mismatch of tests/bad_inputs/cases/kind_mismatch_gain.ron, with
+    // the way out its help names: a P loop on a position error into a force
+    let text = std::fs::read_to_string("tests/bad_inputs/cases/kind_mismatch_gain.ron").unwrap();
+    assert!(Graph::from_ron(&text, "case.ron").unwrap().build().is_err());
+    let fixed = text.replace(
+        r#"{"Gain": (k: 50.0)}"#,
+        r#"{"Gain": (k: 50.0, kind: Force)}"#,
+    );
+    assert_ne!(fixed, text);
+    let mut sim = Graph::from_ron(&fixed, "case.ron")
+        .unwrap()
+        .build()
+        .unwrap();
+    sim.run().unwrap();
+    let u = sim.log().column("pd.y[0]").unwrap();
+    assert!(u.iter().any(|u| *u != 0.0));
 }
