@@ -62,7 +62,8 @@ impl CliError {
             | CliError::Input(_)
             | CliError::Grid(_)
             | CliError::Journal(_)
-            | CliError::Table(_) => EXIT_INPUT,
+            | CliError::Table(_)
+            | CliError::Map(fpiac::sweep::MapError::Scale(_)) => EXIT_INPUT,
             CliError::Plot(_) | CliError::Map(_) => EXIT_IO,
             CliError::Compile(fpiac::codegen::ProjectError::Graph(_)) => EXIT_INPUT,
             CliError::Compile(fpiac::codegen::ProjectError::Io(_)) => EXIT_IO,

@@ -8,7 +8,7 @@ use super::error::{CliError, finish};
 use super::sweep::{Job, run_job};
 use super::{GraphArgs, load};
 use fpiac::plot::{Format, write_panel};
-use fpiac::sweep::SweepOptions;
+use fpiac::sweep::{ScaleKind, SweepOptions};
 use std::path::PathBuf;
 
 /// `fpiac figures` arguments.
@@ -277,7 +277,8 @@ pub fn main(args: FiguresArgs) -> i32 {
             "desired.a",
             "deformation.lambda_a",
             "map_fig13_a_lambda_a",
-            "Fig. 13: RMS tracking error of q2 (m) after 3 s",
+            "Fig. 13, q2 after 3 s",
+            Some("m"),
         ),
         (
             graph_args(
@@ -291,10 +292,11 @@ pub fn main(args: FiguresArgs) -> i32 {
             "Lambda",
             "noise.sigma",
             "map_fig05_lambda_sigma",
-            "Fig. 5: RMS tracking error (qd1, q3) after 3 s",
+            "Fig. 5, qd1 and q3 after 3 s",
+            None,
         ),
     ];
-    for (graph, grid, x, y, dir, title) in maps {
+    for (graph, grid, x, y, dir, title, unit) in maps {
         let code = run_job(&Job {
             graph,
             grid,
@@ -302,6 +304,8 @@ pub fn main(args: FiguresArgs) -> i32 {
             out: Some(args.out.join(dir)),
             threads: None,
             map: Some((x.into(), y.into(), "rms_error".into())),
+            scale: ScaleKind::default(),
+            unit: unit.map(String::from),
             title: Some(title.into()),
             formats: &[Format::Png],
             resume: super::resume::Resume::Auto,

@@ -13,8 +13,9 @@ use fpiac::progress::sweep_bar;
 use fpiac::run::manifest::{Manifest, describe, fingerprint, guard, manifest_path, overrides};
 use fpiac::run::{signal_exit_code, signal_name, signals};
 use fpiac::sweep::{
-    Axis, Checked, Ended, Grid, METRIC_NAMES, MapSpec, Outcome, Shard, Status, SweepOptions,
-    SweepTable, check_points, header, journal_path, render_map, run_points, shard_len,
+    Axis, Checked, Ended, Grid, METRIC_NAMES, MapSpec, Outcome, ScaleKind, Shard, Status,
+    SweepOptions, SweepTable, check_points, header, journal_path, render_map, run_points,
+    shard_len,
 };
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -90,6 +91,13 @@ struct MapArgs {
     /// The metric of the map.
     #[arg(long, default_value = "rms_error", value_parser = PossibleValuesParser::new(METRIC_NAMES))]
     metric: String,
+    /// The map's colour scale: `percentile` (a value's colour is its
+    /// percentile rank among the map's values, so that one unstable column
+    /// does not take the whole scale; the colour bar shows the values at the
+    /// 0th, 20th, ..., 100th percentiles), `linear` (min to max) or `log`
+    /// (min to max, every value > 0).
+    #[arg(long, value_enum, default_value_t = ScaleKind::Percentile)]
+    scale: ScaleKind,
 }
 
 #[derive(Subcommand)]
@@ -123,6 +131,10 @@ pub struct Job<'a> {
     pub threads: Option<usize>,
     /// `(X, Y, metric)` of a map.
     pub map: Option<(String, String, String)>,
+    /// The map's colour scale.
+    pub scale: ScaleKind,
+    /// The metric's unit when known (`m`; default: that of the metric's kind).
+    pub unit: Option<String>,
     /// Title of the map (default: the graph's name).
     pub title: Option<String>,
     /// Formats of the map.
@@ -314,7 +326,12 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
     let drawn = match &job.map {
         Some(m) => {
             let title = job.title.clone().unwrap_or_else(|| graph.name.clone());
-            draw_map(&table, m, &title, &dir, job.formats)
+            let look = Look {
+                title: &title,
+                unit: job.unit.as_deref(),
+                scale: job.scale,
+            };
+            draw_map(&table, m, &look, &dir, job.formats)
         }
         None => Ok(()),
     };
@@ -397,10 +414,17 @@ fn refusal(c: &Checked, total: usize) -> String {
     s
 }
 
+/// How a map looks: title, unit, colour scale.
+struct Look<'a> {
+    title: &'a str,
+    unit: Option<&'a str>,
+    scale: ScaleKind,
+}
+
 fn draw_map(
     table: &SweepTable,
     (x, y, metric): &(String, String, String),
-    title: &str,
+    look: &Look<'_>,
     dir: &Path,
     formats: &[Format],
 ) -> Result<(), CliError> {
@@ -408,8 +432,10 @@ fn draw_map(
         x: x.clone(),
         y: y.clone(),
         metric: metric.clone(),
-        title: title.to_string(),
-        size: (800, 560),
+        title: look.title.to_string(),
+        unit: look.unit.map(String::from),
+        scale: look.scale,
+        size: (820, 560),
     };
     let file = format!("map_{metric}");
     for f in render_map(table, &spec, dir, &file, formats)? {
@@ -444,10 +470,15 @@ fn merge(files: &[PathBuf], out: &Path, map: &MapArgs) -> Result<(), CliError> {
         Some(text) => {
             let m = parse_map(text, &map.metric).map_err(CliError::Input)?;
             let dir = out.parent().filter(|p| !p.as_os_str().is_empty());
+            let look = Look {
+                title: "sweep",
+                unit: None,
+                scale: map.scale,
+            };
             draw_map(
                 &table,
                 &m,
-                "sweep",
+                &look,
                 dir.unwrap_or(Path::new(".")),
                 &[Format::Png, Format::Svg],
             )
@@ -493,6 +524,7 @@ fn job_of(args: SweepArgs) -> Result<impl FnOnce() -> i32, CliError> {
         (args.set, args.duration, args.dt, args.out, args.threads);
     let (resume, allow_invalid, overwrite) = (args.resume, args.allow_invalid, args.overwrite);
     let settle = args.settle;
+    let scale = args.map.scale;
     Ok(move || {
         run_job(&Job {
             graph: GraphArgs {
@@ -506,6 +538,8 @@ fn job_of(args: SweepArgs) -> Result<impl FnOnce() -> i32, CliError> {
             out,
             threads,
             map,
+            scale,
+            unit: None,
             title: None,
             formats: &[Format::Png, Format::Svg],
             resume: if resume { Resume::On } else { Resume::Off },

@@ -1,9 +1,15 @@
 //! Stability maps: a heat map of one metric of a [`SweepTable`] over two of
-//! its axes, on a logarithmic colour scale when every value is positive,
-//! with runs that stopped (run-time fault) or were invalid marked by a cross.
+//! its axes, on a colour scale of [`ScaleKind`] (by default by percentile
+//! rank), with runs that stopped (run-time
+//! fault) or were invalid marked by a cross; ticks at grid values or round
+//! numbers ([`axis_ticks`]), the metric's name and unit in the title
+//! ([`map_title`]) and on the colour bar.
 
+use super::metrics::metric_label;
 use super::row::Status;
+use super::scale::{ColourScale, LogScaleError, ScaleKind};
 use super::table::SweepTable;
+use super::ticks::axis_ticks;
 use crate::plot::{FONT, Format, PlotError, encode_png, ensure_font};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -18,10 +24,38 @@ pub struct MapSpec {
     pub y: String,
     /// The metric coloured (a column, e.g. `rms_error`).
     pub metric: String,
-    /// Title.
+    /// What is mapped (the graph's name, a figure's number); the title adds
+    /// the metric's name and unit ([`map_title`]).
     pub title: String,
+    /// The metric's unit when the caller knows it (`m`); `None`: the
+    /// generic one of [`metric_label`] (`m or rad`).
+    pub unit: Option<String>,
+    /// The colour scale.
+    pub scale: ScaleKind,
     /// Size in pixels.
     pub size: (u32, u32),
+}
+
+/// The most ticks on an axis of the map.
+const MAX_TICKS: usize = 14;
+
+/// The metric as `name (unit)`: `rms_error (m or rad)`.
+fn metric_with_unit(spec: &MapSpec) -> String {
+    let generic = metric_label(&spec.metric).map_or("", |(_, u)| u);
+    let unit = spec.unit.as_deref().unwrap_or(generic);
+    if unit.is_empty() {
+        spec.metric.clone()
+    } else {
+        format!("{} ({unit})", spec.metric)
+    }
+}
+
+/// The title of a map: `Fig. 13: RMS tracking error, rms_error (m)`.
+pub fn map_title(spec: &MapSpec) -> String {
+    match metric_label(&spec.metric) {
+        Some((what, _)) => format!("{}: {what}, {}", spec.title, metric_with_unit(spec)),
+        None => format!("{}: {}", spec.title, metric_with_unit(spec)),
+    }
 }
 
 /// A cell: ok with a value (or no value), or not ok.
@@ -30,24 +64,6 @@ enum Cell {
     Value(Option<f64>),
     Stopped,
     Invalid,
-}
-
-/// An axis value as a tick label: a long number (`0.212121212121` of a
-/// range of 100 values) rounded to 3 significant digits, so labels do not
-/// overlap; anything else as it is.
-fn short(text: &str) -> String {
-    match text.parse::<f64>() {
-        Ok(v) if text.len() > 6 && v != 0.0 => {
-            let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
-            let s = format!("{v:.digits$}");
-            if s.contains('.') {
-                s.trim_end_matches('0').trim_end_matches('.').to_string()
-            } else {
-                s
-            }
-        }
-        _ => text.to_string(),
-    }
 }
 
 /// The map's data: axis labels and cells `[y][x]`.
@@ -120,6 +136,9 @@ pub enum MapError {
         /// The axis with several values.
         axis: String,
     },
+    /// `--scale log` for values that are not all positive.
+    #[error("{0}")]
+    Scale(#[from] LogScaleError),
     /// The font or the PNG encoder failed.
     #[error("{0}")]
     Plot(#[from] PlotError),
@@ -213,86 +232,100 @@ fn colour(f: f64) -> RGBColor {
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
-/// The colour scale: value to 0..=1, and back for the colour bar.
-struct Scale {
-    lo: f64,
-    hi: f64,
-    log: bool,
-}
-
-impl Scale {
-    fn of(values: &[f64]) -> Scale {
-        let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) };
-        let log = lo > 0.0 && hi / lo > 10.0;
-        let (lo, hi) = if hi > lo {
-            (lo, hi)
-        } else {
-            (lo - 0.5, hi + 0.5)
-        };
-        Scale { lo, hi, log }
-    }
-    fn frac(&self, v: f64) -> f64 {
-        if self.log {
-            (v.ln() - self.lo.ln()) / (self.hi.ln() - self.lo.ln())
-        } else {
-            (v - self.lo) / (self.hi - self.lo)
-        }
-    }
-    fn value(&self, f: f64) -> f64 {
-        if self.log {
-            (self.lo.ln() + f * (self.hi.ln() - self.lo.ln())).exp()
-        } else {
-            self.lo + f * (self.hi - self.lo)
-        }
-    }
-}
-
 const STOPPED: RGBColor = RGBColor(215, 215, 215);
 const INVALID: RGBColor = RGBColor(120, 120, 120);
 const EMPTY: RGBColor = RGBColor(255, 255, 255);
 
-fn draw<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    d: &Data,
-    spec: &MapSpec,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    root.fill(&WHITE)?;
-    let values: Vec<f64> = d
-        .cells
+/// The colour of a cell on `scale`; the greys of stopped and invalid runs.
+fn fill(c: &Cell, scale: &ColourScale) -> RGBColor {
+    match c {
+        Cell::Value(Some(v)) if v.is_finite() => colour(scale.frac(*v)),
+        Cell::Value(_) => EMPTY,
+        Cell::Stopped => STOPPED,
+        Cell::Invalid => INVALID,
+    }
+}
+
+/// The finite values of the map's cells that ran.
+fn values(d: &Data) -> Vec<f64> {
+    d.cells
         .iter()
         .flatten()
         .filter_map(|c| match c {
             Cell::Value(Some(v)) if v.is_finite() => Some(*v),
             _ => None,
         })
-        .collect();
-    let scale = Scale::of(&values);
+        .collect()
+}
+
+/// A linear axis `lo..hi` whose ticks are exactly `keys`.
+struct Keyed {
+    range: std::ops::Range<f64>,
+    keys: Vec<f64>,
+}
+
+impl Keyed {
+    fn new(range: std::ops::Range<f64>, ticks: &[(f64, String)]) -> Self {
+        let keys = ticks.iter().map(|(p, _)| *p).collect();
+        Keyed { range, keys }
+    }
+}
+
+impl Ranged for Keyed {
+    type FormatOption = plotters::coord::ranged1d::DefaultFormatting;
+    type ValueType = f64;
+    fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
+        let f = (v - self.range.start) / (self.range.end - self.range.start);
+        limit.0 + (f * (limit.1 - limit.0) as f64).round() as i32
+    }
+    fn key_points<Hint: plotters::coord::ranged1d::KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.keys.clone()
+        }
+    }
+    fn range(&self) -> std::ops::Range<f64> {
+        self.range.clone()
+    }
+}
+
+/// The label of the tick at `v`, if any.
+fn tick_label(ticks: &[(f64, String)], v: f64) -> String {
+    ticks
+        .iter()
+        .find(|(p, _)| (p - v).abs() < 1e-9)
+        .map(|(_, l)| l.clone())
+        .unwrap_or_default()
+}
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    d: &Data,
+    spec: &MapSpec,
+    scale: &ColourScale,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
     let width = spec.size.0;
-    let (main, bar) = root.split_horizontally(width.saturating_sub(150));
+    let (main, bar) = root.split_horizontally(width.saturating_sub(170));
     let (nx, ny) = (d.xs.len() as f64, d.ys.len() as f64);
+    let (xt, yt) = (axis_ticks(&d.xs, MAX_TICKS), axis_ticks(&d.ys, MAX_TICKS));
     let mut chart = ChartBuilder::on(&main)
-        .caption(&spec.title, (FONT, 20))
+        .caption(map_title(spec), (FONT, 17))
         .margin(12)
         .x_label_area_size(45)
         .y_label_area_size(70)
-        .build_cartesian_2d(-0.5..nx - 0.5, -0.5..ny - 0.5)?;
-    let label = |vals: &[String], v: f64| -> String {
-        let i = v.round();
-        if (v - i).abs() < 1e-6 && i >= 0.0 {
-            vals.get(i as usize).map(|t| short(t)).unwrap_or_default()
-        } else {
-            String::new()
-        }
-    };
+        .build_cartesian_2d(
+            Keyed::new(-0.5..nx - 0.5, &xt),
+            Keyed::new(-0.5..ny - 0.5, &yt),
+        )?;
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_labels(d.xs.len().min(14))
-        .y_labels(d.ys.len().min(14))
-        .x_label_formatter(&|v| label(&d.xs, *v))
-        .y_label_formatter(&|v| label(&d.ys, *v))
+        .x_labels(xt.len())
+        .y_labels(yt.len())
+        .x_label_formatter(&|v| tick_label(&xt, *v))
+        .y_label_formatter(&|v| tick_label(&yt, *v))
         .x_desc(spec.x.as_str())
         .y_desc(spec.y.as_str())
         .label_style((FONT, 13))
@@ -301,12 +334,7 @@ fn draw<DB: DrawingBackend>(
     for (j, row) in d.cells.iter().enumerate() {
         for (i, c) in row.iter().enumerate() {
             let (x, y) = (i as f64, j as f64);
-            let fill = match c {
-                Cell::Value(Some(v)) if v.is_finite() => colour(scale.frac(*v)),
-                Cell::Value(_) => EMPTY,
-                Cell::Stopped => STOPPED,
-                Cell::Invalid => INVALID,
-            };
+            let fill = fill(c, scale);
             chart.draw_series(std::iter::once(Rectangle::new(
                 [(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)],
                 fill.filled(),
@@ -323,29 +351,19 @@ fn draw<DB: DrawingBackend>(
     }
     // colour bar with the metric's scale, and the legend of the crosses
     let (bar, legend) = bar.split_vertically(spec.size.1.saturating_sub(110));
-    let ticks: Vec<f64> = (0..=4).map(|k| k as f64 / 4.0).collect();
+    let ticks = scale.ticks();
     let mut cb = ChartBuilder::on(&bar)
         .margin_top(45)
         .margin_bottom(10)
         .margin_right(10)
-        .y_label_area_size(70)
-        .build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
+        .y_label_area_size(90)
+        .build_cartesian_2d(0.0..1.0, Keyed::new(0.0..1.0, &ticks))?;
     cb.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
-        .y_labels(5)
-        .y_label_formatter(&|f: &f64| {
-            if ticks.iter().any(|t: &f64| (t - f).abs() < 1e-9) {
-                format!("{:.2e}", scale.value(*f))
-            } else {
-                String::new()
-            }
-        })
-        .y_desc(if scale.log {
-            format!("{} (log)", spec.metric)
-        } else {
-            spec.metric.clone()
-        })
+        .y_labels(ticks.len())
+        .y_label_formatter(&|f: &f64| tick_label(&ticks, *f))
+        .y_desc(format!("{}, {} scale", metric_with_unit(spec), spec.scale))
         .label_style((FONT, 12))
         .axis_desc_style((FONT, 13))
         .draw()?;
@@ -386,6 +404,7 @@ pub fn render_map(
 ) -> Result<Vec<PathBuf>, MapError> {
     ensure_font()?;
     let d = data(table, spec)?;
+    let scale = ColourScale::new(spec.scale, &values(&d), &spec.metric)?;
     let mut written = Vec::new();
     for &f in formats {
         let path = dir.join(format!("{file}.{}", f.extension()));
@@ -400,17 +419,72 @@ pub fn render_map(
                 {
                     let root =
                         crate::plot::Bitmap::with_buffer(&mut buf, spec.size).into_drawing_area();
-                    draw(&root, &d, spec).map_err(|e| err(e.to_string()))?;
+                    draw(&root, &d, spec, &scale).map_err(|e| err(e.to_string()))?;
                 }
                 let bytes = encode_png(&buf, spec.size).map_err(PlotError::from)?;
                 crate::engine::write_atomically(&path, &bytes).map_err(|e| err(e.to_string()))?;
             }
             Format::Svg => {
                 let root = SVGBackend::new(&path, spec.size).into_drawing_area();
-                draw(&root, &d, spec).map_err(|e| err(e.to_string()))?;
+                draw(&root, &d, spec, &scale).map_err(|e| err(e.to_string()))?;
             }
         }
         written.push(path);
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(metric: &str, unit: Option<&str>) -> MapSpec {
+        MapSpec {
+            x: "desired.a".into(),
+            y: "deformation.lambda_a".into(),
+            metric: metric.into(),
+            title: "Fig. 13".into(),
+            unit: unit.map(String::from),
+            scale: ScaleKind::Percentile,
+            size: (800, 560),
+        }
+    }
+
+    #[test]
+    fn a_cell_is_coloured_on_the_chosen_scale() {
+        // an unstable run (1.0) over stable ones (1e-3..2e-3)
+        let mut v: Vec<f64> = (0..=20).map(|k| 1e-3 + k as f64 * 5e-5).collect();
+        v.push(1.0);
+        let (top, bottom) = (colour(1.0), colour(0.0));
+        let p = ColourScale::new(ScaleKind::Percentile, &v, "rms_error").unwrap();
+        let l = ColourScale::new(ScaleKind::Linear, &v, "rms_error").unwrap();
+        let g = ColourScale::new(ScaleKind::Log, &v, "rms_error").unwrap();
+        let mid = Cell::Value(Some(1.5e-3));
+        assert_eq!(fill(&Cell::Value(Some(1.0)), &p), top);
+        // linear: the stable runs all get (nearly) the first colour
+        assert_eq!(fill(&mid, &l), bottom);
+        // percentile and log: a stable run in the middle is visibly apart
+        assert_ne!(fill(&mid, &p), bottom);
+        assert_ne!(fill(&mid, &g), bottom);
+        assert_eq!(fill(&mid, &p), colour(p.frac(1.5e-3)));
+        assert_eq!(fill(&Cell::Stopped, &p), STOPPED);
+        assert_eq!(fill(&Cell::Invalid, &p), INVALID);
+        assert_eq!(fill(&Cell::Value(None), &p), EMPTY);
+    }
+
+    #[test]
+    fn the_title_names_the_metric_and_its_unit() {
+        assert_eq!(
+            map_title(&spec("rms_error", Some("m"))),
+            "Fig. 13: RMS tracking error, rms_error (m)"
+        );
+        assert_eq!(
+            map_title(&spec("max_force", None)),
+            "Fig. 13: max |force|, max_force (N or N m)"
+        );
+        assert_eq!(
+            metric_with_unit(&spec("final_angle", None)),
+            "final_angle (rad)"
+        );
+    }
 }

@@ -53,6 +53,21 @@ pub const METRIC_NAMES: [&str; 5] = [
     "final_angle",
 ];
 
+/// What a metric of [`METRIC_NAMES`] measures and its unit, for the title
+/// and the colour bar of a map: `("RMS tracking error", "m or rad")`. The
+/// unit is that of the graph's signals (a coordinate is in m or rad, a force
+/// in N or N m); `None` for a name that is no metric.
+pub fn metric_label(name: &str) -> Option<(&'static str, &'static str)> {
+    Some(match name {
+        "rms_error" => ("RMS tracking error", "m or rad"),
+        "max_error" => ("max tracking error", "m or rad"),
+        "max_force" => ("max |force|", "N or N m"),
+        "max_force_settled" => ("max |force| after settling", "N or N m"),
+        "final_angle" => ("final rotation angle", "rad"),
+        _ => return None,
+    })
+}
+
 /// The metrics of one run; `None` where there is nothing to measure (no
 /// such signal, or no recorded cycle after the settling time).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

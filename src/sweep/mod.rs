@@ -11,18 +11,23 @@ mod metrics;
 mod precheck;
 mod row;
 mod run;
+mod scale;
 mod table;
+mod ticks;
 
 pub use crate::run::manifest::fingerprint;
 pub use grid::{Axis, Grid, GridError, ListProblem, RangeProblem, Shard, Values, format_number};
 pub use journal::{Journal, JournalError, journal_path};
-pub use map::{MapError, MapSpec, render_map};
+pub use map::{MapError, MapSpec, map_title, render_map};
 pub use metrics::{
-    METRIC_NAMES, MetricSignals, Metrics, MetricsSpec, UnknownMetricSignal, metrics_of,
+    METRIC_NAMES, MetricSignals, Metrics, MetricsSpec, UnknownMetricSignal, metric_label,
+    metrics_of,
 };
 pub use precheck::{
     AXIS_SAMPLE, Checked, EXHAUSTIVE_POINTS, InvalidPoint, check_points, points_to_check,
 };
 pub use row::{Outcome, Status, SweepRow};
 pub use run::{Ended, SweepOptions, header, metric_signals, run, run_points, shard_len};
+pub use scale::{ColourScale, LogScaleError, ScaleKind, number};
 pub use table::{SweepTable, TableError, complete_prefix, push_record};
+pub use ticks::axis_ticks;
