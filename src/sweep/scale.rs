@@ -87,17 +87,19 @@ impl ColourScale {
             (Some(&a), Some(&b)) => (a, b),
             _ => (0.0, 1.0),
         };
-        if kind == ScaleKind::Log && min <= 0.0 {
+        if kind == ScaleKind::Log && min <= 0.0 && !sorted.is_empty() {
             return Err(LogScaleError {
                 metric: metric.to_string(),
                 min,
             });
         }
-        // one value (or none): a range around it, on a linear scale
-        let kind = if max > min || kind == ScaleKind::Log {
-            kind
-        } else {
+        // one value or none (every run stopped): a linear scale around it
+        let kind = if sorted.is_empty()
+            || (kind == ScaleKind::Percentile && !(sorted.len() >= 2 && max > min))
+        {
             ScaleKind::Linear
+        } else {
+            kind
         };
         let (lo, hi) = if max > min {
             (min, max)
@@ -227,6 +229,19 @@ mod tests {
         let s = ColourScale::new(ScaleKind::Percentile, &[2.0], "rms_error").unwrap();
         assert_eq!((s.lo, s.hi), (1.5, 2.5));
         assert_eq!(s.frac(2.0), 0.5);
+        let same = ColourScale::new(ScaleKind::Percentile, &[2.0, 2.0], "rms_error").unwrap();
+        assert_eq!(same.frac(2.0), 0.5);
+        assert_eq!(same.ticks()[5].1, "2.5");
+    }
+
+    #[test]
+    fn no_value_at_all_still_gives_a_scale_and_ticks() {
+        // every run stopped: nothing to colour, but the colour bar is drawn
+        for kind in [ScaleKind::Percentile, ScaleKind::Linear, ScaleKind::Log] {
+            let s = ColourScale::new(kind, &[], "rms_error").unwrap();
+            assert_eq!(s.ticks().len(), 6);
+            assert_eq!(s.ticks()[5].1, "1");
+        }
     }
 
     #[test]
