@@ -348,6 +348,9 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
             });
         }
     }
+    // after the wires: a misspelt port of a subsystem's wire is the cause
+    let unfed = std::mem::take(&mut c.flat.unfed);
+    c.problems.extend(unfed);
     for b in 0..c.ins.len() {
         for p in 0..c.ins[b].len() {
             let excused = c

@@ -170,6 +170,10 @@ pub(crate) struct Flat<'g> {
     pub excused: Vec<(usize, String)>,
     /// Problems of the hierarchy itself (names, interfaces, rates).
     pub problems: Vec<Problem>,
+    /// Subsystem inputs that the including graph does not feed: reported
+    /// after the wires' problems, as the unconnected inputs of blocks are,
+    /// so that a wire's misspelt port (the cause) comes before them.
+    pub unfed: Vec<Problem>,
 }
 
 impl<'g> Flat<'g> {
@@ -182,6 +186,7 @@ impl<'g> Flat<'g> {
             log: None,
             excused: Vec::new(),
             problems: Vec::new(),
+            unfed: Vec::new(),
         };
         f.add_level(top, String::new(), Vec::new(), 1);
         for lv in 0..f.levels.len() {
@@ -601,7 +606,7 @@ impl<'g> Flat<'g> {
                             "add a wire (\"<block>.<output>\", \"{}.{port}\")",
                             nb.name
                         ));
-                    self.problems.push(p);
+                    self.unfed.push(p);
                     for e in targets {
                         if let Ok(e) = e
                             && let Ok(ends) = self.dest_ends(inner, e.block, e.port)
