@@ -216,7 +216,8 @@ fn include(
         .map(|(param, value)| {
             let value = value.trim().get_ron();
             let value = resolve_paths(value, &Spans::of(value), dir).text;
-            let said = format!("--set {param}={value}");
+            // the entry as the `set:` map writes it
+            let said = format!("set {{\"{param}\": {value}}}");
             (param.as_str(), value, said)
         })
         .collect();
@@ -224,14 +225,21 @@ fn include(
         .iter()
         .map(|(param, value, said)| (*param, value.as_ref(), said.as_str()))
         .collect();
-    if let Err(e) = graph.set_each(&sets) {
-        let mut problems = e.problems;
-        for p in &mut problems {
-            p.file = outer.file.clone();
-            p.line = line;
-            p.snippet = line.and_then(|l| outer.line_text(l));
-            p.message = format!("subsystem `{name}`: set: {}", p.message);
-        }
+    let mut problems = graph.set_indexed(&sets);
+    if !problems.is_empty() {
+        problems.sort_by_key(|(i, _)| *i);
+        let problems = problems
+            .into_iter()
+            .map(|(i, mut p)| {
+                // the line of the entry in the including file's `set:` map
+                let at = outer.set_entry_line(name, sets[i].0).or(line);
+                p.file = outer.file.clone();
+                p.line = at;
+                p.snippet = at.and_then(|l| outer.line_text(l));
+                p.message = format!("subsystem `{name}`: {}", p.message);
+                p
+            })
+            .collect();
         return Err(LoadError { problems });
     }
     Ok(Subsystem::new(graph))

@@ -125,7 +125,7 @@ impl Graph {
     }
 
     /// [`Graph::set_each`]: each problem with the index of its value.
-    fn set_indexed(&mut self, sets: &[(&str, &str, &str)]) -> Vec<(usize, Problem)> {
+    pub(crate) fn set_indexed(&mut self, sets: &[(&str, &str, &str)]) -> Vec<(usize, Problem)> {
         let file = self.source.file.clone();
         let mut problems: Vec<(usize, Problem)> = Vec::new();
         let mut pending: Vec<Pending> = Vec::new();

@@ -116,6 +116,17 @@ impl Source {
         self.line_at(s.part(Self::block_part(&s, name)?).at)
     }
 
+    /// The line of the entry `"key": ...` of the `set:` map of subsystem
+    /// block `name`; `None` when the file does not write it.
+    pub fn set_entry_line(&self, name: &str, key: &str) -> Option<usize> {
+        let s = self.spans();
+        let (set, whole) = s.find(Self::block_part(&s, name)?, "set");
+        if !whole {
+            return None;
+        }
+        self.line_at(s.first_at(s.child(set, key)?))
+    }
+
     /// The line of parameter `param` of block `name` (a dotted path is
     /// followed as far as the file writes it), or the block's line.
     pub fn param_line(&self, name: &str, param: &str) -> Option<usize> {
