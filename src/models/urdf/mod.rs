@@ -7,6 +7,7 @@ use super::rigid_body::spatial::Vec3;
 use super::rigid_body::{RigidBodyTree, TreeData, coriolis, crba, regressor, rnea};
 use super::{DomainError, Dynamics, MassStructure, Model, Terms, check_finite, check_positive};
 use crate::engine::ParamProblem;
+use crate::engine::closest;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -199,6 +200,25 @@ impl Urdf {
         &self.links
     }
 
+    /// Why `name` of `links:` is no link of the file: with the child link
+    /// when it is a movable joint's name, or the closest link's name.
+    fn not_a_link(&self, name: &str) -> String {
+        let file = &self.spec.file;
+        let body = self.tree.bodies.iter().position(|b| b.joint == name);
+        if let Some(child) = body.and_then(|b| self.body_links.get(b)) {
+            return format!(
+                "`{name}` is a joint of `{file}`, not a link; did you mean its child link `{child}`?"
+            );
+        }
+        let hint = closest(name, self.links.iter().map(String::as_str))
+            .map(|c| format!("; did you mean `{c}`?"))
+            .unwrap_or_default();
+        format!(
+            "`{name}` is not a link of `{file}`; its links are: {}{hint}",
+            self.links.join(", ")
+        )
+    }
+
     /// The resolved path of the URDF file.
     pub fn file(&self) -> &str {
         &self.spec.file
@@ -240,14 +260,7 @@ impl Model for Urdf {
         }
         for (link, o) in &self.spec.links {
             if !self.links.contains(link) {
-                p.push(ParamProblem::new(
-                    "links",
-                    format!(
-                        "`{link}` is not a link of `{}`; its links are: {}",
-                        self.spec.file,
-                        self.links.join(", ")
-                    ),
-                ));
+                p.push(ParamProblem::new("links", self.not_a_link(link)));
             }
             check_positive(&format!("links.{link}.mass"), o.mass, "a mass", &mut p);
         }
