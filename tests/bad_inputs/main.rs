@@ -266,9 +266,11 @@ fn comments_that_look_like_the_graph_move_no_error() {
     let folder = std::env::temp_dir().join(format!("fpiac-held-out-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&folder);
     std::fs::create_dir_all(folder.join("cases")).unwrap();
-    // the subsystem files the cases include, at the same relative place
-    let subsystems = std::fs::canonicalize("tests/bad_inputs/subsystems").unwrap();
-    std::os::unix::fs::symlink(subsystems, folder.join("subsystems")).unwrap();
+    // the subsystem and URDF files the cases name, at the same relative place
+    for dir in ["subsystems", "urdf"] {
+        let target = std::fs::canonicalize(format!("tests/bad_inputs/{dir}")).unwrap();
+        std::os::unix::fs::symlink(target, folder.join(dir)).unwrap();
+    }
     let mut failures = Vec::new();
     let mut checked = 0;
     for case in cases("cases") {
