@@ -37,10 +37,10 @@ struct GraphArgs {
     #[arg(long = "set", value_name = "BLOCK.PARAM=VALUE")]
     set: Vec<String>,
     /// Override the simulated duration (s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     duration: Option<f64>,
     /// Override the cycle time (s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     dt: Option<f64>,
 }
 

@@ -40,13 +40,13 @@ pub struct SweepArgs {
     #[arg(long = "set", value_name = "BLOCK.PARAM=VALUE")]
     set: Vec<String>,
     /// Override the simulated duration (s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     duration: Option<f64>,
     /// Override the cycle time (s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     dt: Option<f64>,
     /// Tracking error metrics ignore t < SETTLE (s).
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
     settle: f64,
     /// Output folder (default `out/<graph name>/sweep`).
     #[arg(long)]
@@ -55,7 +55,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "I/N")]
     shard: Option<String>,
     /// Number of threads (default: one per core).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     threads: Option<usize>,
     /// Continue an interrupted sweep from its journal
     /// (`<output>.journal`), with the same graph, grid and options.

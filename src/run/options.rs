@@ -36,10 +36,10 @@ pub struct RunOptions {
     #[cfg_attr(feature = "cli", arg(long = "set", value_name = "BLOCK.PARAM=VALUE"))]
     pub set: Vec<String>,
     /// Override the simulated duration (s).
-    #[cfg_attr(feature = "cli", arg(long))]
+    #[cfg_attr(feature = "cli", arg(long, allow_negative_numbers = true))]
     pub duration: Option<f64>,
     /// Override the cycle time (s).
-    #[cfg_attr(feature = "cli", arg(long))]
+    #[cfg_attr(feature = "cli", arg(long, allow_negative_numbers = true))]
     pub dt: Option<f64>,
     /// Output folder (default `out/<graph name>`).
     #[cfg_attr(feature = "cli", arg(long))]
@@ -48,7 +48,15 @@ pub struct RunOptions {
     #[cfg_attr(feature = "cli", arg(long, value_enum))]
     pub log: Option<LogChoice>,
     /// Keep one row in N of the log (cycles 0, N, 2N, ...).
-    #[cfg_attr(feature = "cli", arg(long, value_name = "N", default_value_t = 1))]
+    #[cfg_attr(
+        feature = "cli",
+        arg(
+            long,
+            value_name = "N",
+            default_value_t = 1,
+            allow_negative_numbers = true
+        )
+    )]
     pub log_every: usize,
     /// Also draw the graph's `plots` panels (PNG and SVG) in the output folder.
     #[cfg_attr(feature = "cli", arg(long))]

@@ -104,6 +104,13 @@ impl Graph {
         dt: Option<f64>,
     ) -> Result<Graph, LoadError> {
         let mut g = Graph::load(path)?;
+        let options: Vec<Problem> = [("--duration", duration), ("--dt", dt)]
+            .into_iter()
+            .filter_map(|(option, v)| option_problem(&g.source.file, option, v?))
+            .collect();
+        if !options.is_empty() {
+            return Err(LoadError { problems: options });
+        }
         g.set_all(sets)?;
         if let Some(d) = duration {
             g.duration = Some(d);
@@ -402,6 +409,25 @@ impl Pending {
 }
 
 /// A problem of `file` introduced by `said`.
+/// The problem of a time given on the command line (`--dt`, `--duration`):
+/// it must be a finite number of seconds > 0. Named by its option, since
+/// the file's line is not where it came from.
+fn option_problem(file: &str, option: &str, v: f64) -> Option<Problem> {
+    let msg = if v.is_nan() || v <= 0.0 {
+        format!("{option}: must be > 0, got {v}")
+    } else if v.is_infinite() {
+        format!("{option}: must be a finite number of seconds, got {v}")
+    } else {
+        return None;
+    };
+    let help = if option == "--dt" {
+        "the paper's cycle time is `--dt 0.001` (s)"
+    } else {
+        "for example `--duration 10` (s)"
+    };
+    Some(Problem::new(ProblemKind::Override, file, msg).with_help(help))
+}
+
 fn said_problem(file: &str, said: &str, msg: String) -> LoadError {
     LoadError::single(Problem::new(
         ProblemKind::Override,
