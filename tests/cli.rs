@@ -404,3 +404,51 @@ fn a_reader_that_leaves_early_is_no_error() {
     assert!(dir.join("signals.csv").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `fpiac check`'s standard error for `args`, after checking it succeeds.
+fn check_warnings(args: &[&str]) -> String {
+    let mut all = vec!["check"];
+    all.extend_from_slice(args);
+    let (code, _, stderr) = fpiac(&all);
+    assert_eq!(code, 0, "{stderr}");
+    stderr
+}
+
+#[test]
+fn check_warns_of_discretisations_unstable_at_their_period() {
+    let fig13 = "graphs/fig13_springs_affine.ron";
+    assert_eq!(check_warnings(&[fig13]), "");
+    assert_eq!(
+        check_warnings(&[fig13, "--dt", "0.3"]),
+        "warning: block `filter` (ChainFilter), parameter `lambda`: lambda T = 1000 * 0.3 = 300 >= 2: the Euler step is unstable (its pole 1 - lambda T = -299 is on or outside the unit circle)\n  help: lambda T <= 1 settles without overshoot: `lambda` <= 3.33333 (1/s) or a period <= 0.001 s\n"
+    );
+    // the limit is lambda T = 2 itself, at the block's own period
+    assert_eq!(check_warnings(&[fig13, "--dt", "0.00199"]), "");
+    assert!(check_warnings(&[fig13, "--dt", "0.002"]).contains("lambda T = 1000 * 0.002 = 2 >= 2"));
+    // poles -0.4 +- 1.96i: forward Euler is stable for T < 2 * 0.4 / 4 = 0.2
+    let pid = ["graphs/demo_pid.ron", "--set", "plant.method=ForwardEuler"];
+    assert_eq!(check_warnings(&[&pid[..], &["--dt", "0.19"]].concat()), "");
+    assert_eq!(
+        check_warnings(&[&pid[..], &["--dt", "0.5"]].concat()),
+        "warning: block `plant` (TransferFunction), parameter `method`: ForwardEuler at the period T = 0.5 s puts the stable pole s = -0.4 + 1.95959i at z = 1 + T s, |z| = 1.26491 >= 1: the discretisation is unstable\n  help: forward Euler needs T < 0.2 s for this system; Zoh, Foh, Tustin and BackwardEuler are stable at every period for a stable system\n"
+    );
+    // the other methods are A-stable
+    assert_eq!(check_warnings(&["graphs/demo_pid.ron", "--dt", "0.5"]), "");
+    let motor = "graphs/control/pid_dc_motor.ron";
+    let warned = check_warnings(&[
+        motor,
+        "--set",
+        "motor_none.method=ForwardEuler",
+        "--dt",
+        "0.25",
+    ]);
+    assert!(
+        warned.starts_with("warning: block `motor_none` (StateSpace), parameter `method`: ForwardEuler at the period T = 0.25 s puts the stable pole s = -9.9975 at z = 1 + T s, |z| = 1.49937 >= 1: the discretisation is unstable\n  help: forward Euler needs T < 0.20005 s"),
+        "{warned}"
+    );
+    assert_eq!(
+        warned.lines().filter(|l| l.starts_with("warning")).count(),
+        1,
+        "{warned}"
+    );
+}

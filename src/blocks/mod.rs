@@ -89,6 +89,12 @@ pub(crate) fn check_vector(name: &str, v: &[f64], problems: &mut Vec<ParamProble
     }
 }
 
+/// `x` rounded to 6 significant digits, for a message (`1000 * 0.3` shows
+/// as 300, not 300.00000000000006).
+pub(crate) fn rounded(x: f64) -> f64 {
+    format!("{x:.5e}").parse().unwrap_or(x)
+}
+
 /// A problem for a scalar parameter that is not finite.
 pub(crate) fn check_finite(name: &str, v: f64, problems: &mut Vec<ParamProblem>) {
     if !v.is_finite() {

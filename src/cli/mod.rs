@@ -98,6 +98,9 @@ fn load_with(args: &GraphArgs, sets: &[String]) -> Result<Graph, LoadError> {
 /// `fpiac check`: the graph's schedule.
 fn check(graph: &GraphArgs) -> Result<(), error::CliError> {
     let sim = load(graph)?.build()?;
+    for w in sim.stability_warnings() {
+        errln!("{w}");
+    }
     outln!(
         "{}: ok ({} blocks, {} cycles of {} s)",
         sim.name(),

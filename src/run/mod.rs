@@ -10,7 +10,8 @@
 //! the end, a fault or a stop requested through a [`StopFlag`], writes the
 //! CSV and the panels, and finishes the manifest. What it has to say goes
 //! through [`RunHooks`]: the lines of the report, a warning before a big
-//! log, the progress of the run. Every error is a [`RunError`], whose
+//! log or for a block unstable at its period
+//! ([`Simulation::stability_warnings`]), the progress of the run. Every error is a [`RunError`], whose
 //! [`RunError::exit_code`] is the one table of exit codes.
 //!
 //! The library never installs a signal handler: a command-line binary
@@ -187,6 +188,9 @@ pub fn run<S: Stepper>(
         manifest
             .write(&mpath)
             .map_err(|e| RunError::write(&mpath, e))?;
+    }
+    for w in sim.stability_warnings() {
+        hooks.warning(&w);
     }
     if recording && !options.plots {
         if let Some(w) = big_log_warning(&sim, options.log_every) {

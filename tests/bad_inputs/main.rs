@@ -117,7 +117,7 @@ fn every_output_failure_exits_4() {
 #[test]
 fn every_fault_exits_3_and_keeps_the_signals() {
     let done = check_folder("faults", 3);
-    assert_eq!(done.len(), 7);
+    assert_eq!(done.len(), 8);
     for (case, out) in done {
         let csv = std::fs::read_to_string(out.join("signals.csv"))
             .unwrap_or_else(|e| panic!("{}: {e}", case.display()));

@@ -9,6 +9,7 @@
 mod discrete_state_space;
 mod discrete_transfer_function;
 mod integrator;
+mod stability;
 mod state_space;
 mod transfer_function;
 
@@ -17,6 +18,8 @@ pub use discrete_transfer_function::DiscreteTransferFunction;
 pub use integrator::{DiscreteIntegration, Integrator};
 pub use state_space::StateSpace;
 pub use transfer_function::TransferFunction;
+
+use stability::forward_euler_stability;
 
 use crate::engine::{Fault, InputPort, Kind, OutputPort, ParamProblem, PortProblem, Signal, count};
 use crate::linear::{LinearError, Lti};

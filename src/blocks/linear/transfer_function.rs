@@ -70,6 +70,12 @@ impl TransferFunction {
 #[typetag::serde]
 impl Block for TransferFunction {
     super::linear_block!();
+    fn stability(&self, period: f64) -> Vec<ParamProblem> {
+        self.system()
+            .map(|sys| super::forward_euler_stability(&sys, period, self.method))
+            .unwrap_or_default()
+    }
+
     fn prepare(&mut self, setup: &Setup<'_>) -> Result<(), ParamProblem> {
         let sys = discretize(&self.system()?, setup.dt, self.method).map_err(problem)?;
         self.core = DiscreteCore::new(&sys, &[]);

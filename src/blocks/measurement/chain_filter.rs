@@ -1,6 +1,6 @@
 //! `ChainFilter`: the chain low-pass filter of Eqs. 10 and 17.
 
-use crate::blocks::{check_finite, check_vector, copy_values, derivative_signal};
+use crate::blocks::{check_finite, check_vector, copy_values, derivative_signal, rounded};
 use crate::dims::{self, size};
 use crate::engine::FormError;
 use crate::engine::{
@@ -295,6 +295,24 @@ impl Block for ChainFilter {
         check_vector("initial", &self.initial, &mut p);
         p
     }
+    fn stability(&self, period: f64) -> Vec<ParamProblem> {
+        let lt = self.lambda * period;
+        if lt < 2.0 {
+            return Vec::new();
+        }
+        vec![ParamProblem::new(
+            "lambda",
+            format!(
+                "lambda T = {} * {period} = {} >= 2: the Euler step is unstable (its pole 1 - lambda T = {} is on or outside the unit circle)\n  help: lambda T <= 1 settles without overshoot: `lambda` <= {} (1/s) or a period <= {} s",
+                self.lambda,
+                rounded(lt),
+                rounded(1.0 - lt),
+                rounded(1.0 / period),
+                rounded(1.0 / self.lambda)
+            ),
+        )]
+    }
+
     fn prepare(&mut self, setup: &Setup<'_>) -> Result<(), ParamProblem> {
         let n = self.order;
         self.dt = setup.dt;

@@ -6,3 +6,4 @@ pub(crate) mod kernel;
 pub(crate) mod parameters;
 pub(crate) mod probe;
 pub(crate) mod simulation;
+mod stability;

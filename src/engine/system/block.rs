@@ -164,6 +164,17 @@ pub trait Block: BlockClone + fmt::Debug + Send + Sync {
         Ok(())
     }
 
+    /// What makes the block's discretisation unstable at its own `period`
+    /// (s: the graph's `dt` times the block's rate), each problem naming
+    /// the parameter and the limit (a chain filter's Euler step at
+    /// `lambda T >= 2`). Warned about before a run and by `fpiac check`,
+    /// not refused: the graph is valid, its run diverges. Asked once the
+    /// graph is built. Empty, the default: no such limit.
+    fn stability(&self, period: f64) -> Vec<ParamProblem> {
+        let _ = period;
+        Vec::new()
+    }
+
     /// Restores the initial state (cycle 0). Must not allocate. By default
     /// nothing (a block without state).
     fn reset(&mut self) {}
