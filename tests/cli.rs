@@ -452,3 +452,34 @@ fn check_warns_of_discretisations_unstable_at_their_period() {
         "{warned}"
     );
 }
+
+#[test]
+fn compile_says_to_build_in_fpiacs_own_target_folder() {
+    let out = temp_dir("compile-target");
+    let compile = |target: Option<&str>| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_fpiac"));
+        c.args(["compile", "graphs/demo_pid.ron", "--out"])
+            .arg(&out);
+        match target {
+            Some(t) => c.env("CARGO_TARGET_DIR", t),
+            None => c.env_remove("CARGO_TARGET_DIR"),
+        };
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let line = |target: &str| {
+        format!(
+            "build and run: CARGO_TARGET_DIR={target} cargo run --release --manifest-path {}/Cargo.toml -- ",
+            out.display()
+        )
+    };
+    let said = compile(Some("/elsewhere/target"));
+    assert!(said.contains(&line("/elsewhere/target")), "{said}");
+    let own = std::fs::canonicalize(env!("CARGO_MANIFEST_DIR"))
+        .unwrap()
+        .join("target");
+    let said = compile(None);
+    assert!(said.contains(&line(&own.display().to_string())), "{said}");
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -38,9 +38,25 @@ fn compile(args: &CompileArgs) -> Result<(), CliError> {
         args.out.display()
     );
     println!(
-        "build and run: cargo run --release --manifest-path {}/Cargo.toml -- {}[--duration S] [--dt S] [--set BLOCK.PARAM=VALUE]... [--log none|all] [--out DIR]",
+        "build and run: CARGO_TARGET_DIR={} cargo run --release --manifest-path {}/Cargo.toml -- {}[--duration S] [--dt S] [--set BLOCK.PARAM=VALUE]... [--log none|all] [--out DIR]",
+        shared_target(&options.fpiac).display(),
         args.out.display(),
         if modules.len() > 1 { "GRAPH " } else { "" }
     );
     Ok(())
+}
+
+/// The target folder a compiled project shares with fpiac's own build, so
+/// that fpiac's dependencies (with the same profiles and features, and the
+/// same `Cargo.lock`) are not compiled again for each project: the
+/// `CARGO_TARGET_DIR` of this command's environment when set, else
+/// `target/` of the fpiac crate it depends on.
+fn shared_target(fpiac: &std::path::Path) -> PathBuf {
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(dir) if !dir.is_empty() => PathBuf::from(dir),
+        _ => fpiac
+            .canonicalize()
+            .unwrap_or_else(|_| fpiac.to_path_buf())
+            .join("target"),
+    }
 }
