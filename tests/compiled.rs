@@ -256,7 +256,7 @@ fn a_graph_of_another_structure_is_refused_by_the_compiled_binary() {
     // parameter's value is not (`run_options_work_compiled` sets `desired.a`)
     let e = refused_with("plant.substeps=3");
     assert!(
-        e.contains(": block `plant` (Plant): its structural parameters are fpiac::blocks::PlantStructure { actuated: &[0], integrator: fpiac::blocks::PlantIntegrator::Euler, substeps: 3 }, compiled for fpiac::blocks::PlantStructure { actuated: &[0], integrator: fpiac::blocks::PlantIntegrator::Euler, substeps: 1 }\n"),
+        e.contains(": block `plant` (Plant): plant.substeps: compiled 1, given 3\n"),
         "{e}"
     );
 }

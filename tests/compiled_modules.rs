@@ -133,7 +133,7 @@ fn a_formula_is_compiled_as_rust_and_its_parameters_stay_run_time_values() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("block `law` (Expression): its structural parameters are"),
+        e.contains("block `law` (Expression): law.expr (in Rust): compiled \"|p: &[f64], u: &[f64]| -> f64 { let (&[p_gamma], &[u_y, u_ym]) = (p, u) else { return f64::NAN }; -p_gamma * (u_y - u_ym) * u_ym }\", given \"|p: &[f64], u: &[f64]| -> f64 { let (&[p_gamma], &[u_y, u_ym]) = (p, u) else { return f64::NAN }; -p_gamma * (u_y - u_ym) }\"\n"),
         "{e}"
     );
 }
@@ -257,7 +257,7 @@ fn a_module_refuses_other_structural_parameters() {
         .to_string();
     assert!(
         e.starts_with(&format!(
-            "{}block `plant` (Plant): its structural parameters are fpiac::blocks::PlantStructure {{ actuated: &[0], integrator: fpiac::blocks::PlantIntegrator::Rk4, substeps: 1 }}, compiled for fpiac::blocks::PlantStructure {{ actuated: &[0], integrator: fpiac::blocks::PlantIntegrator::Euler, substeps: 1 }}\n",
+            "{}block `plant` (Plant): plant.integrator: compiled Euler, given Rk4\n",
             lead(fig13::GRAPH)
         )),
         "{e}"
@@ -268,7 +268,7 @@ fn a_module_refuses_other_structural_parameters() {
         .to_string();
     assert!(
         e.starts_with(&format!(
-            "{}block `response` (InverseDynamics): its structural parameters are fpiac::blocks::InverseDynamicsStructure {{ prescribed: &[0, 1], actuated: &[0, 1], free: &[2], ",
+            "{}block `response` (InverseDynamics): response.prescribed: compiled [0, 2], given [0, 1]; response.free (derived from the others): compiled [1], given [2]\n",
             lead(fig05::GRAPH)
         )),
         "{e}"
@@ -300,7 +300,7 @@ fn from_prepared_refuses_another_structure() {
     assert!(matches!(e, fpiac::engine::FormError::Structure { .. }));
     assert_eq!(
         e.to_string(),
-        "the plant's structure is PlantStructure { actuated: [0], integrator: Euler, substeps: 4 }, compiled for PlantStructure { actuated: [0], integrator: Euler, substeps: 1 }: regenerate with `fpiac compile`"
+        "the plant's structure differs (substeps: compiled 1, given 4): regenerate with `fpiac compile`"
     );
 }
 

@@ -50,13 +50,17 @@ pub fn check_layout(expected: &Layout, actual: &Layout, graph: &str) -> Result<(
                 s.as_ref()
                     .map_or_else(|| "none".to_string(), |s| s.value.clone())
             };
-            return differs(format!(
-                "block `{}` ({}): its structural parameters are {}, compiled for {}",
-                a.name,
-                a.type_name,
-                value(&a.structure),
-                value(&e.structure)
-            ));
+            let (given, compiled) = (value(&a.structure), value(&e.structure));
+            return differs(
+                match super::structure_text::differences(&format!("{}.", a.name), &given, &compiled)
+                {
+                    Some(said) => format!("block `{}` ({}): {said}", a.name, a.type_name),
+                    None => format!(
+                        "block `{}` ({}): its structural parameters are {given}, compiled for {compiled}",
+                        a.name, a.type_name
+                    ),
+                },
+            );
         }
     }
     if expected.order != actual.order || expected.stateful != actual.stateful {

@@ -64,6 +64,7 @@ mod layout;
 mod project;
 #[cfg(feature = "cli")]
 mod run;
+pub(crate) mod structure_text;
 
 pub use error::CompileError;
 pub use generate::{Codegen, module_source};

@@ -53,12 +53,14 @@ pub enum FormError {
     },
     /// Structural parameters that differ.
     #[error(
-        "{what} structure is {runtime}, compiled for {compiled}: regenerate with `fpiac compile`"
+        "{what} structure differs ({}): regenerate with `fpiac compile`",
+        crate::codegen::structure_text::form_difference(runtime, compiled)
     )]
     Structure {
         /// Whose (`the plant's`).
         what: &'static str,
-        /// The prepared block's, as Rust writes it.
+        /// The prepared block's, as Rust writes it (a struct literal is
+        /// shown field by field in graph-file syntax).
         runtime: String,
         /// The compiled form's.
         compiled: String,
