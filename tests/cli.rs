@@ -474,3 +474,82 @@ fn the_summary_line_gives_the_graphs_metrics() {
         rms[1]
     );
 }
+
+/// `fpiac check`'s standard error for `args`, after checking it succeeds.
+fn check_warnings(args: &[&str]) -> String {
+    let mut all = vec!["check"];
+    all.extend_from_slice(args);
+    let (code, _, stderr) = fpiac(&all);
+    assert_eq!(code, 0, "{stderr}");
+    stderr
+}
+
+#[test]
+fn check_warns_of_discretisations_unstable_at_their_period() {
+    let fig13 = "graphs/fig13_springs_affine.ron";
+    assert_eq!(check_warnings(&[fig13]), "");
+    assert_eq!(
+        check_warnings(&[fig13, "--dt", "0.3"]),
+        "warning: block `filter` (ChainFilter), parameter `lambda`: lambda T = 1000 * 0.3 = 300 >= 2: the Euler step is unstable (its pole 1 - lambda T = -299 is on or outside the unit circle)\n  help: lambda T <= 1 settles without overshoot: `lambda` <= 3.33333 (1/s) or a period <= 0.001 s\n"
+    );
+    // the limit is lambda T = 2 itself, at the block's own period
+    assert_eq!(check_warnings(&[fig13, "--dt", "0.00199"]), "");
+    assert!(check_warnings(&[fig13, "--dt", "0.002"]).contains("lambda T = 1000 * 0.002 = 2 >= 2"));
+    // poles -0.4 +- 1.96i: forward Euler is stable for T < 2 * 0.4 / 4 = 0.2
+    let pid = ["graphs/demo_pid.ron", "--set", "plant.method=ForwardEuler"];
+    assert_eq!(check_warnings(&[&pid[..], &["--dt", "0.19"]].concat()), "");
+    assert_eq!(
+        check_warnings(&[&pid[..], &["--dt", "0.5"]].concat()),
+        "warning: block `plant` (TransferFunction), parameter `method`: ForwardEuler at the period T = 0.5 s puts the stable pole s = -0.4 + 1.95959i at z = 1 + T s, |z| = 1.26491 >= 1: the discretisation is unstable\n  help: forward Euler needs T < 0.2 s for this system; Zoh, Foh, Tustin and BackwardEuler are stable at every period for a stable system\n"
+    );
+    // the other methods are A-stable
+    assert_eq!(check_warnings(&["graphs/demo_pid.ron", "--dt", "0.5"]), "");
+    let motor = "graphs/control/pid_dc_motor.ron";
+    let warned = check_warnings(&[
+        motor,
+        "--set",
+        "motor_none.method=ForwardEuler",
+        "--dt",
+        "0.25",
+    ]);
+    assert!(
+        warned.starts_with("warning: block `motor_none` (StateSpace), parameter `method`: ForwardEuler at the period T = 0.25 s puts the stable pole s = -9.9975 at z = 1 + T s, |z| = 1.49937 >= 1: the discretisation is unstable\n  help: forward Euler needs T < 0.20005 s"),
+        "{warned}"
+    );
+    assert_eq!(
+        warned.lines().filter(|l| l.starts_with("warning")).count(),
+        1,
+        "{warned}"
+    );
+}
+
+#[test]
+fn compile_says_to_build_in_fpiacs_own_target_folder() {
+    let out = temp_dir("compile-target");
+    let compile = |target: Option<&str>| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_fpiac"));
+        c.args(["compile", "graphs/demo_pid.ron", "--out"])
+            .arg(&out);
+        match target {
+            Some(t) => c.env("CARGO_TARGET_DIR", t),
+            None => c.env_remove("CARGO_TARGET_DIR"),
+        };
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let line = |target: &str| {
+        format!(
+            "build and run: CARGO_TARGET_DIR={target} cargo run --release --manifest-path {}/Cargo.toml -- ",
+            out.display()
+        )
+    };
+    let said = compile(Some("/elsewhere/target"));
+    assert!(said.contains(&line("/elsewhere/target")), "{said}");
+    let own = std::fs::canonicalize(env!("CARGO_MANIFEST_DIR"))
+        .unwrap()
+        .join("target");
+    let said = compile(None);
+    assert!(said.contains(&line(&own.display().to_string())), "{said}");
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -38,10 +38,10 @@ struct GraphArgs {
     #[arg(long = "set", value_name = "BLOCK.PARAM=VALUE")]
     set: Vec<String>,
     /// Override the simulated duration (s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     duration: Option<f64>,
     /// Override the cycle time (s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     dt: Option<f64>,
 }
 
@@ -104,6 +104,9 @@ fn load_with(args: &GraphArgs, sets: &[String]) -> Result<Graph, LoadError> {
 /// `fpiac check`: the graph's schedule.
 fn check(graph: &GraphArgs) -> Result<(), error::CliError> {
     let sim = load(graph)?.build()?;
+    for w in sim.stability_warnings() {
+        errln!("{w}");
+    }
     outln!(
         "{}: ok ({} blocks, {} cycles of {} s)",
         sim.name(),
