@@ -217,24 +217,8 @@ impl PlanarArm {
     /// `M(q) = S^T D S`.
     fn mass_into(&self, q: &[f64], m: &mut DMatrix<f64>) {
         let n = self.dof();
-        // sin and cos of the absolute angles, on the stack (no allocation
-        // in a cycle); beyond STACK_LINKS they are recomputed per entry
-        let mut sc = [(0.0_f64, 0.0_f64); STACK_LINKS];
-        let cached = n <= STACK_LINKS;
-        if cached {
-            let mut phi = 0.0;
-            for (sc, q) in sc.iter_mut().zip(q) {
-                phi += q;
-                *sc = phi.sin_cos();
-            }
-        }
-        let angle = |i: usize| {
-            if cached {
-                sc[i]
-            } else {
-                q[..=i].iter().sum::<f64>().sin_cos()
-            }
-        };
+        let angles = AbsoluteAngles::of(q);
+        let angle = |i: usize| angles.sin_cos(q, i);
         let (l, ms, c) = (&self.lengths, &self.masses, self.own_lever());
         let rod = self.link_mass == LinkMass::Rod;
         let data = m.as_mut_slice();
@@ -326,6 +310,41 @@ impl PlanarArm {
 /// Number of links up to which the mass matrix keeps the links' `sin_cos`
 /// on the stack.
 pub(super) const STACK_LINKS: usize = 256;
+
+/// The sine and cosine of every link's absolute angle `phi_i = q_1 + ... +
+/// q_i`, on the stack (no allocation in a cycle) up to [`STACK_LINKS`]
+/// links; beyond that they are recomputed at each use.
+pub(super) struct AbsoluteAngles {
+    sc: [(f64, f64); STACK_LINKS],
+    cached: bool,
+}
+
+impl AbsoluteAngles {
+    /// The angles of `q`, kept when there are at most [`STACK_LINKS`].
+    #[inline]
+    pub(super) fn of(q: &[f64]) -> Self {
+        let mut sc = [(0.0_f64, 0.0_f64); STACK_LINKS];
+        let cached = q.len() <= STACK_LINKS;
+        if cached {
+            let mut phi = 0.0;
+            for (sc, q) in sc.iter_mut().zip(q) {
+                phi += q;
+                *sc = phi.sin_cos();
+            }
+        }
+        AbsoluteAngles { sc, cached }
+    }
+
+    /// `(sin phi_i, cos phi_i)` of link `i` of `q` (the `q` they were made of).
+    #[inline]
+    pub(super) fn sin_cos(&self, q: &[f64], i: usize) -> (f64, f64) {
+        if self.cached {
+            self.sc[i]
+        } else {
+            q[..=i].iter().sum::<f64>().sin_cos()
+        }
+    }
+}
 
 /// `S^T D S` in place for a column-major `D` (the mass matrix's, symmetric,
 /// or the Coriolis matrix's): entry `(a, b)` becomes

@@ -20,7 +20,7 @@
 //! and column `k` of `Y` is `S^T f^k` (suffix sums): `O(N^2)` in all, as
 //! `C` (one entry each, then the two-dimensional suffix sums of `M`).
 
-use super::planar_arm::{STACK_LINKS, suffix_sums};
+use super::planar_arm::{AbsoluteAngles, STACK_LINKS, suffix_sums};
 use super::{LinkMass, Model, PlanarArm};
 use nalgebra::DMatrix;
 
@@ -79,22 +79,8 @@ impl PlanarArm {
         y: &mut DMatrix<f64>,
     ) {
         let n = self.dof();
-        let mut sc = [(0.0_f64, 0.0_f64); STACK_LINKS];
-        let cached = n <= STACK_LINKS;
-        if cached {
-            let mut phi = 0.0;
-            for (sc, q) in sc.iter_mut().zip(q) {
-                phi += q;
-                *sc = phi.sin_cos();
-            }
-        }
-        let angle = |i: usize| {
-            if cached {
-                sc[i]
-            } else {
-                q[..=i].iter().sum::<f64>().sin_cos()
-            }
-        };
+        let angles = AbsoluteAngles::of(q);
+        let angle = |i: usize| angles.sin_cos(q, i);
         let (l, c, g) = (&self.lengths, self.own_lever(), self.g);
         let rod = self.link_mass == LinkMass::Rod;
         let data = y.as_mut_slice();
