@@ -42,9 +42,17 @@ fn joint(name: &str, parent: &str, child: &str, xyz: [f64; 3], axis: &str) -> St
 /// `q2`, `q3` in the vertical plane from the horizontal (axis `-y`), link
 /// 2 a point mass at its midpoint and link 3 a mass `m3` on its axis at
 /// `d3` from the elbow with moment of inertia `i3` about its centre of mass.
+/// The base is a flat disk (moments `Theta/2, Theta/2, Theta`: a rigid
+/// body's satisfy the triangle inequality); it turns about `z` only, so
+/// only `Theta` enters `M` and `h`.
 fn arm3_urdf(a: &Arm3, d3: f64, i3: f64) -> String {
     let mut s = String::from("<robot name=\"arm3\">\n<link name=\"world\"/>\n");
-    s += &link("base", 1.0, [0.0; 3], [0.0, 0.0, a.theta]);
+    s += &link(
+        "base",
+        1.0,
+        [0.0; 3],
+        [a.theta / 2.0, a.theta / 2.0, a.theta],
+    );
     s += &link("link2", a.m2, [a.l2 / 2.0, 0.0, 0.0], [0.0; 3]);
     s += &link("link3", a.m3, [d3, 0.0, 0.0], [0.0, i3, i3]);
     s += &joint("q1", "world", "base", [0.0; 3], "0 0 1");

@@ -508,6 +508,8 @@ impl Block for Plant {
                     "q0",
                     format!("is outside the model's domain: {e}"),
                 ));
+            } else if let Some(problem) = mass_not_definite(evaluator.as_mut(), &params.q0) {
+                p.push(problem);
             }
         }
         p
@@ -585,3 +587,31 @@ crate::register_block!(
     ],
     ports: "`u` has `actuated.len()` components (no input when `actuated` is empty); `q`, `qd`, `qdd` have the model's dof"
 );
+
+/// A problem when the model's `M(q0)` is not symmetric positive definite
+/// (no Cholesky factor: a body without mass at the end of a chain, or an
+/// impossible inertia), for the block's `q0`; the accelerations would not
+/// exist.
+fn mass_not_definite(
+    evaluator: &mut dyn crate::models::Evaluator,
+    q0: &[f64],
+) -> Option<ParamProblem> {
+    let n = q0.len();
+    let mut m = nalgebra::DMatrix::zeros(n, n);
+    evaluator.mass(q0, &mut m).ok()?;
+    if m.iter().all(|x| x.is_finite()) && nalgebra::Cholesky::new(m.clone()).is_some() {
+        return None;
+    }
+    let smallest = nalgebra::SymmetricEigen::new(m)
+        .eigenvalues
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    Some(ParamProblem::new(
+        "model",
+        format!(
+            "its mass matrix M(q0) at q0 = {q0:?} is not positive definite (smallest eigenvalue {smallest:e}): \
+             the accelerations M(q)^-1 (tau - h) do not exist (a moving body without mass or inertia, or an impossible inertia)"
+        ),
+    ))
+}

@@ -10,13 +10,25 @@ pub fn joint_line(text: &str, name: &str) -> Option<usize> {
 
 /// The 1-based line of the first `<CHILD` tag inside the joint `name`.
 pub fn joint_child_line(text: &str, name: &str, child: &str) -> Option<usize> {
-    let start = tag_start(text, "joint", name)?;
+    child_line(text, "joint", name, child)
+}
+
+/// The 1-based line of the first `<CHILD` tag inside the link `name`
+/// (`<mass`, `<inertia`, `<origin` of its `<inertial>`).
+pub fn link_child_line(text: &str, name: &str, child: &str) -> Option<usize> {
+    child_line(text, "link", name, child)
+}
+
+/// The 1-based line of the first `<CHILD` tag inside the `<ELEMENT>` named
+/// `name`.
+fn child_line(text: &str, element: &str, name: &str, child: &str) -> Option<usize> {
+    let start = tag_start(text, element, name)?;
     let tag_end = text[start..].find('>').map_or(text.len(), |e| start + e);
     if text[..tag_end].ends_with('/') {
         return None; // <joint ... /> has no children
     }
     let end = text[start..]
-        .find("</joint>")
+        .find(&format!("</{element}>"))
         .map_or(text.len(), |e| start + e);
     let open = format!("<{child}");
     let at = text[start..end].find(&open)? + start;

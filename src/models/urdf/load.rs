@@ -84,6 +84,40 @@ pub enum TreeProblem {
         /// The axis as written.
         axis: [f64; 3],
     },
+    /// A number that is not finite (NaN or infinite).
+    #[error("{what} holds {value}, which is not a finite number")]
+    NotFinite {
+        /// The element and attribute.
+        what: String,
+        /// The value.
+        value: f64,
+    },
+    /// A link's mass that is negative or not finite.
+    #[error("link `{link}`: its mass {mass} is not a mass (a finite number >= 0, kg)")]
+    BadMass {
+        /// The link.
+        link: String,
+        /// The mass as written.
+        mass: f64,
+    },
+    /// A link's inertia that no rigid body has.
+    #[error("link `{link}`: {why}")]
+    BadInertia {
+        /// The link.
+        link: String,
+        /// What is wrong with it.
+        why: String,
+    },
+    /// A joint whose lower limit is above its upper one.
+    #[error("joint `{joint}`: its lower limit {lower} is above its upper limit {upper}")]
+    LimitsReversed {
+        /// The joint.
+        joint: String,
+        /// The lower limit.
+        lower: f64,
+        /// The upper limit.
+        upper: f64,
+    },
     /// No root link.
     #[error(
         "every link is the child of a joint: the joints form a closed loop (fpiac needs a tree whose root link is the fixed base)"
@@ -145,6 +179,7 @@ pub fn build(
         problem,
     };
     let at_joint = |name: &str, problem| at(joint_line(text, name), problem);
+    super::physical::check(robot, text, file)?;
     let mut index: HashMap<&str, usize> = HashMap::new();
     for (i, l) in robot.links.iter().enumerate() {
         if index.insert(&l.name, i).is_some() {

@@ -2,6 +2,7 @@
 
 mod lines;
 mod load;
+mod physical;
 
 use super::rigid_body::spatial::Vec3;
 use super::rigid_body::{RigidBodyTree, TreeData, coriolis, crba, regressor, rnea};
