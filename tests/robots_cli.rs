@@ -197,3 +197,25 @@ fn dynamics_prints_g_c_and_the_regressor() {
         "{text}"
     );
 }
+
+/// A state whose values overflow: `fpiac dynamics` exits 3, names the
+/// first quantity that is not finite, and prints no JSON (standard output
+/// stays empty, so what it prints is always valid JSON).
+#[test]
+fn dynamics_refuses_to_print_a_value_that_is_not_finite() {
+    let out = fpiac(&[
+        "dynamics",
+        "tests/robots_cli/models/two_link.ron",
+        "--q",
+        "[0.0, 0.0]",
+        "--qd",
+        "[1e200, 1e200]",
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    assert!(out.stdout.is_empty());
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        "error: tests/robots_cli/models/two_link.ron: h[0] = NaN is not finite at this state \
+         (the model's values overflow); no JSON is printed\n"
+    );
+}

@@ -45,21 +45,63 @@ struct Regressor {
 /// with `"C"` (rows) when the model has a regressor form and, with
 /// `--regressor`, `"Y"` (rows), `"theta"` and `"theta_names"` (every number
 /// in the shortest form that reads back to the same `f64`); exit code 0,
-/// or 2 with the problem on standard error.
+/// 2 with the problem on standard error for bad input, or 3 when a value
+/// at the state is not finite (it names the quantity; nothing is printed on
+/// standard output, so the output is always valid JSON).
 pub fn main(args: DynamicsArgs) -> i32 {
     match evaluate(&args) {
         Ok(json) => {
             outln!("{json}");
             0
         }
-        Err(problem) => {
+        Err(Failure::Input(problem)) => {
             errln!("{problem}");
             EXIT_INPUT
+        }
+        Err(Failure::NotFinite(message)) => {
+            errln!("error: {}: {message}", args.model.display());
+            fpiac::run::EXIT_FAULT
         }
     }
 }
 
-fn evaluate(args: &DynamicsArgs) -> Result<String, Box<Problem>> {
+/// Why `fpiac dynamics` prints no JSON.
+enum Failure {
+    /// Bad input (exit 2).
+    Input(Box<Problem>),
+    /// A value at the state that is not finite, named (exit 3).
+    NotFinite(String),
+}
+
+impl From<Box<Problem>> for Failure {
+    fn from(p: Box<Problem>) -> Self {
+        Failure::Input(p)
+    }
+}
+
+impl From<Problem> for Failure {
+    fn from(p: Problem) -> Self {
+        Failure::Input(Box::new(p))
+    }
+}
+
+/// The first entry of `values` (the quantity `name`, a matrix of `rows`
+/// rows stored column-major when `rows > 0`, else a vector) that is not
+/// finite, as `name[i][j] = value` or `name[i] = value`.
+fn not_finite(name: &str, values: &[f64], rows: usize) -> Option<String> {
+    let k = values.iter().position(|x| !x.is_finite())?;
+    let at = if rows > 0 {
+        format!("{name}[{}][{}]", k % rows, k / rows)
+    } else {
+        format!("{name}[{k}]")
+    };
+    Some(format!(
+        "{at} = {} is not finite at this state (the model's values overflow); no JSON is printed",
+        values[k]
+    ))
+}
+
+fn evaluate(args: &DynamicsArgs) -> Result<String, Failure> {
     let file = args.model.display().to_string();
     let model = load_model(&args.model, &file)?;
     let problems = model.check_parameters();
@@ -68,11 +110,11 @@ fn evaluate(args: &DynamicsArgs) -> Result<String, Box<Problem>> {
             .iter()
             .map(|p| format!("parameter `{}`: {}", p.param, p.message))
             .collect();
-        return fail(Problem::new(
+        return Err(fail(Problem::new(
             ProblemKind::Parameter,
             &file,
             format!("model {}", all.join("; ")),
-        ));
+        )));
     }
     let n = model.dof();
     let names = model.coordinates();
@@ -80,7 +122,7 @@ fn evaluate(args: &DynamicsArgs) -> Result<String, Box<Problem>> {
     let qd = vector("--qd", &args.qd, n, &names, &file)?;
     let theta = model.regressor_parameters();
     if args.regressor && theta.is_none() {
-        return fail(Problem::new(
+        return Err(fail(Problem::new(
             ProblemKind::Override,
             "--regressor",
             format!(
@@ -88,7 +130,7 @@ fn evaluate(args: &DynamicsArgs) -> Result<String, Box<Problem>> {
                  equations linearly",
                 model.typetag_name()
             ),
-        ));
+        )));
     }
     let v = match &args.v {
         Some(text) => vector("--v", text, n, &names, &file)?,
@@ -127,18 +169,27 @@ fn evaluate(args: &DynamicsArgs) -> Result<String, Box<Problem>> {
             regressor = Some(Regressor { y, theta, names });
         }
     }
-    let values = m.iter().chain(&h).chain(&g).chain(c.iter().flatten());
-    let reg = regressor.iter().flat_map(|r| r.y.iter().chain(&r.theta));
-    if values.chain(reg).any(|x| !x.is_finite()) {
-        return fail(outside(DomainError::new(
-            "the model's values there are not finite",
-        )));
+    let n_rows = |x: &DMatrix<f64>| x.nrows();
+    let mut quantities: Vec<(&str, &[f64], usize)> =
+        vec![("M", m.as_slice(), n_rows(&m)), ("h", &h, 0), ("g", &g, 0)];
+    if let Some(c) = &c {
+        quantities.push(("C", c.as_slice(), n_rows(c)));
+    }
+    if let Some(r) = &regressor {
+        quantities.push(("Y", r.y.as_slice(), n_rows(&r.y)));
+        quantities.push(("theta", &r.theta, 0));
+    }
+    if let Some(message) = quantities
+        .iter()
+        .find_map(|(name, v, rows)| not_finite(name, v, *rows))
+    {
+        return Err(Failure::NotFinite(message));
     }
     Ok(to_json(&names, &m, &h, &g, c.as_ref(), regressor.as_ref()))
 }
 
-fn fail<T>(p: Problem) -> Result<T, Box<Problem>> {
-    Err(Box::new(p))
+fn fail(p: Problem) -> Failure {
+    Failure::Input(Box::new(p))
 }
 
 /// The model of a RON file, with URDF paths relative to its folder.
@@ -180,7 +231,7 @@ fn vector(
         .with_help("write it like \"[0.0, 0.5, -1.2]\", one value per coordinate")
     })?;
     if v.len() != n {
-        return fail(Problem::new(
+        return Err(Box::new(Problem::new(
             ProblemKind::Override,
             option,
             format!(
@@ -188,14 +239,14 @@ fn vector(
                 v.len(),
                 names.join(", ")
             ),
-        ));
+        )));
     }
     if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-        return fail(Problem::new(
+        return Err(Box::new(Problem::new(
             ProblemKind::Override,
             option,
             format!("value {i} ({}) is {} but must be finite", names[i], v[i]),
-        ));
+        )));
     }
     Ok(v)
 }
