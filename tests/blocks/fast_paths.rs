@@ -155,12 +155,26 @@ fn a_constant_mass_matrix_gives_the_values_and_faults_of_the_general_path() {
     // keep the general path, and fault in the cycle as it does
     for d in [[1.5, 2.0], [1.0, 0.0], [1.0, 1e-300], [f64::NAN, 1.0]] {
         let model = |declared| Box::new(ConstantMass { d, declared });
+        // a plant whose M(q0) is not positive definite is refused when it
+        // is built (the same refusal on both paths); one that is (even
+        // with a pivot too small for the elimination) faults in the cycle
+        // as the general path does
         let plant = |declared| {
             let p = Plant::new(model(declared), vec![0], vec![1.0, 2.5], vec![0.0, 0.3]);
-            let mut p = Probe::new(p, &[Signal::new(1, Kind::Force)], DT).unwrap();
-            (0..3).map(|_| p.step(&[&[4.0]])).collect::<Vec<_>>()
+            Probe::new(p, &[Signal::new(1, Kind::Force)], DT)
+                .map(|mut p| (0..3).map(|_| p.step(&[&[4.0]])).collect::<Vec<_>>())
+                .map_err(|e| format!("{e:?}"))
         };
-        assert_eq!(plant(true), plant(false), "plant, M = diag({d:?})");
+        let (declared, general) = (plant(true), plant(false));
+        assert_eq!(declared, general, "plant, M = diag({d:?})");
+        let definite = d.iter().all(|m| *m > 0.0);
+        match &declared {
+            Ok(_) => assert!(definite, "M = diag({d:?}) built"),
+            Err(e) => assert!(
+                !definite && e.contains("is not positive definite"),
+                "M = diag({d:?}): {e}"
+            ),
+        }
         if d.iter().any(|m| m.is_nan()) {
             // the decoupled rows give the NaN only to `u`, the elimination
             // (0 * NaN in its back substitution) to `qdd_free` too: either
