@@ -81,18 +81,6 @@ pub fn list() {
     }
 }
 
-/// The kinds an input of any kind is tried with, to tell an output's own
-/// kind from one that follows the inputs.
-const PROBE_KINDS: [Kind; 7] = [
-    Kind::Position,
-    Kind::Velocity,
-    Kind::Acceleration,
-    Kind::Jerk,
-    Kind::Force,
-    Kind::Angle,
-    Kind::Scalar,
-];
-
 /// Every output of the block with its type as a graph will see it
 /// (`force[2]`; `force[n]` when the dimension follows the inputs; `(as
 /// inputs)` when the kind does) and whether it is feedthrough. The inputs
@@ -104,7 +92,9 @@ fn output_types(b: &dyn Block) -> Vec<(String, String, bool)> {
     let ports = b.outputs(&unknown).unwrap_or_default();
     // the outputs for every probe kind and dimension that the block accepts
     let mut tried: Vec<Vec<Option<Signal>>> = Vec::new();
-    for kind in PROBE_KINDS {
+    // every kind an input of any kind is tried with, to tell an output's
+    // own kind from one that follows the inputs
+    for kind in Kind::ALL {
         for dim in [1, 3] {
             let inputs: Vec<Option<Signal>> = b
                 .inputs()

@@ -54,12 +54,6 @@ pub(crate) fn check_joint_list(
     }
 }
 
-/// `v` as one value per joint of `n` (its one value repeated, or the list).
-/// Allocates: for `prepare`.
-pub(crate) fn per_joint(v: &[f64], n: usize) -> Vec<f64> {
-    crate::blocks::per_component(v, n)
-}
-
 /// A fault naming the first input that is not finite, when one is not
 /// (`names` in the order of `inputs`).
 #[inline]

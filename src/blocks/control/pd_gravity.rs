@@ -1,8 +1,9 @@
 //! `PdGravity`: joint-space PD control with gravity compensation.
 
 use super::joint_space::{
-    check_finite_inputs, check_joint_list, check_output, joint_inputs, not_prepared, per_joint,
+    check_finite_inputs, check_joint_list, check_output, joint_inputs, not_prepared,
 };
+use crate::blocks::per_component;
 use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
@@ -106,8 +107,8 @@ impl Block for PdGravity {
         self.scratch = Some(Scratch {
             evaluator: self.model.evaluator(),
             zero: vec![0.0; n],
-            kp: per_joint(&self.kp, n),
-            kd: per_joint(&self.kd, n),
+            kp: per_component(&self.kp, n),
+            kd: per_component(&self.kd, n),
             g: vec![0.0; n],
         });
         Ok(())

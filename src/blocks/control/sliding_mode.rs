@@ -1,8 +1,9 @@
 //! `SlidingMode`: sliding-mode control with a boundary layer.
 
 use super::joint_space::{
-    check_finite_inputs, check_joint_list, check_output, joint_inputs, not_prepared, per_joint,
+    check_finite_inputs, check_joint_list, check_output, joint_inputs, not_prepared,
 };
+use crate::blocks::per_component;
 use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
@@ -120,9 +121,9 @@ impl Block for SlidingMode {
         let n = self.model.dof();
         self.scratch = Some(Scratch {
             evaluator: self.model.evaluator(),
-            lambda: per_joint(&self.lambda, n),
-            k: per_joint(&self.k, n),
-            phi: per_joint(&self.phi, n),
+            lambda: per_component(&self.lambda, n),
+            k: per_component(&self.k, n),
+            phi: per_component(&self.phi, n),
             m: DMatrix::zeros(n, n),
             h: vec![0.0; n],
             a: vec![0.0; n],

@@ -1,7 +1,7 @@
 //! `SlotineLi`: the adaptive robot controller of Slotine and Li.
 
 use super::joint_space::{
-    check_finite_inputs, check_joint_list, check_output, joint_inputs, not_prepared, per_joint,
+    check_finite_inputs, check_joint_list, check_output, joint_inputs, not_prepared,
 };
 use crate::blocks::{check_components, check_limits, infinity, minus_infinity, per_component};
 use crate::engine::{
@@ -275,8 +275,8 @@ impl Block for SlotineLi {
         let np = initial.len();
         self.scratch = Some(Scratch {
             evaluator: self.model.evaluator(),
-            lambda: per_joint(&self.lambda, n),
-            kd: per_joint(&self.kd, n),
+            lambda: per_component(&self.lambda, n),
+            kd: per_component(&self.kd, n),
             gamma: per_component(&self.gamma, np),
             lower: per_component(&self.lower, np),
             upper: per_component(&self.upper, np),
