@@ -197,6 +197,41 @@ fn errors_point_at_their_character() {
     }
 }
 
+/// Formulas nested deeper than the limit (parentheses, unary minus, `^`,
+/// calls, a long chain of one operator) are refused with their own message,
+/// however deep: ten thousand levels used to overflow the stack (found by
+/// the `expression` fuzz target). The limit itself is allowed.
+#[test]
+fn formulas_nested_too_deep_are_refused_not_overflowed() {
+    use fpiac::blocks::expression::parse::MAX_DEPTH;
+    let deep = |n: usize| {
+        [
+            format!("{}x{}", "(".repeat(n), ")".repeat(n)),
+            format!("{}x", "-".repeat(n)),
+            format!("{}x", "x^".repeat(n)),
+            format!("{}x{}", "sin(".repeat(n), ")".repeat(n)),
+            vec!["x"; n + 1].join(" + "),
+            vec!["x"; n + 1].join(" * "),
+        ]
+    };
+    for expr in deep(10_000).iter().chain(&deep(MAX_DEPTH + 1)) {
+        let (message, _) = problem(expr);
+        let says = format!("the formula nests more than {MAX_DEPTH} levels deep");
+        assert!(message.contains(&says), "{}...: {message}", &expr[..20]);
+    }
+    // at the limit: a tree of height MAX_DEPTH, or MAX_DEPTH parentheses
+    let at_limit = [
+        format!("{}x{}", "(".repeat(MAX_DEPTH), ")".repeat(MAX_DEPTH)),
+        vec!["x"; MAX_DEPTH].join(" + "),
+        format!("{}x", "-".repeat(MAX_DEPTH - 1)),
+    ];
+    for expr in &at_limit {
+        let b = Expression::new(&["x", "y"], &[], expr);
+        let mut p = Probe::new(b, &[scalar(), scalar()], DT).unwrap();
+        assert!(p.output(&[&[1.0], &[0.0]]).unwrap()[0][0].is_finite());
+    }
+}
+
 #[test]
 fn bad_names_and_values_are_refused() {
     let refuse = |b: Expression, param: &str, says: &str| match Probe::new(b, &[scalar()], DT) {

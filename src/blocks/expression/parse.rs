@@ -18,6 +18,12 @@
 //! `^` binds tighter than unary minus (`-x^2 = -(x^2)`, `2^-1 = 0.5`, as in
 //! most mathematical languages and Simulink's Fcn block) and groups to the
 //! right (`a^b^c = a^(b^c)`).
+//!
+//! A formula nests at most [`MAX_DEPTH`] levels: its tree is at most that
+//! high, and parentheses, calls, unary minus and `^` at most that deep
+//! (the parser, the evaluator's compiler and the code generator recurse on
+//! the tree, so a formula of ten thousand parentheses or of ten thousand
+//! terms would otherwise overflow the stack).
 
 use super::functions::Func;
 use std::fmt;
@@ -284,11 +290,21 @@ fn tokens(text: &str) -> Result<Vec<(Tok<'_>, usize)>, ExprError> {
     Ok(out)
 }
 
+/// How deep a formula may nest: the height of its tree (an operator above
+/// its operands, a function above its arguments) and the nesting of its
+/// parentheses, calls, unary minus and `^`.
+pub const MAX_DEPTH: usize = 200;
+
 struct Parser<'t, 's> {
     toks: Vec<(Tok<'t>, usize)>,
     pos: usize,
     scope: &'s Scope<'s>,
+    /// The parentheses, calls, unary minus and `^` open where the parser is.
+    depth: usize,
 }
+
+/// A subtree and its height.
+type Parsed = Result<(Ast, usize), ExprError>;
 
 /// Parses `text` with the names of `scope`.
 pub fn parse(text: &str, scope: &Scope<'_>) -> Result<Ast, ExprError> {
@@ -297,6 +313,7 @@ pub fn parse(text: &str, scope: &Scope<'_>) -> Result<Ast, ExprError> {
         toks,
         pos: 0,
         scope,
+        depth: 0,
     };
     if p.peek() == &Tok::End {
         return Err(ExprError {
@@ -304,7 +321,7 @@ pub fn parse(text: &str, scope: &Scope<'_>) -> Result<Ast, ExprError> {
             message: "the formula is empty".into(),
         });
     }
-    let ast = p.sum()?;
+    let (ast, _) = p.sum()?;
     match p.peek() {
         Tok::End => Ok(ast),
         Tok::Close => Err(p.error("a `)` that closes no `(`".into())),
@@ -348,50 +365,86 @@ impl<'t> Parser<'t, '_> {
         }
     }
 
-    fn sum(&mut self) -> Result<Ast, ExprError> {
-        let mut a = self.product()?;
+    /// The error of a formula nested deeper than [`MAX_DEPTH`], at the
+    /// current token.
+    fn too_deep(&self) -> ExprError {
+        self.error(format!(
+            "the formula nests more than {MAX_DEPTH} levels deep (operators, parentheses and \
+             calls); split it into several Expression blocks"
+        ))
+    }
+
+    /// A node of height `h`, refused above [`MAX_DEPTH`].
+    fn node(&self, ast: Ast, h: usize) -> Parsed {
+        if h > MAX_DEPTH {
+            return Err(self.too_deep());
+        }
+        Ok((ast, h))
+    }
+
+    /// `inner` one level deeper (a parenthesis, a call's arguments, the
+    /// operand of unary minus or the exponent), refused below [`MAX_DEPTH`].
+    fn nested<T>(
+        &mut self,
+        inner: impl FnOnce(&mut Self) -> Result<T, ExprError>,
+    ) -> Result<T, ExprError> {
+        if self.depth >= MAX_DEPTH {
+            return Err(self.too_deep());
+        }
+        self.depth += 1;
+        let out = inner(self);
+        self.depth -= 1;
+        out
+    }
+
+    fn sum(&mut self) -> Parsed {
+        let (mut a, mut h) = self.product()?;
         while let Some(op) = self.binary_op(&[('+', BinOp::Add), ('-', BinOp::Sub)]) {
             self.next();
-            let b = self.product()?;
-            a = Ast::Binary(op, Box::new(a), Box::new(b));
+            let (b, hb) = self.product()?;
+            (a, h) = self.node(Ast::Binary(op, Box::new(a), Box::new(b)), h.max(hb) + 1)?;
         }
-        Ok(a)
+        Ok((a, h))
     }
 
-    fn product(&mut self) -> Result<Ast, ExprError> {
-        let mut a = self.unary()?;
+    fn product(&mut self) -> Parsed {
+        let (mut a, mut h) = self.unary()?;
         while let Some(op) = self.binary_op(&[('*', BinOp::Mul), ('/', BinOp::Div)]) {
             self.next();
-            let b = self.unary()?;
-            a = Ast::Binary(op, Box::new(a), Box::new(b));
+            let (b, hb) = self.unary()?;
+            (a, h) = self.node(Ast::Binary(op, Box::new(a), Box::new(b)), h.max(hb) + 1)?;
         }
-        Ok(a)
+        Ok((a, h))
     }
 
-    fn unary(&mut self) -> Result<Ast, ExprError> {
+    fn unary(&mut self) -> Parsed {
         if self.peek() == &Tok::Op('-') {
             self.next();
-            return Ok(Ast::Neg(Box::new(self.unary()?)));
+            let (a, h) = self.nested(Self::unary)?;
+            return self.node(Ast::Neg(Box::new(a)), h + 1);
         }
         self.power()
     }
 
-    fn power(&mut self) -> Result<Ast, ExprError> {
-        let a = self.atom()?;
+    fn power(&mut self) -> Parsed {
+        let (a, ha) = self.atom()?;
         if self.peek() == &Tok::Op('^') {
             self.next();
-            let b = self.unary()?;
-            return Ok(Ast::Binary(BinOp::Pow, Box::new(a), Box::new(b)));
+            let (b, hb) = self.nested(Self::unary)?;
+            return self.node(
+                Ast::Binary(BinOp::Pow, Box::new(a), Box::new(b)),
+                ha.max(hb) + 1,
+            );
         }
-        Ok(a)
+        Ok((a, ha))
     }
 
-    fn atom(&mut self) -> Result<Ast, ExprError> {
+    fn atom(&mut self) -> Parsed {
         let (t, at) = self.next();
         match t {
-            Tok::Number(x) => Ok(Ast::Number(x)),
+            Tok::Number(x) => Ok((Ast::Number(x), 1)),
             Tok::Open => {
-                let a = self.sum()?;
+                let a = self.nested(Self::sum)?;
                 if self.peek() != &Tok::Close {
                     let t = self.peek().to_string();
                     return Err(self.error(format!(
@@ -405,7 +458,7 @@ impl<'t> Parser<'t, '_> {
             Tok::Name(name) if self.peek() == &Tok::Open => self.call(name, at),
             Tok::Name(name) => {
                 if let Some(n) = self.scope.name(name) {
-                    return Ok(Ast::Name(n));
+                    return Ok((Ast::Name(n), 1));
                 }
                 let message = if Func::named(name).is_some() {
                     format!("`{name}` is a function: call it as {name}(...)")
@@ -435,7 +488,7 @@ impl<'t> Parser<'t, '_> {
     }
 
     /// `name(...)` with `(` next.
-    fn call(&mut self, name: &str, at: usize) -> Result<Ast, ExprError> {
+    fn call(&mut self, name: &str, at: usize) -> Parsed {
         let Some(f) = Func::named(name) else {
             let what = match self.scope.name(name) {
                 Some(Name::Input(_)) => format!("`{name}` is an input, not a function"),
@@ -454,11 +507,17 @@ impl<'t> Parser<'t, '_> {
             return Err(ExprError { at, message: what });
         };
         let open = self.next().1;
-        let mut args = vec![self.sum()?];
-        while self.peek() == &Tok::Comma {
-            self.next();
-            args.push(self.sum()?);
-        }
+        let (args, h) = self.nested(|p| {
+            let (first, mut h) = p.sum()?;
+            let mut args = vec![first];
+            while p.peek() == &Tok::Comma {
+                p.next();
+                let (a, ha) = p.sum()?;
+                args.push(a);
+                h = h.max(ha);
+            }
+            Ok((args, h))
+        })?;
         if self.peek() != &Tok::Close {
             let t = self.peek().to_string();
             return Err(self.error(format!(
@@ -477,6 +536,6 @@ impl<'t> Parser<'t, '_> {
                 ),
             });
         }
-        Ok(Ast::Call(f, args))
+        self.node(Ast::Call(f, args), h + 1)
     }
 }
