@@ -2,6 +2,7 @@
 
 mod lines;
 mod load;
+mod nesting;
 mod physical;
 
 use super::rigid_body::spatial::Vec3;
@@ -109,6 +110,20 @@ pub enum UrdfError {
         /// The parser's error.
         source: urdf_rs::UrdfError,
     },
+    /// The file's elements nest deeper than a URDF's do
+    /// ([`MAX_NESTING`](nesting::MAX_NESTING) levels); the XML parser is
+    /// not asked to read it.
+    #[error(
+        "the URDF file `{file}` nests its elements more than {limit} levels deep at line {line}: a URDF nests a few (robot, link, visual, geometry, mesh)"
+    )]
+    Nesting {
+        /// The file.
+        file: String,
+        /// The line of the first element too deep.
+        line: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// The robot is no tree fpiac models.
     #[error("{0}")]
     Tree(#[from] TreeError),
@@ -168,6 +183,13 @@ impl Urdf {
             file: file.clone(),
             source,
         })?;
+        if let Some(at) = nesting::too_deep(&text, nesting::MAX_NESTING) {
+            return Err(UrdfError::Nesting {
+                file: file.clone(),
+                line: text[..at].matches('\n').count() + 1,
+                limit: nesting::MAX_NESTING,
+            });
+        }
         let robot = urdf_rs::read_from_string(&text).map_err(|source| UrdfError::Parse {
             file: file.clone(),
             source,
