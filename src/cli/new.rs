@@ -108,7 +108,7 @@ fn new(args: &NewArgs) -> Result<(), CliError> {
     };
     std::fs::create_dir_all(folder)
         .map_err(|e| CliError::io("create the output folder", folder, e))?;
-    std::fs::write(out, text).map_err(|e| CliError::write(out, e))?;
+    fpiac::engine::write_atomically(out, text.as_bytes()).map_err(|e| CliError::write(out, e))?;
     println!(
         "wrote {} ({} template); run it: fpiac run {} --plots",
         out.display(),

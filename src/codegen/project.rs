@@ -149,7 +149,10 @@ pub fn write_project(
     std::fs::create_dir_all(&src).map_err(|e| io("create the output folder", &src, e))?;
     let name = options.name.clone().unwrap_or_else(|| package_name(dir));
     let manifest = cargo_toml(&name, &fpiac);
-    let write = |p: PathBuf, text: &str| std::fs::write(&p, text).map_err(|e| io("write", &p, e));
+    // each file through a temporary file and a rename: never a torn one
+    let write = |p: PathBuf, text: &str| {
+        crate::engine::write_atomically(&p, text.as_bytes()).map_err(|e| io("write", &p, e))
+    };
     write(dir.join("Cargo.toml"), &manifest)?;
     let lock = fpiac.join("Cargo.lock");
     if lock.exists() {

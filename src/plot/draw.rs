@@ -259,8 +259,19 @@ pub fn write_panel(
                 })?;
             }
             Format::Svg => {
-                let root = SVGBackend::new(&path, size).into_drawing_area();
-                draw(&root, spec, log, subtitle)?;
+                // drawn into memory, then written through a temporary file
+                // and a rename, as the PNG: never a torn file under its name
+                let mut text = String::new();
+                {
+                    let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+                    draw(&root, spec, log, subtitle)?;
+                }
+                crate::engine::write_atomically(&path, text.as_bytes()).map_err(|source| {
+                    PlotError::Write {
+                        path: path.clone(),
+                        source,
+                    }
+                })?;
             }
         }
         written.push(path);

@@ -72,13 +72,14 @@ pub struct Journal {
 
 impl Journal {
     /// Starts a new journal at `path` (replacing any) for the sweep `key`
-    /// with the columns `header`.
+    /// with the columns `header`. Its first two lines are written through a
+    /// temporary file and a rename, so a kill at any moment leaves either no
+    /// journal or one that `--resume` reads (never an empty or torn header).
     pub fn create(path: &Path, key: &str, header: &[String]) -> std::io::Result<Journal> {
-        let mut file = File::create(path)?;
         let mut text = format!("{MAGIC}{key}\n");
         push_record(header, &mut text);
-        file.write_all(text.as_bytes())?;
-        file.sync_all()?;
+        crate::engine::write_atomically(path, text.as_bytes())?;
+        let file = OpenOptions::new().append(true).open(path)?;
         Ok(Journal {
             file,
             path: path.to_path_buf(),

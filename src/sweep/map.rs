@@ -425,8 +425,14 @@ pub fn render_map(
                 crate::engine::write_atomically(&path, &bytes).map_err(|e| err(e.to_string()))?;
             }
             Format::Svg => {
-                let root = SVGBackend::new(&path, spec.size).into_drawing_area();
-                draw(&root, &d, spec, &scale).map_err(|e| err(e.to_string()))?;
+                // in memory first, then a temporary file and a rename
+                let mut text = String::new();
+                {
+                    let root = SVGBackend::with_string(&mut text, spec.size).into_drawing_area();
+                    draw(&root, &d, spec, &scale).map_err(|e| err(e.to_string()))?;
+                }
+                crate::engine::write_atomically(&path, text.as_bytes())
+                    .map_err(|e| err(e.to_string()))?;
             }
         }
         written.push(path);
