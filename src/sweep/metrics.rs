@@ -2,6 +2,7 @@
 //! signals are the tracking error, the control force and the rotation angle,
 //! and the numbers a sweep computes from them ([`Metrics`]).
 
+use super::squares::Squares;
 use crate::engine::SignalLog;
 use crate::plot::matching_columns;
 use serde::{Deserialize, Serialize};
@@ -187,11 +188,11 @@ impl MetricSignals {
         };
         let e = settled(&errors);
         let max_abs = |v: &[f64]| v.iter().map(|x| x.abs()).reduce(f64::max);
-        let rms_error =
-            (!e.is_empty()).then(|| (e.iter().map(|x| x * x).sum::<f64>() / e.len() as f64).sqrt());
+        let mut squares = Squares::default();
+        e.iter().for_each(|&x| squares.add(x));
         let all_forces: Vec<f64> = forces.iter().flatten().copied().collect();
         Metrics {
-            rms_error,
+            rms_error: squares.rms(),
             max_error: max_abs(&e),
             max_force: max_abs(&all_forces),
             max_force_settled: max_abs(&settled(&forces)),

@@ -12,6 +12,7 @@ mod precheck;
 mod row;
 mod run;
 mod scale;
+mod squares;
 mod table;
 mod tap;
 mod ticks;
@@ -30,6 +31,7 @@ pub use precheck::{
 pub use row::{Outcome, Status, SweepRow};
 pub use run::{Ended, SweepOptions, header, metric_signals, run, run_points, shard_len};
 pub use scale::{ColourScale, LogScaleError, ScaleKind, number};
+pub use squares::Squares;
 pub use table::{SweepTable, TableError, complete_prefix, push_record};
 pub use tap::{MetricsTap, TapHandle, Tapped, summary_metrics};
 pub use ticks::axis_ticks;

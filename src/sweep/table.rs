@@ -1,6 +1,7 @@
 //! [`SweepTable`]: the rows of `sweep.csv` as text, its CSV form (RFC 4180
 //! quoting) and the merge of shard outputs.
 
+use super::metrics::METRIC_NAMES;
 use std::collections::BTreeMap;
 
 /// Why a text is not a `sweep.csv`, or tables do not merge. Each message
@@ -37,6 +38,22 @@ pub enum TableError {
         line: usize,
         /// The index as written.
         index: String,
+    },
+    /// A metric or a time that is not a finite number (`NaN`, `inf`, a
+    /// word): `sweep.csv` leaves a field empty when there is nothing to
+    /// measure, and never holds such a token.
+    #[error(
+        "{file}:{line}: column `{column}`: `{value}` is not a finite number (a sweep writes a number or nothing)"
+    )]
+    NotFinite {
+        /// The file.
+        file: String,
+        /// The row's line.
+        line: usize,
+        /// The column's name.
+        column: String,
+        /// The field as written.
+        value: String,
     },
     /// Tables of other columns than the first one merged.
     #[error("{file}: its columns differ from those of {first} (not shards of the same sweep)")]
@@ -158,6 +175,14 @@ impl SweepTable {
         if header.first().map(String::as_str) != Some("index") {
             return Err(TableError::NotASweep(file.to_string()));
         }
+        // the columns of numbers that a run computes (not the axes: those
+        // are the values as given, RON text)
+        let numeric: Vec<usize> = header
+            .iter()
+            .enumerate()
+            .filter(|(_, h)| h.as_str() == "time" || METRIC_NAMES.contains(&h.as_str()))
+            .map(|(c, _)| c)
+            .collect();
         let mut rows = Vec::new();
         for (n, r) in it.enumerate() {
             if r.len() != header.len() {
@@ -173,6 +198,18 @@ impl SweepTable {
                     file: file.to_string(),
                     line: n + 2,
                     index: r[0].clone(),
+                });
+            }
+            if let Some(c) = numeric
+                .iter()
+                .copied()
+                .find(|&c| !r[c].is_empty() && !r[c].parse::<f64>().is_ok_and(f64::is_finite))
+            {
+                return Err(TableError::NotFinite {
+                    file: file.to_string(),
+                    line: n + 2,
+                    column: header[c].clone(),
+                    value: r[c].clone(),
                 });
             }
             rows.push(r);

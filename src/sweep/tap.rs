@@ -4,18 +4,15 @@
 //! ([`MetricSignals::compute`](super::MetricSignals::compute)) without
 //! keeping the log in memory.
 
-use super::{MetricSignals, metrics_of};
+use super::{MetricSignals, Squares, metrics_of};
 use crate::engine::{Graph, Recorder, SignalLog};
 use std::sync::{Arc, Mutex, PoisonError};
 
 /// What a [`MetricsTap`] has measured so far.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Tapped {
-    /// The sum of the squared tracking errors over their columns, for
-    /// `t >= settle`.
-    pub sum_squares: f64,
-    /// The number of values summed.
-    pub count: usize,
+    /// The squared tracking errors over their columns, for `t >= settle`.
+    pub squares: Squares,
     /// The largest absolute tracking error for `t >= settle`.
     pub max_error: f64,
     /// The largest absolute control force over the whole run.
@@ -29,7 +26,7 @@ pub struct Tapped {
 impl Tapped {
     /// The RMS of the tracking error, if any value was measured.
     pub fn rms_error(&self) -> Option<f64> {
-        (self.count > 0).then(|| (self.sum_squares / self.count as f64).sqrt())
+        self.squares.rms()
     }
 }
 
@@ -144,8 +141,7 @@ impl Recorder for MetricsTap {
         if t >= self.settle - 1e-9 {
             for &i in &self.error_at {
                 let e = signals[i];
-                m.sum_squares += e * e;
-                m.count += 1;
+                m.squares.add(e);
                 m.max_error = m.max_error.max(e.abs());
             }
         }

@@ -180,8 +180,15 @@ pub(crate) fn csv_row(s: &mut String, values: impl Iterator<Item = f64>) {
 }
 
 /// Shortest text that reads back to the same `f64`; plain notation for
-/// moderate magnitudes, exponent notation otherwise.
+/// moderate magnitudes, exponent notation otherwise. A value that is not
+/// finite writes nothing (an empty CSV field, as for a value that is
+/// absent), never a `NaN` or `inf` token: the engine never records one (a
+/// run stops at its first non-finite output, before recording that cycle),
+/// so only a [`Recorder`] fed by hand can meet one.
 pub fn write_number(s: &mut String, v: f64) {
+    if !v.is_finite() {
+        return;
+    }
     let a = v.abs();
     if v == 0.0 || (1e-4..1e15).contains(&a) {
         let _ = write!(s, "{v}");
@@ -211,4 +218,24 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_value_that_is_not_finite_is_an_empty_field_never_a_token() {
+        let mut s = String::new();
+        for v in [1.5, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e-20] {
+            write_number(&mut s, v);
+            s.push(',');
+        }
+        assert_eq!(s, "1.5,,,,1e-20,");
+        // a log fed by hand (the engine never records such a value)
+        let mut log = SignalLog::with_capacity(vec!["a".into(), "b".into()], 2);
+        log.push_row(0.0, &[f64::NAN, 2.0], &[(0, 2)]);
+        log.push_row(0.001, &[3.0, f64::INFINITY], &[(0, 2)]);
+        assert_eq!(log.to_csv(), "t,a,b\n0,,2\n0.001,3,\n");
+    }
 }
