@@ -553,3 +553,32 @@ fn compile_says_to_build_in_fpiacs_own_target_folder() {
     assert!(said.contains(&line(&own.display().to_string())), "{said}");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn figures_only_regenerates_the_folders_named_and_refuses_an_unknown_one() {
+    let (code, _, stderr) = fpiac(&["figures", "--only", "fig13_a7,fig99"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.starts_with(
+            "error: --only: no figure folder `fig99`; the folders are: fig01, fig03, "
+        ),
+        "{stderr}"
+    );
+    assert!(stderr.contains(", map_fig05_lambda_sigma"), "{stderr}");
+    let out = temp_dir("figures_only");
+    let (code, stdout, stderr) = fpiac(&[
+        "figures",
+        "--only",
+        "control/pid_dc_motor",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.starts_with("2 panels in "), "{stdout}");
+    let dirs: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(dirs, ["control"]);
+    std::fs::remove_dir_all(&out).unwrap();
+}

@@ -17,6 +17,25 @@ pub struct FiguresArgs {
     /// Output folder.
     #[arg(long, default_value = "docs/figures")]
     out: PathBuf,
+    /// Only these folders of the output (`fig13_a7`, `control/mrac_mit`,
+    /// `map_fig13_a_lambda_a`, ...), separated by commas; default: all.
+    #[arg(long, value_delimiter = ',')]
+    only: Vec<String>,
+}
+
+/// The two stability maps' folders.
+const MAPS: [&str; 2] = ["map_fig13_a_lambda_a", "map_fig05_lambda_sigma"];
+
+/// Refuses a folder of `--only` that `fpiac figures` does not write.
+fn check_only(only: &[String]) -> Result<(), CliError> {
+    let known: Vec<&str> = VARIANTS.iter().map(|v| v.dir).chain(MAPS).collect();
+    match only.iter().find(|o| !known.contains(&o.as_str())) {
+        Some(o) => Err(CliError::Input(format!(
+            "--only: no figure folder `{o}`; the folders are: {}",
+            known.join(", ")
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// A configuration and the panels drawn from it.
@@ -254,8 +273,12 @@ fn panels(out: &std::path::Path, v: &Variant) -> Result<usize, CliError> {
 
 /// `fpiac figures`; returns the exit code.
 pub fn main(args: FiguresArgs) -> i32 {
+    if let Err(e) = check_only(&args.only) {
+        return finish(Err(e));
+    }
+    let wanted = |dir: &str| args.only.is_empty() || args.only.iter().any(|o| o == dir);
     let mut total = 0;
-    for v in VARIANTS {
+    for v in VARIANTS.iter().filter(|v| wanted(v.dir)) {
         match panels(&args.out, v) {
             Ok(n) => total += n,
             Err(e) => return finish(Err(e)),
@@ -276,7 +299,7 @@ pub fn main(args: FiguresArgs) -> i32 {
             &fig13[..],
             "desired.a",
             "deformation.lambda_a",
-            "map_fig13_a_lambda_a",
+            MAPS[0],
             "Fig. 13, q2 after 3 s",
             Some("m"),
         ),
@@ -291,12 +314,15 @@ pub fn main(args: FiguresArgs) -> i32 {
             &fig05[..],
             "Lambda",
             "noise.sigma",
-            "map_fig05_lambda_sigma",
+            MAPS[1],
             "Fig. 5, qd1 and q3 after 3 s",
             None,
         ),
     ];
     for (graph, grid, x, y, dir, title, unit) in maps {
+        if !wanted(dir) {
+            continue;
+        }
         let code = run_job(&Job {
             graph,
             grid,
