@@ -7,7 +7,9 @@
 //! manifest is closed, a journal has its key and header); after the last
 //! one a rerun (`--resume` for a sweep that left a journal) writes the
 //! same bytes as an uninterrupted run. Manifests are compared without
-//! their start time, wall time and command line.
+//! their start time, wall time and command line. A last test checks for
+//! certain what a kill catches only by chance: that no output is rewritten
+//! under its final name (each is replaced by a rename).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -469,4 +471,142 @@ fn figures_killed_at_any_moment_leave_whole_files() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
     std::fs::remove_dir_all(&reference).unwrap();
+}
+
+/// Replaces the contents of every file under `dir` by a sentinel, in place
+/// (the same inode), and keeps a second name for each in `keep`: a writer
+/// that writes under the final name truncates that inode, and the second
+/// name then shows it; one that writes a temporary file and renames it
+/// leaves the sentinel intact.
+fn plant_sentinels(dir: &Path, keep: &Path) -> Vec<(PathBuf, PathBuf)> {
+    std::fs::create_dir_all(keep).unwrap();
+    final_files(dir)
+        .into_iter()
+        .enumerate()
+        .map(|(i, rel)| {
+            std::fs::write(dir.join(&rel), b"sentinel").unwrap();
+            let k = keep.join(i.to_string());
+            std::fs::hard_link(dir.join(&rel), &k).unwrap();
+            (rel, k)
+        })
+        .collect()
+}
+
+fn assert_replaced_not_rewritten(what: &str, mut command: Command, dir: &Path) {
+    let keep = dir.with_extension("keep");
+    let planted = plant_sentinels(dir, &keep);
+    assert!(!planted.is_empty(), "{what}: nothing written");
+    let o = command.output().unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{what}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for (rel, k) in &planted {
+        let kept = std::fs::read(k).unwrap();
+        assert!(
+            kept == b"sentinel",
+            "{what}: `{}` was written in place",
+            rel.display()
+        );
+        let now = std::fs::read(dir.join(rel)).unwrap();
+        assert!(
+            now != b"sentinel",
+            "{what}: `{}` was not written again",
+            rel.display()
+        );
+    }
+    std::fs::remove_dir_all(&keep).unwrap();
+}
+
+/// Every output is replaced by a rename, never rewritten under its name:
+/// what each kill above could only catch by chance, checked for certain.
+#[test]
+fn no_output_is_rewritten_in_place() {
+    let root = temp_dir("in-place");
+    let graph = "graphs/fig13_springs_affine.ron";
+    let cases: Vec<(&str, Vec<String>, PathBuf)> = vec![
+        (
+            "run (streamed)",
+            vec!["run", graph, "--duration", "1", "--overwrite"],
+            root.join("run"),
+        ),
+        (
+            "run --plots",
+            vec!["run", graph, "--duration", "1", "--plots", "--overwrite"],
+            root.join("plots"),
+        ),
+        (
+            "sweep --map",
+            vec![
+                "sweep",
+                graph,
+                "--grid",
+                "desired.a=1:7:4",
+                "--grid",
+                "deformation.lambda_a=0.1:1:3",
+                "--duration",
+                "1",
+                "--map",
+                "desired.a,deformation.lambda_a",
+                "--overwrite",
+            ],
+            root.join("sweep"),
+        ),
+        (
+            "figures",
+            vec![
+                "figures",
+                "--only",
+                "control/pid_dc_motor,map_fig13_a_lambda_a",
+            ],
+            root.join("figures"),
+        ),
+        ("compile", vec!["compile", graph], root.join("compiled")),
+    ]
+    .into_iter()
+    .map(|(w, a, d)| (w, a.into_iter().map(String::from).collect(), d))
+    .collect();
+    for (what, args, dir) in &cases {
+        let command = || {
+            let mut c = fpiac();
+            c.args(args).arg("--out").arg(dir);
+            c
+        };
+        let o = command().output().unwrap();
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{what}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert_replaced_not_rewritten(what, command(), dir);
+    }
+    // the merge of the sweep's table into another folder, with its map
+    let merged = root.join("merged");
+    std::fs::create_dir_all(&merged).unwrap();
+    let merge = || {
+        let mut c = fpiac();
+        c.args(["sweep", "merge"])
+            .arg(root.join("sweep/sweep.csv"))
+            .arg("--out")
+            .arg(merged.join("sweep.csv"))
+            .args(["--map", "desired.a,deformation.lambda_a"]);
+        c
+    };
+    assert_eq!(merge().output().unwrap().status.code(), Some(0));
+    assert_replaced_not_rewritten("sweep merge", merge(), &merged);
+    // `fpiac new --force` over its earlier graph
+    let new = root.join("new");
+    std::fs::create_dir_all(&new).unwrap();
+    let template = || {
+        let mut c = fpiac();
+        c.args(["new", "pid", "--force", "--out"])
+            .arg(new.join("pid.ron"));
+        c
+    };
+    assert_eq!(template().output().unwrap().status.code(), Some(0));
+    assert_replaced_not_rewritten("new --force", template(), &new);
+    std::fs::remove_dir_all(&root).unwrap();
 }
