@@ -10,30 +10,73 @@ use ron::error::{Error as RonError, SpannedError};
 /// ron through serde's own `unknown_variant` and `missing_field`, so they
 /// arrive as the same variants).
 pub fn syntax_problem(source: &Source, err: &SpannedError) -> Problem {
-    syntax_problem_of(source, err, err.code.clone())
+    let code = match &err.code {
+        RonError::MissingStructField { field, outer } => Code::MissingField {
+            field,
+            outer: outer.as_deref(),
+        },
+        RonError::NoSuchStructField {
+            expected,
+            found,
+            outer,
+        } => Code::NoField {
+            expected,
+            found,
+            outer: outer.as_deref(),
+        },
+        RonError::NoSuchEnumVariant {
+            expected, found, ..
+        } => Code::NoVariant { expected, found },
+        code => Code::Other(code),
+    };
+    syntax_problem_of(source, err, code)
+}
+
+/// The error of [`syntax_problem`], with the names ron's variants carry
+/// borrowed: from the variants themselves, or read back from the text of
+/// an error that reached ron as a message.
+enum Code<'a> {
+    /// [`RonError::MissingStructField`].
+    MissingField {
+        field: &'a str,
+        outer: Option<&'a str>,
+    },
+    /// [`RonError::NoSuchStructField`].
+    NoField {
+        expected: &'a [&'a str],
+        found: &'a str,
+        outer: Option<&'a str>,
+    },
+    /// [`RonError::NoSuchEnumVariant`].
+    NoVariant {
+        expected: &'a [&'a str],
+        found: &'a str,
+    },
+    /// Any other.
+    Other(&'a RonError),
 }
 
 /// [`syntax_problem`] for the error `code` at `err`'s position.
-fn syntax_problem_of(source: &Source, err: &SpannedError, code: RonError) -> Problem {
+fn syntax_problem_of(source: &Source, err: &SpannedError, code: Code<'_>) -> Problem {
     let (line, column) = token_start(source, err.span.start.line, err.span.start.col);
     let block = source.block_before(line);
     let within = block
         .as_ref()
         .map(|(name, ty)| format!("block `{name}` ({ty}): "))
         .unwrap_or_default();
-    let top_level = |outer: &Option<String>| outer.as_deref() == Some("GraphFile");
-    let (message, help) = match &code {
-        RonError::MissingStructField { field, outer } if top_level(outer) => (
+    let top_level = |outer: Option<&str>| outer == Some("GraphFile");
+    let (message, help) = match code {
+        Code::MissingField { field, outer } if top_level(outer) => (
             format!("missing `{field}`"),
             Some(format!("add `{field}: ...` at the top level of the graph")),
         ),
-        RonError::MissingStructField { field, .. } => {
+        Code::MissingField { field, .. } => {
             // a parameter of the block itself, or of a value inside it (a
             // model: `fpiac models` lists those)
             let of_block = block.as_ref().is_some_and(|(_, ty)| {
                 crate::engine::system::block::registered_blocks()
                     .iter()
-                    .any(|b| b.name == ty.as_str() && b.params.iter().any(|p| p.name == *field))
+                    .any(|b| b.name == ty.as_str() && b.params.iter().any(|p| p.name == field))
             });
             let listing = if of_block {
                 "see `fpiac blocks` for the block's parameters and an example"
@@ -45,7 +88,7 @@ fn syntax_problem_of(source: &Source, err: &SpannedError, code: RonError) -> Pro
                 Some(format!("add `{field}: ...` ({listing})")),
             )
         }
-        RonError::NoSuchStructField {
+        Code::NoField {
             expected,
             found,
             outer,
@@ -68,9 +111,7 @@ fn syntax_problem_of(source: &Source, err: &SpannedError, code: RonError) -> Pro
                 did_you_mean(found, expected),
             )
         }
-        RonError::NoSuchEnumVariant {
-            expected, found, ..
-        } => {
+        Code::NoVariant { expected, found } => {
             let blocks: Vec<&str> = registered_block_names();
             // typetag lists every block type linked in, registered for
             // `fpiac blocks` or not: all the registered ones are there
@@ -110,37 +151,27 @@ fn syntax_problem_of(source: &Source, err: &SpannedError, code: RonError) -> Pro
         // ron's errors raised inside a block (behind typetag) come back
         // through erased-serde as text, ron's `Display` of the same
         // variants: read the names back from it
-        RonError::Message(text) => {
+        Code::Other(RonError::Message(text)) => {
             if let Some(field) = missing_field(text) {
-                return syntax_problem_of(
-                    source,
-                    err,
-                    RonError::MissingStructField {
-                        field: leak(field),
-                        outer: None,
-                    },
-                );
+                let code = Code::MissingField {
+                    field: &field,
+                    outer: None,
+                };
+                return syntax_problem_of(source, err, code);
             }
             for (what, variant) in [("field", true), ("enum variant", false)] {
                 if let Some((found, expected)) = named_and_expected(text, what) {
-                    let expected: &'static [&'static str] = Box::leak(
-                        expected
-                            .into_iter()
-                            .map(leak)
-                            .collect::<Vec<_>>()
-                            .into_boxed_slice(),
-                    );
+                    let expected: Vec<&str> = expected.iter().map(String::as_str).collect();
                     let code = if variant {
-                        RonError::NoSuchStructField {
-                            expected,
-                            found,
+                        Code::NoField {
+                            expected: &expected,
+                            found: &found,
                             outer: None,
                         }
                     } else {
-                        RonError::NoSuchEnumVariant {
-                            expected,
-                            found,
-                            outer: None,
+                        Code::NoVariant {
+                            expected: &expected,
+                            found: &found,
                         }
                     };
                     return syntax_problem_of(source, err, code);
@@ -155,17 +186,11 @@ fn syntax_problem_of(source: &Source, err: &SpannedError, code: RonError) -> Pro
             (format!("{within}{param}{text}"), hint_from_text(text))
         }
         // a syntax error sits between blocks as often as inside one
-        code => (format!("syntax error: {code}"), hint(code)),
+        Code::Other(code) => (format!("syntax error: {code}"), hint(code)),
     };
     let mut p = source.at(ProblemKind::Syntax, line, column, message);
     p.help = help;
     p
-}
-
-/// A name read back from an error's text, for the error variants' static
-/// names (a load error happens once per run; the few bytes stay).
-fn leak(s: String) -> &'static str {
-    Box::leak(s.into_boxed_str())
 }
 
 /// From "Unexpected <what> named `X`, expected one of `a`, `b`" (ron's
