@@ -127,3 +127,31 @@ mod properties {
         }
     }
 }
+
+/// Types reach the end of a chain of generic blocks listed against the flow
+/// of its signals (each block before the one feeding it): one block learns
+/// its type per sweep of the inference, which asks again only the blocks
+/// whose inputs changed.
+#[test]
+fn types_are_inferred_along_a_chain_listed_against_its_flow() {
+    let n = 300;
+    let mut blocks = String::new();
+    let mut wires = String::new();
+    for i in (1..=n).rev() {
+        blocks.push_str(&format!("\"g{i}\": {{\"Gain\": (k: 0.5)}},\n"));
+        let from = if i == 1 { "q" } else { "y" };
+        wires.push_str(&format!("(\"g{}.{from}\", \"g{i}.u\"),\n", i - 1));
+    }
+    let text = format!(
+        "(name: \"rev\", dt: 0.001, duration: 0.003, blocks: {{\n{blocks}\
+         \"g0\": {{\"Sine\": (amplitude: [1.0, 2.0], omega: [1.0, 3.0])}},\n}}, \
+         wires: [\n{wires}], log: [\"g{n}.y\"])"
+    );
+    let mut sim = Graph::from_ron(&text, "rev.ron").unwrap().build().unwrap();
+    assert_eq!(
+        sim.recorder().columns(),
+        [format!("g{n}.y[0]"), format!("g{n}.y[1]")]
+    );
+    assert_eq!(sim.schedule().first().copied(), Some("g0"));
+    sim.run().unwrap();
+}

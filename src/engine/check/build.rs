@@ -12,6 +12,7 @@ use crate::engine::system::block::PortProblem;
 use crate::engine::system::graph::Graph;
 use crate::engine::system::signal::Kind;
 use crate::engine::text::error::{LoadError, Problem, ProblemKind, closest};
+use std::collections::{BTreeSet, HashSet};
 
 pub(crate) fn build(graph: &Graph) -> Result<Simulation, LoadError> {
     let flat = Flat::new(graph);
@@ -177,10 +178,11 @@ fn check_top_level(c: &mut Checker<'_>) {
                     .with_help("add blocks as `blocks: {\"name\": {\"Type\": (...)}}`"),
             );
         }
-        for (i, b) in lg.blocks.iter().enumerate() {
+        let mut seen = HashSet::with_capacity(lg.blocks.len());
+        for b in &lg.blocks {
             // looked up only for a problem
             let line = || lg.source.block_line(&b.name);
-            if lg.blocks[..i].iter().any(|o| o.name == b.name) {
+            if !seen.insert(b.name.as_str()) {
                 c.problems.push(level.at_line(
                     ProblemKind::Settings,
                     line(),
@@ -352,13 +354,10 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
     // after the wires: a misspelt port of a subsystem's wire is the cause
     let unfed = std::mem::take(&mut c.flat.unfed);
     c.problems.extend(unfed);
+    let excused: HashSet<(usize, String)> = c.flat.excused.iter().cloned().collect();
     for b in 0..c.ins.len() {
         for p in 0..c.ins[b].len() {
-            let excused = c
-                .flat
-                .excused
-                .iter()
-                .any(|(eb, ep)| *eb == b && *ep == c.ins[b][p].name);
+            let excused = !excused.is_empty() && excused.contains(&(b, c.ins[b][p].name.clone()));
             if c.feeds[b][p].is_none() && !c.fed_by_broken[b][p] && !excused {
                 let port = format!("{}.{}", c.name(b), c.ins[b][p].name);
                 let local = format!("{}.{}", c.flat.blocks[b].local, c.ins[b][p].name);
@@ -380,24 +379,40 @@ fn resolve_wires(c: &mut Checker<'_>) -> bool {
 }
 
 /// Propagates port types through the graph until nothing changes.
+///
+/// Sweeps the blocks in order, as often as a type changes, but asks only
+/// the blocks whose inputs changed since they were last asked (a block's
+/// output types depend on its input types alone, so asking the others would
+/// change nothing): the same types as full sweeps, found in time linear in
+/// the number of blocks (times log n) even when the blocks are listed
+/// against the flow of the signals.
 fn infer_types(c: &mut Checker<'_>) {
-    loop {
-        let mut changed = false;
-        for b in 0..c.ins.len() {
-            if c.broken[b] {
-                continue;
-            }
-            let it = c.input_types(b);
-            if let Ok(outs) = c.flat.blocks[b].block.outputs(&it)
-                && outs != c.outs[b]
-                && outs.len() == c.outs[b].len()
-            {
-                c.outs[b] = outs;
-                changed = true;
-            }
+    let n = c.ins.len();
+    // the blocks each block feeds
+    let mut fed: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (b, fs) in c.feeds.iter().enumerate() {
+        for f in fs.iter().flatten() {
+            fed[f.block].push(b);
         }
-        if !changed {
-            break;
+    }
+    let mut dirty: BTreeSet<usize> = (0..n).filter(|&b| !c.broken[b]).collect();
+    let mut next = 0;
+    // the next block to ask in this sweep, else the first of the next sweep
+    while let Some(b) = dirty
+        .range(next..)
+        .next()
+        .or_else(|| dirty.iter().next())
+        .copied()
+    {
+        dirty.remove(&b);
+        next = b + 1;
+        let it = c.input_types(b);
+        if let Ok(outs) = c.flat.blocks[b].block.outputs(&it)
+            && outs != c.outs[b]
+            && outs.len() == c.outs[b].len()
+        {
+            c.outs[b] = outs;
+            dirty.extend(fed[b].iter().filter(|&&t| !c.broken[t]));
         }
     }
 }
@@ -533,7 +548,8 @@ fn resolve_log(c: &mut Checker<'_>) -> LogSpec {
     let mut problems = Vec::new();
     for entry in list {
         let s = entry.written;
-        let line = src.log_line(s);
+        // looked up only for a problem
+        let line = || src.log_line(s);
         let e = match &entry.end {
             Ok(e) => e,
             Err(fail) => {
@@ -542,7 +558,7 @@ fn resolve_log(c: &mut Checker<'_>) -> LogSpec {
                     Some(name) => format!("log: unknown block `{name}` in `{s}`"),
                     None => format!("log: {}", fail.message),
                 };
-                let mut p = src.at_line(ProblemKind::Section, line, text);
+                let mut p = src.at_line(ProblemKind::Section, line(), text);
                 p.help = fail.help.clone();
                 problems.push(p);
                 continue;
@@ -556,7 +572,7 @@ fn resolve_log(c: &mut Checker<'_>) -> LogSpec {
             let outs = Checker::port_list(c.outs[b].iter().map(|p| p.name.clone()));
             problems.push(src.at_line(
                 ProblemKind::Section,
-                line,
+                line(),
                 format!(
                     "log: {} has no output `{}`; its outputs are: {outs}",
                     c.label(b),
@@ -570,7 +586,7 @@ fn resolve_log(c: &mut Checker<'_>) -> LogSpec {
         {
             problems.push(src.at_line(
                 ProblemKind::Section,
-                line,
+                line(),
                 format!(
                     "log: `{s}` selects beyond the {} of the signal",
                     crate::engine::text::error::count(sig.dim, "component")

@@ -11,6 +11,7 @@ use crate::engine::system::endpoint::{self, Endpoint, EndpointError};
 use crate::engine::system::graph::{Graph, Node, Rate, Wire};
 use crate::engine::text::error::{Problem, ProblemKind, closest};
 use crate::engine::text::source::Source;
+use std::collections::{HashMap, HashSet};
 
 /// One level of the hierarchy: the top graph or one subsystem instance.
 pub(crate) struct Level<'g> {
@@ -22,6 +23,9 @@ pub(crate) struct Level<'g> {
     pub included_from: Vec<String>,
     /// Per entry of `graph.blocks`: its flat block, or its level.
     members: Vec<Member>,
+    /// The entry of `graph.blocks` with each name (the first, if a name is
+    /// repeated): names are looked up in constant time, not by a scan.
+    index: HashMap<&'g str, usize>,
     /// The graph's endpoints, each parsed once.
     ends: Ends<'g>,
 }
@@ -87,7 +91,7 @@ impl Level<'_> {
     }
 
     fn member(&self, name: &str) -> Option<Member> {
-        let i = self.graph.blocks.iter().position(|b| b.name == name)?;
+        let i = *self.index.get(name)?;
         Some(self.members[i])
     }
 
@@ -215,17 +219,26 @@ impl<'g> Flat<'g> {
     /// Adds `graph` as a level and its blocks, recursively.
     fn add_level(&mut self, graph: &'g Graph, prefix: String, chain: Vec<String>, rate: usize) {
         let lv = self.levels.len();
+        let mut index = HashMap::with_capacity(graph.blocks.len());
+        for (i, nb) in graph.blocks.iter().enumerate() {
+            index.entry(nb.name.as_str()).or_insert(i);
+        }
         self.levels.push(Level {
             graph,
             prefix: prefix.clone(),
             included_from: chain.clone(),
             members: Vec::new(),
+            index,
             ends: Ends::of(graph),
         });
-        let rates = self.rates(lv);
+        // the first valid rate of each block
+        let mut rates: HashMap<&str, usize> = HashMap::new();
+        for (n, every) in self.rates(lv) {
+            rates.entry(n).or_insert(every);
+        }
         let mut members = Vec::with_capacity(graph.blocks.len());
         for nb in &graph.blocks {
-            let own = rates.iter().find(|(n, _)| *n == nb.name).map_or(1, |r| r.1);
+            let own = rates.get(nb.name.as_str()).copied().unwrap_or(1);
             let rate = match rate.checked_mul(own) {
                 Some(r) => r,
                 None => {
@@ -274,7 +287,7 @@ impl<'g> Flat<'g> {
         let graph = self.levels[lv].graph;
         let mut ok = Vec::new();
         for Rate { block: name, every } in &graph.rates {
-            let known = graph.blocks.iter().any(|b| b.name == *name);
+            let known = self.levels[lv].index.contains_key(name.as_str());
             let problem = if !known {
                 let help = closest(name, graph.blocks.iter().map(|b| b.name.as_str()))
                     .map(|c| format!("did you mean `{c}`?"));
@@ -571,21 +584,23 @@ impl<'g> Flat<'g> {
         // interface inputs the including graph does not feed
         for lv in 0..self.levels.len() {
             let level = &self.levels[lv];
+            // the inputs `(block, port)` fed at this level: by a wire, or by
+            // the level's own interface (then it is checked one level up)
+            let mut fed_here: HashSet<(&str, &str)> = HashSet::new();
+            if level.members.iter().any(|m| matches!(m, Member::Level(_))) {
+                let by_wire = level.ends.wires.iter().map(|(_, to)| to);
+                let by_interface = level.ends.inputs.iter().flatten().filter(|_| lv > 0);
+                for e in by_wire.chain(by_interface).flatten() {
+                    fed_here.insert((e.block, e.port));
+                }
+            }
             for (i, nb) in level.graph.blocks.iter().enumerate() {
                 let Member::Level(inner) = level.members[i] else {
                     continue;
                 };
                 let sub = &self.levels[inner];
                 for ((port, _), targets) in sub.graph.inputs.iter().zip(&sub.ends.inputs) {
-                    let feeds = |e: &Parsed<'_>| {
-                        e.as_ref()
-                            .is_ok_and(|e| e.block == nb.name && e.port == port)
-                    };
-                    // by a wire, or by the level's own interface (then it is
-                    // checked one level up)
-                    let fed = level.ends.wires.iter().any(|(_, to)| feeds(to))
-                        || (lv > 0 && level.ends.inputs.iter().flatten().any(feeds));
-                    if fed {
+                    if fed_here.contains(&(nb.name.as_str(), port.as_str())) {
                         continue;
                     }
                     let line = level.src().block_line(&nb.name);

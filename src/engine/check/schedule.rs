@@ -16,7 +16,7 @@ use petgraph::algo::tarjan_scc;
 use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::EdgeRef;
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, VecDeque};
+use std::collections::{BinaryHeap, HashMap, VecDeque};
 
 /// An edge of the dependency graph: the wire, and the input it feeds
 /// (block, port).
@@ -59,12 +59,18 @@ pub(crate) fn algebraic_loops(
     }
     sccs.sort();
     let wire = |e: Edge| (e.1, e.2);
+    // the component of each node on a loop, for membership in constant time
+    let mut component: HashMap<NodeIndex, usize> = HashMap::new();
+    for (k, scc) in sccs.iter().enumerate() {
+        component.extend(scc.iter().map(|&n| (n, k)));
+    }
     sccs.into_iter()
-        .map(|scc| {
+        .enumerate()
+        .map(|(k, scc)| {
             let start = scc[0];
             // breadth-first search inside the component for the shortest
             // way back to `start`
-            let mut prev: Vec<Option<(NodeIndex, Edge)>> = vec![None; g.node_count()];
+            let mut prev: HashMap<NodeIndex, (NodeIndex, Edge)> = HashMap::new();
             let mut queue = VecDeque::from([start]);
             let mut back = None;
             'search: while let Some(n) = queue.pop_front() {
@@ -72,15 +78,15 @@ pub(crate) fn algebraic_loops(
                 edges.sort_by_key(|e| (e.target(), *e.weight()));
                 for e in edges {
                     let t = e.target();
-                    if !scc.contains(&t) {
+                    if component.get(&t) != Some(&k) {
                         continue;
                     }
                     if t == start {
                         back = Some((n, *e.weight()));
                         break 'search;
                     }
-                    if prev[t.index()].is_none() && t != start {
-                        prev[t.index()] = Some((n, *e.weight()));
+                    if t != start && !prev.contains_key(&t) {
+                        prev.insert(t, (n, *e.weight()));
                         queue.push_back(t);
                     }
                 }
@@ -89,7 +95,7 @@ pub(crate) fn algebraic_loops(
             if let Some((mut n, w)) = back {
                 walk.push(wire(w));
                 while n != start {
-                    let Some((p, w)) = prev[n.index()] else { break };
+                    let Some(&(p, w)) = prev.get(&n) else { break };
                     walk.push(wire(w));
                     n = p;
                 }

@@ -12,6 +12,7 @@ use crate::engine::text::spans::Spans;
 use ron::value::RawValue;
 use serde::Deserialize;
 use serde::de::{self, DeserializeSeed, IntoDeserializer, MapAccess, Visitor};
+use std::collections::HashSet;
 use std::fmt;
 use std::marker::PhantomData;
 use std::path::{Path, PathBuf};
@@ -380,8 +381,10 @@ impl<'de, V: Deserialize<'de> + Named> Deserialize<'de> for OrderedMap<V> {
             }
             fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
                 let mut out: Vec<(String, V)> = Vec::new();
+                // the names seen, for a duplicate in constant time
+                let mut seen: HashSet<String> = HashSet::new();
                 while let Some(name) = map.next_key::<String>()? {
-                    if out.iter().any(|(n, _)| *n == name) {
+                    if !seen.insert(name.clone()) {
                         let what = V::WHAT;
                         return Err(de::Error::custom(format!(
                             "duplicate {what} name `{name}`: every {what} needs its own name"

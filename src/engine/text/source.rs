@@ -14,6 +14,9 @@ pub struct Source {
     pub text: Option<String>,
     /// Where the parts of `text` are, parsed once (clones share it).
     spans: OnceLock<Arc<Spans>>,
+    /// The byte offset where each line of `text` starts, found once: a
+    /// line is found by a binary search, not by counting from the start.
+    lines: OnceLock<Arc<Vec<usize>>>,
 }
 
 impl PartialEq for Source {
@@ -31,6 +34,7 @@ impl Source {
             file: file.into(),
             text,
             spans: OnceLock::new(),
+            lines: OnceLock::new(),
         }
     }
 
@@ -68,9 +72,26 @@ impl Source {
     /// The text of line `line` (1-based).
     pub fn line_text(&self, line: usize) -> Option<String> {
         let text = self.text.as_deref()?;
-        text.lines()
-            .nth(line.checked_sub(1)?)
-            .map(|l| l.trim_end().to_string())
+        let starts = self.line_starts();
+        let i = line.checked_sub(1)?;
+        let start = *starts.get(i)?;
+        // past the last line (`str::lines` yields no empty last line)
+        if start >= text.len() {
+            return None;
+        }
+        let end = starts.get(i + 1).map_or(text.len(), |&e| e - 1);
+        Some(text[start..end].trim_end().to_string())
+    }
+
+    /// The byte offset where each line starts (0 first).
+    fn line_starts(&self) -> Arc<Vec<usize>> {
+        self.lines
+            .get_or_init(|| {
+                let text = self.text.as_deref().unwrap_or("");
+                let ends = text.match_indices('\n').map(|(i, _)| i + 1);
+                Arc::new(std::iter::once(0).chain(ends).collect())
+            })
+            .clone()
     }
 
     /// Where the parts of the file are, as the RON parser read them (empty
@@ -85,17 +106,18 @@ impl Source {
     pub fn line_at(&self, offset: Option<usize>) -> Option<usize> {
         let text = self.text.as_deref()?;
         let offset = offset?.min(text.len());
-        Some(text[..offset].matches('\n').count() + 1)
+        // the lines starting at or before `offset`: one more than the
+        // newlines before it
+        Some(self.line_starts().partition_point(|&s| s <= offset))
     }
 
     /// The byte offset of `line:column` (both 1-based) in the text.
     fn offset_of(&self, line: usize, column: usize) -> Option<usize> {
         let text = self.text.as_deref()?;
-        let start: usize = text
-            .split_inclusive('\n')
-            .take(line.saturating_sub(1))
-            .map(str::len)
-            .sum();
+        let start = self
+            .line_starts()
+            .get(line.saturating_sub(1))
+            .map_or(text.len(), |&s| s);
         Some(start + column.saturating_sub(1))
     }
 
@@ -242,5 +264,44 @@ impl Source {
             .children(log)
             .find(|&e| s.part(e).string.as_ref().is_some_and(|x| x.0 == signal))?;
         self.line_at(s.part(entry).at)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Source;
+
+    /// The line table gives what counting from the start gives: the line
+    /// of every offset, the text of every line (none past the last), the
+    /// offset of every line's start.
+    #[test]
+    fn lines_found_by_the_table_are_those_counted_from_the_start() {
+        for text in ["", "a", "a\n", "a\nb", "\n\n", "ab\r\ncd\r\n", "é\nxy\n\nz"] {
+            let s = Source::new("f", Some(text.to_string()));
+            for offset in 0..=text.len() + 2 {
+                let end = offset.min(text.len());
+                if text.is_char_boundary(end) {
+                    let counted = text[..end].matches('\n').count() + 1;
+                    assert_eq!(s.line_at(Some(offset)), Some(counted), "{text:?} {offset}");
+                }
+            }
+            for line in 0..text.len() + 3 {
+                let counted = line
+                    .checked_sub(1)
+                    .and_then(|i| text.lines().nth(i))
+                    .map(|l| l.trim_end().to_string());
+                assert_eq!(s.line_text(line), counted, "{text:?} line {line}");
+                let start: usize = text
+                    .split_inclusive('\n')
+                    .take(line.saturating_sub(1))
+                    .map(str::len)
+                    .sum();
+                assert_eq!(
+                    s.offset_of(line, 3),
+                    Some(start + 2),
+                    "{text:?} line {line}"
+                );
+            }
+        }
     }
 }

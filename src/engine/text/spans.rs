@@ -16,6 +16,7 @@
 use ron::value::RawValue;
 use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
 use std::cell::RefCell;
+use std::collections::HashMap;
 use std::fmt;
 
 /// One part of a RON text: the root, an entry of a map or a struct, or an
@@ -38,6 +39,11 @@ pub struct Part {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Spans {
     parts: Vec<Part>,
+    /// The children of each part, in text order.
+    kids: Vec<Vec<usize>>,
+    /// The first child of a part with a key, by part and key: a block of a
+    /// graph of 10^5 blocks is found without a scan.
+    keyed: HashMap<(usize, String), usize>,
 }
 
 impl Spans {
@@ -56,9 +62,18 @@ impl Spans {
             me: 0,
         };
         let _ = crate::engine::text::ron::ron_options().from_str_seed(text, walk);
-        Spans {
-            parts: parts.into_inner(),
+        let parts = parts.into_inner();
+        let mut kids = vec![Vec::new(); parts.len()];
+        let mut keyed = HashMap::new();
+        for (c, part) in parts.iter().enumerate() {
+            if let Some(p) = part.parent {
+                kids[p].push(c);
+                if let Some(k) = &part.key {
+                    keyed.entry((p, k.clone())).or_insert(c);
+                }
+            }
         }
+        Spans { parts, kids, keyed }
     }
 
     /// How many parts there are (the root included).
@@ -78,13 +93,12 @@ impl Spans {
 
     /// The children of part `i`, in text order.
     pub fn children(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
-        (i + 1..self.parts.len()).filter(move |&c| self.parts[c].parent == Some(i))
+        self.kids.get(i).into_iter().flatten().copied()
     }
 
-    /// The child of part `i` whose key is `key`.
+    /// The child of part `i` whose key is `key` (the first, in text order).
     pub fn child(&self, i: usize, key: &str) -> Option<usize> {
-        self.children(i)
-            .find(|&c| self.parts[c].key.as_deref() == Some(key))
+        self.keyed.get(&(i, key.to_string())).copied()
     }
 
     /// The part at the dotted `path` of keys below part `i`, stepping
@@ -122,17 +136,13 @@ impl Spans {
 
     /// The parts below part `i` (all depths), in text order.
     pub fn descendants(&self, i: usize) -> Vec<usize> {
-        let mut inside = vec![false; self.parts.len()];
-        inside[i] = true;
         let mut out = Vec::new();
-        for c in i + 1..self.parts.len() {
-            if let Some(p) = self.parts[c].parent
-                && inside[p]
-            {
-                inside[c] = true;
-                out.push(c);
-            }
+        let mut stack: Vec<usize> = self.children(i).collect();
+        while let Some(c) = stack.pop() {
+            out.push(c);
+            stack.extend(self.children(c));
         }
+        out.sort_unstable();
         out
     }
 }
