@@ -72,7 +72,7 @@ fn regressor_form_does_not_allocate() {
     for model in models {
         let n = model.dof();
         let p = model.regressor_parameters().unwrap().len();
-        let mut e = model.evaluator();
+        let mut e = model.regressor_evaluator();
         let (mut c, mut y) = (DMatrix::zeros(n, n), DMatrix::zeros(n, p));
         let (q, qd, v, a) = (vec![0.3; n], vec![-0.7; n], vec![0.2; n], vec![1.1; n]);
         let before = allocations();

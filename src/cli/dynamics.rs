@@ -7,6 +7,7 @@ use super::EXIT_INPUT;
 use fpiac::engine::{Problem, ProblemKind, Source, Spans};
 use fpiac::models::{DomainError, Model};
 use nalgebra::DMatrix;
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `fpiac dynamics`.
@@ -50,8 +51,10 @@ struct Regressor {
 /// standard output, so the output is always valid JSON).
 pub fn main(args: DynamicsArgs) -> i32 {
     match evaluate(&args) {
-        Ok(json) => {
-            outln!("{json}");
+        Ok(values) => {
+            // like `outln!`, a closed standard output is not an error
+            let mut w = io::BufWriter::new(io::stdout().lock());
+            let _ = write_json(&mut w, &values).and_then(|()| w.flush());
             0
         }
         Err(Failure::Input(problem)) => {
@@ -101,7 +104,17 @@ fn not_finite(name: &str, values: &[f64], rows: usize) -> Option<String> {
     ))
 }
 
-fn evaluate(args: &DynamicsArgs) -> Result<String, Failure> {
+/// What `fpiac dynamics` prints, evaluated and checked finite.
+struct Values {
+    names: Vec<String>,
+    m: DMatrix<f64>,
+    h: Vec<f64>,
+    g: Vec<f64>,
+    c: Option<DMatrix<f64>>,
+    regressor: Option<Regressor>,
+}
+
+fn evaluate(args: &DynamicsArgs) -> Result<Values, Failure> {
     let file = args.model.display().to_string();
     let model = load_model(&args.model, &file)?;
     let problems = model.check_parameters();
@@ -115,6 +128,9 @@ fn evaluate(args: &DynamicsArgs) -> Result<String, Failure> {
             &file,
             format!("model {}", all.join("; ")),
         )));
+    }
+    if let Some(w) = model.size_warning() {
+        errln!("{w}");
     }
     let n = model.dof();
     let names = model.coordinates();
@@ -149,7 +165,12 @@ fn evaluate(args: &DynamicsArgs) -> Result<String, Failure> {
     };
     let mut m = DMatrix::zeros(n, n);
     let (mut h, mut g) = (vec![0.0; n], vec![0.0; n]);
-    let mut evaluator = model.evaluator();
+    // the regressor's workspace (n x n motion subspaces) only when asked for
+    let mut evaluator = if args.regressor {
+        model.regressor_evaluator()
+    } else {
+        model.evaluator()
+    };
     evaluator
         .mass_and_bias(&q, &qd, &mut m, &mut h)
         .map_err(outside)?;
@@ -185,7 +206,14 @@ fn evaluate(args: &DynamicsArgs) -> Result<String, Failure> {
     {
         return Err(Failure::NotFinite(message));
     }
-    Ok(to_json(&names, &m, &h, &g, c.as_ref(), regressor.as_ref()))
+    Ok(Values {
+        names,
+        m,
+        h,
+        g,
+        c,
+        regressor,
+    })
 }
 
 fn fail(p: Problem) -> Failure {
@@ -251,51 +279,63 @@ fn vector(
     Ok(v)
 }
 
-/// The JSON object; `{:?}` of an `f64` is its shortest round-trip form
-/// (`1.0`, `0.1`, `1e-20`), which JSON reads.
+/// Writes the JSON object to `w` as it goes (a 5,000-body robot's `M` and
+/// `C` are 1 GB of text, never held); `{:?}` of an `f64` is its shortest
+/// round-trip form (`1.0`, `0.1`, `1e-20`), which JSON reads.
 /// Every number is finite (checked before).
-fn to_json(
-    names: &[String],
-    m: &DMatrix<f64>,
-    h: &[f64],
-    g: &[f64],
-    c: Option<&DMatrix<f64>>,
-    regressor: Option<&Regressor>,
-) -> String {
-    let strings = |s: &[String]| {
-        let quoted: Vec<String> = s.iter().map(|n| json_string(n)).collect();
-        format!("[{}]", quoted.join(", "))
-    };
-    let list = |v: &mut dyn Iterator<Item = f64>| {
-        let items: Vec<String> = v.map(|x| format!("{x:?}")).collect();
-        format!("[{}]", items.join(", "))
-    };
-    let rows = |m: &DMatrix<f64>| {
-        let rows: Vec<String> = (0..m.nrows())
-            .map(|r| list(&mut (0..m.ncols()).map(|c| m[(r, c)])))
-            .collect();
-        format!("[{}]", rows.join(", "))
-    };
-    let mut out = format!(
-        "{{\"joints\": {}, \"M\": {}, \"h\": {}, \"g\": {}",
-        strings(names),
-        rows(m),
-        list(&mut h.iter().copied()),
-        list(&mut g.iter().copied())
-    );
-    if let Some(c) = c {
-        out.push_str(&format!(", \"C\": {}", rows(c)));
+fn write_json(w: &mut dyn Write, v: &Values) -> io::Result<()> {
+    write!(w, "{{\"joints\": ")?;
+    strings(w, &v.names)?;
+    write!(w, ", \"M\": ")?;
+    rows(w, &v.m)?;
+    write!(w, ", \"h\": ")?;
+    list(w, &mut v.h.iter().copied())?;
+    write!(w, ", \"g\": ")?;
+    list(w, &mut v.g.iter().copied())?;
+    if let Some(c) = &v.c {
+        write!(w, ", \"C\": ")?;
+        rows(w, c)?;
     }
-    if let Some(r) = regressor {
-        out.push_str(&format!(
-            ", \"Y\": {}, \"theta\": {}, \"theta_names\": {}",
-            rows(&r.y),
-            list(&mut r.theta.iter().copied()),
-            strings(&r.names)
-        ));
+    if let Some(r) = &v.regressor {
+        write!(w, ", \"Y\": ")?;
+        rows(w, &r.y)?;
+        write!(w, ", \"theta\": ")?;
+        list(w, &mut r.theta.iter().copied())?;
+        write!(w, ", \"theta_names\": ")?;
+        strings(w, &r.names)?;
     }
-    out.push('}');
-    out
+    writeln!(w, "}}")
+}
+
+/// `["a", "b"]`.
+fn strings(w: &mut dyn Write, s: &[String]) -> io::Result<()> {
+    write!(w, "[")?;
+    for (i, n) in s.iter().enumerate() {
+        let sep = if i == 0 { "" } else { ", " };
+        write!(w, "{sep}{}", json_string(n))?;
+    }
+    write!(w, "]")
+}
+
+/// `[1.0, 2.5]`.
+fn list(w: &mut dyn Write, v: &mut dyn Iterator<Item = f64>) -> io::Result<()> {
+    write!(w, "[")?;
+    for (i, x) in v.enumerate() {
+        let sep = if i == 0 { "" } else { ", " };
+        write!(w, "{sep}{x:?}")?;
+    }
+    write!(w, "]")
+}
+
+/// `[[row 0], [row 1]]`.
+fn rows(w: &mut dyn Write, m: &DMatrix<f64>) -> io::Result<()> {
+    write!(w, "[")?;
+    for r in 0..m.nrows() {
+        let sep = if r == 0 { "" } else { ", " };
+        write!(w, "{sep}")?;
+        list(w, &mut (0..m.ncols()).map(|c| m[(r, c)]))?;
+    }
+    write!(w, "]")
 }
 
 fn json_string(s: &str) -> String {

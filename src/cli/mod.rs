@@ -103,7 +103,11 @@ fn load_with(args: &GraphArgs, sets: &[String]) -> Result<Graph, LoadError> {
 
 /// `fpiac check`: the graph's schedule.
 fn check(graph: &GraphArgs) -> Result<(), error::CliError> {
-    let sim = load(graph)?.build()?;
+    let g = load(graph)?;
+    if let Some(w) = fpiac::run::big_graph_warning(&g) {
+        errln!("{w}");
+    }
+    let sim = g.build()?;
     for w in sim.stability_warnings() {
         errln!("{w}");
     }

@@ -244,6 +244,14 @@ pub trait Model: ModelObject + fmt::Debug + Send + Sync {
     /// prefix them with `model.`.
     fn check_parameters(&self) -> Vec<ParamProblem>;
 
+    /// A warning to print before the model is evaluated when its size makes
+    /// an evaluation slow or big (a URDF robot of thousands of bodies:
+    /// `BIG_ROBOT_BODIES` of the `urdf` module); `None`, the default,
+    /// for a model of a few coordinates.
+    fn size_warning(&self) -> Option<String> {
+        None
+    }
+
     /// The structure of `M(q)` (default [`MassStructure::General`]).
     #[inline]
     fn mass_structure(&self) -> MassStructure {
@@ -305,6 +313,13 @@ pub trait Dynamics: Model + Clone + 'static {
     /// evaluates (a block, when it is prepared); this is where a model may
     /// allocate.
     fn workspace(&self) -> Self::Workspace;
+
+    /// A workspace for [`Terms::Regressor`] as well, when the regressor
+    /// needs more room than the other terms (a URDF robot's `n x n` motion
+    /// subspaces); by default [`Dynamics::workspace`].
+    fn regressor_workspace(&self) -> Self::Workspace {
+        self.workspace()
+    }
 
     /// Writes the `terms` asked for at `(q, qd)` (`n` components each;
     /// `qd` is not read for [`Terms::Mass`]), using `workspace` (made by

@@ -17,6 +17,12 @@ pub trait ModelObject {
     /// (when it is prepared); this allocates.
     fn evaluator(&self) -> Box<dyn Evaluator>;
 
+    /// [`ModelObject::evaluator`] with a workspace for the regressor as
+    /// well ([`Dynamics::regressor_workspace`]): what a block that asks for
+    /// [`Terms::Regressor`] each cycle makes, so that the cycle does not
+    /// allocate.
+    fn regressor_evaluator(&self) -> Box<dyn Evaluator>;
+
     /// A boxed copy of this model.
     fn clone_box(&self) -> Box<dyn Model>;
 
@@ -33,6 +39,13 @@ impl<T: Dynamics> ModelObject for T {
         Box::new(Bound {
             model: self.clone(),
             workspace: self.workspace(),
+        })
+    }
+
+    fn regressor_evaluator(&self) -> Box<dyn Evaluator> {
+        Box::new(Bound {
+            model: self.clone(),
+            workspace: self.regressor_workspace(),
         })
     }
 

@@ -10,6 +10,7 @@
 //! the end, a fault or a stop requested through a [`StopFlag`], writes the
 //! CSV and the panels, and finishes the manifest. What it has to say goes
 //! through [`RunHooks`]: the lines of the report, a warning before a big
+//! graph is built ([`big_graph_warning`]), before a big
 //! log or for a block unstable at its period
 //! ([`Simulation::stability_warnings`]), the progress of the run. Every error is a [`RunError`], whose
 //! [`RunError::exit_code`] is the one table of exit codes.
@@ -41,12 +42,14 @@ pub mod manifest;
 mod options;
 #[cfg(unix)]
 pub mod signals;
+mod size;
 mod stop;
 #[cfg(feature = "cli")]
 mod terminal;
 
 pub use error::{EXIT_FAULT, EXIT_INPUT, EXIT_IO, RunError};
 pub use options::{BIG_LOG_BYTES, LogChoice, RunOptions, big_log_warning};
+pub use size::{BIG_GRAPH_BLOCKS, big_graph_warning, flat_blocks};
 pub use stop::{
     EngineStep, KernelStep, Stepper, Stop, StopFlag, TICK_EVERY, interrupted_message,
     run_until_stop, signal_exit_code, signal_name, written_note,
@@ -154,6 +157,9 @@ pub fn run<S: Stepper>(
     }
     let panels = panels_of(&mut graph, options.plots)?;
     let key = manifest::run_key(&graph, options.log, options.log_every);
+    if let Some(w) = big_graph_warning(&graph) {
+        hooks.warning(&w);
+    }
     let mut sim = graph.build()?;
     let mut stepper = make(&sim).map_err(|error| RunError::Structure {
         file: file.to_path_buf(),

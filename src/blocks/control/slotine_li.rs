@@ -274,7 +274,7 @@ impl Block for SlotineLi {
         let initial = self.model.regressor_parameters().unwrap_or_default();
         let np = initial.len();
         self.scratch = Some(Scratch {
-            evaluator: self.model.evaluator(),
+            evaluator: self.model.regressor_evaluator(),
             lambda: per_component(&self.lambda, n),
             kd: per_component(&self.kd, n),
             gamma: per_component(&self.gamma, np),

@@ -139,7 +139,9 @@ pub fn body_regressor(v: &Motion, vr: &Motion, ar: &Motion) -> [Force; PARAMETER
 /// up its path (`j_X_i^* Y_i`), each ancestor's `S_j` is moved down once,
 /// `i_X_j S_j = i_X_λ (λ_X_j S_j)` (`data.subspaces`), and
 /// `Y[j, i] = (i_X_j S_j)^T Y_i`: per pair of a body and an ancestor one
-/// motion transform and 10 dot products. Does not allocate.
+/// motion transform and 10 dot products. Does not allocate when `data`
+/// was made by [`RigidBodyTree::regressor_data`]; a workspace made by
+/// [`RigidBodyTree::data`] gets its `n x n` subspaces at the first call.
 pub fn regressor(
     tree: &RigidBodyTree,
     data: &mut TreeData,
@@ -150,6 +152,9 @@ pub fn regressor(
 ) {
     reference_pass(tree, data, qd, v, a, true);
     let n = tree.len();
+    if data.subspaces.len() < n * n {
+        data.subspaces.resize(n * n, Motion::zero());
+    }
     y.fill(0.0);
     for (i, b) in tree.bodies.iter().enumerate() {
         // i_X_j S_j for every ancestor-or-self j, from the parent's row

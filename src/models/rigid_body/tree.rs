@@ -81,8 +81,8 @@ pub struct RigidBodyTree {
 /// transform from the parent, velocity, acceleration, force, composite
 /// inertia, and the reference velocity and acceleration and the ancestors'
 /// motion subspaces of the regressor. Made
-/// once by [`RigidBodyTree::data`]; the algorithms do not
-/// allocate.
+/// once by [`RigidBodyTree::data`] (or [`RigidBodyTree::regressor_data`]
+/// for the regressor); the algorithms do not allocate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TreeData {
     /// `i_X_λ(q)` per body.
@@ -102,7 +102,9 @@ pub struct TreeData {
     pub ar: Vec<Motion>,
     /// `n x n`, row-major: entry `(i, j)` is `i_X_j S_j`, the motion
     /// subspace of an ancestor-or-self `j` of body `i` in `i`'s frame (the
-    /// regressor's; other entries are not read).
+    /// regressor's; other entries are not read). Empty unless made by
+    /// [`RigidBodyTree::regressor_data`]: 48 n^2 bytes, 1.2 GB for a chain
+    /// of 5,000 bodies, that only the regressor reads.
     pub subspaces: Vec<Motion>,
 }
 
@@ -128,7 +130,18 @@ impl RigidBodyTree {
             composite: vec![Inertia::zero(); n],
             vr: vec![Motion::zero(); n],
             ar: vec![Motion::zero(); n],
+            subspaces: Vec::new(),
+        }
+    }
+
+    /// A workspace for this tree with the regressor's `n x n` motion
+    /// subspaces ([`TreeData::subspaces`]) as well, so that
+    /// [`super::regressor::regressor`] does not allocate.
+    pub fn regressor_data(&self) -> TreeData {
+        let n = self.len();
+        TreeData {
             subspaces: vec![Motion::zero(); n * n],
+            ..self.data()
         }
     }
 

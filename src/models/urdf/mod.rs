@@ -3,6 +3,7 @@
 mod lines;
 mod load;
 mod physical;
+mod size;
 
 use super::rigid_body::spatial::Vec3;
 use super::rigid_body::{RigidBodyTree, TreeData, coriolis, crba, regressor, rnea};
@@ -14,6 +15,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 pub use load::{TreeError, TreeProblem};
+pub use size::BIG_ROBOT_BODIES;
 
 /// A fixed-base robot from a URDF file (docs/SPECIFICATION.md §4.4 extended): `M(q)` by
 /// the composite-rigid-body algorithm and `h(q, qd)` (Coriolis,
@@ -278,6 +280,11 @@ impl Model for Urdf {
         self.joints.clone()
     }
 
+    /// [`Urdf::size_warning`].
+    fn size_warning(&self) -> Option<String> {
+        Urdf::size_warning(self)
+    }
+
     /// `M` by CRBA, and [`Terms::InverseDynamics`] by one RNEA pass.
     fn mass_structure(&self) -> MassStructure {
         MassStructure::Recursive
@@ -312,6 +319,11 @@ impl Dynamics for Urdf {
     /// The tree's per-body data ([`RigidBodyTree::data`]).
     fn workspace(&self) -> TreeData {
         self.tree.data()
+    }
+
+    /// With the regressor's motion subspaces ([`RigidBodyTree::regressor_data`]).
+    fn regressor_workspace(&self) -> TreeData {
+        self.tree.regressor_data()
     }
 
     /// The transforms of `q` ([`RigidBodyTree::joint_transforms`]), then
