@@ -1,7 +1,8 @@
 //! Big inputs say what they cost before the work starts: a graph of
 //! `BIG_GRAPH_BLOCKS` blocks or more (`fpiac check`, `fpiac run`) and a URDF
-//! robot of `BIG_ROBOT_BODIES` bodies or more (`fpiac dynamics`) print a
-//! warning on standard error, and the command goes on. The inputs are
+//! robot of `BIG_ROBOT_BODIES` bodies or more (`fpiac dynamics`, and a
+//! graph whose plant holds it) print a warning on standard error, and the
+//! command goes on. The inputs are
 //! generated here, at the thresholds and one below.
 
 use fpiac::models::urdf::BIG_ROBOT_BODIES;
@@ -154,6 +155,53 @@ fn a_robot_of_many_bodies_is_announced_and_still_evaluated() {
         o.stderr.is_empty(),
         "{}",
         String::from_utf8_lossy(&o.stderr)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A graph file with one `Plant` of the star robot of `bodies` bodies
+/// (written by [`star`]), its input left unconnected.
+fn plant_graph(dir: &Path, bodies: usize) -> String {
+    star(dir, bodies);
+    let list = |v: &str| vec![v.to_string(); bodies].join(", ");
+    let actuated: Vec<String> = (0..bodies).map(|i| i.to_string()).collect();
+    let text = format!(
+        "(name: \"p\", dt: 0.001, duration: 0.002, blocks: {{\"plant\": {{\"Plant\": (model: {{\"Urdf\": (file: \"star{bodies}.urdf\")}}, actuated: [{}], q0: [{}], qd0: [{}])}}}}, wires: [])",
+        actuated.join(", "),
+        list("0.0"),
+        list("0.0")
+    );
+    let path = dir.join(format!("plant{bodies}.ron"));
+    std::fs::write(&path, text).unwrap();
+    path.display().to_string()
+}
+
+#[test]
+fn a_plant_of_a_robot_of_many_bodies_is_announced_before_the_graph_is_checked() {
+    let dir = temp_dir("plant");
+    let n = BIG_ROBOT_BODIES;
+    let o = fpiac(&["check", &plant_graph(&dir, n)]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.starts_with(&format!(
+            "warning: block `plant` (Plant), parameter `model`: `{}` has 1000 bodies (1 deep): M(q) and C(q, qd) are 8 MB each",
+            dir.join("star1000.urdf").display()
+        )),
+        "{stderr}"
+    );
+    // then the graph is checked as ever: its unconnected input is refused
+    let error = stderr.find("error: ").unwrap();
+    assert!(
+        stderr[error..].contains("input `plant.u` is not connected"),
+        "{stderr}"
+    );
+    assert_eq!(o.status.code(), Some(2));
+    // one body fewer: only the error
+    let o = fpiac(&["check", &plant_graph(&dir, n - 1)]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.starts_with("error: ") && !stderr.contains("warning"),
+        "{stderr}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

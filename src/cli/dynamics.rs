@@ -130,7 +130,7 @@ fn evaluate(args: &DynamicsArgs) -> Result<Values, Failure> {
         )));
     }
     if let Some(w) = model.size_warning() {
-        errln!("{w}");
+        errln!("warning: {w}");
     }
     let n = model.dof();
     let names = model.coordinates();

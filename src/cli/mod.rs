@@ -104,7 +104,8 @@ fn load_with(args: &GraphArgs, sets: &[String]) -> Result<Graph, LoadError> {
 /// `fpiac check`: the graph's schedule.
 fn check(graph: &GraphArgs) -> Result<(), error::CliError> {
     let g = load(graph)?;
-    if let Some(w) = fpiac::run::big_graph_warning(&g) {
+    let big = fpiac::run::big_graph_warning(&g);
+    for w in big.into_iter().chain(fpiac::run::size_warnings(&g)) {
         errln!("{w}");
     }
     let sim = g.build()?;

@@ -244,8 +244,8 @@ pub trait Model: ModelObject + fmt::Debug + Send + Sync {
     /// prefix them with `model.`.
     fn check_parameters(&self) -> Vec<ParamProblem>;
 
-    /// A warning to print before the model is evaluated when its size makes
-    /// an evaluation slow or big (a URDF robot of thousands of bodies:
+    /// A warning (without `warning: `) to print before the model is
+    /// evaluated when its size makes an evaluation slow or big (a URDF robot of thousands of bodies:
     /// `BIG_ROBOT_BODIES` of the `urdf` module); `None`, the default,
     /// for a model of a few coordinates.
     fn size_warning(&self) -> Option<String> {
@@ -388,6 +388,16 @@ pub(crate) fn check_model(model: &dyn Model, problems: &mut Vec<ParamProblem>) {
     for p in model.check_parameters() {
         problems.push(ParamProblem::new(format!("model.{}", p.param), p.message));
     }
+}
+
+/// The model's [`Model::size_warning`] as the warning of a block holding
+/// it in its `model` parameter ([`crate::engine::Block::size_warnings`]).
+pub(crate) fn model_size_warnings(model: &dyn Model) -> Vec<ParamProblem> {
+    model
+        .size_warning()
+        .map(|w| ParamProblem::new("model", w))
+        .into_iter()
+        .collect()
 }
 
 /// Problems for a list of 0-based coordinate indices of a model of `n`

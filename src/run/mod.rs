@@ -49,7 +49,7 @@ mod terminal;
 
 pub use error::{EXIT_FAULT, EXIT_INPUT, EXIT_IO, RunError};
 pub use options::{BIG_LOG_BYTES, LogChoice, RunOptions, big_log_warning};
-pub use size::{BIG_GRAPH_BLOCKS, big_graph_warning, flat_blocks};
+pub use size::{BIG_GRAPH_BLOCKS, big_graph_warning, flat_blocks, size_warnings};
 pub use stop::{
     EngineStep, KernelStep, Stepper, Stop, StopFlag, TICK_EVERY, interrupted_message,
     run_until_stop, signal_exit_code, signal_name, written_note,
@@ -157,7 +157,10 @@ pub fn run<S: Stepper>(
     }
     let panels = panels_of(&mut graph, options.plots)?;
     let key = manifest::run_key(&graph, options.log, options.log_every);
-    if let Some(w) = big_graph_warning(&graph) {
+    for w in big_graph_warning(&graph)
+        .into_iter()
+        .chain(size_warnings(&graph))
+    {
         hooks.warning(&w);
     }
     let mut sim = graph.build()?;

@@ -1,6 +1,7 @@
-//! The warning before a graph of very many blocks is checked and built
-//! ([`big_graph_warning`]), as [`super::big_log_warning`] is before a big
-//! log.
+//! The warnings before a graph of very many blocks is checked and built
+//! ([`big_graph_warning`]) and before blocks that are slow or big to
+//! evaluate are ([`size_warnings`]: a plant of a robot of thousands of
+//! bodies), as [`super::big_log_warning`] is before a big log.
 
 use crate::engine::{Graph, Node};
 
@@ -30,6 +31,37 @@ pub fn flat_blocks(graph: &Graph) -> usize {
             Node::Subsystem(s) => flat_blocks(&s.graph),
         })
         .sum()
+}
+
+/// The warnings of the blocks of `graph` (its subsystems' included, named
+/// by their dotted paths) that are slow or big to evaluate
+/// ([`crate::engine::Block::size_warnings`]), one line each, as
+/// `warning: block `plant` (Plant), parameter `model`: ...`.
+pub fn size_warnings(graph: &Graph) -> Vec<String> {
+    let mut out = Vec::new();
+    add_size_warnings(graph, "", &mut out);
+    out
+}
+
+fn add_size_warnings(graph: &Graph, prefix: &str, out: &mut Vec<String>) {
+    for b in &graph.blocks {
+        match &b.node {
+            Node::Block(block) => {
+                for p in block.size_warnings() {
+                    out.push(format!(
+                        "warning: block `{prefix}{}` ({}), parameter `{}`: {}",
+                        b.name,
+                        block.typetag_name(),
+                        p.param,
+                        p.message
+                    ));
+                }
+            }
+            Node::Subsystem(s) => {
+                add_size_warnings(&s.graph, &format!("{prefix}{}.", b.name), out);
+            }
+        }
+    }
 }
 
 /// The warning printed before a graph of [`BIG_GRAPH_BLOCKS`] blocks or

@@ -8,7 +8,7 @@ use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
 };
-use crate::models::{DomainError, Evaluator, Model, check_model};
+use crate::models::{DomainError, Evaluator, Model, check_model, model_size_warnings};
 use serde::{Deserialize, Serialize};
 
 /// PD control with gravity compensation (Takegaki and Arimoto, 1981), for a
@@ -91,6 +91,10 @@ impl Block for PdGravity {
             "u",
             Some(Signal::new(n, Kind::Force)),
         )])
+    }
+
+    fn size_warnings(&self) -> Vec<ParamProblem> {
+        model_size_warnings(self.model.as_ref())
     }
 
     fn check_parameters(&self) -> Vec<ParamProblem> {

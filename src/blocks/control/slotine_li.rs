@@ -8,7 +8,7 @@ use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
 };
-use crate::models::{DomainError, Evaluator, Model, check_model};
+use crate::models::{DomainError, Evaluator, Model, check_model, model_size_warnings};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
@@ -188,6 +188,10 @@ impl Block for SlotineLi {
             OutputPort::feedthrough("s", Some(Signal::new(n, Kind::Velocity))),
             OutputPort::state("theta", Some(Signal::new(self.parameters(), Kind::Scalar))),
         ])
+    }
+
+    fn size_warnings(&self) -> Vec<ParamProblem> {
+        model_size_warnings(self.model.as_ref())
     }
 
     fn check_parameters(&self) -> Vec<ParamProblem> {

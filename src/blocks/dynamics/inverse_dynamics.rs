@@ -14,6 +14,7 @@ use crate::linalg::{
 };
 use crate::models::{
     DomainError, Dynamics, HeldModel, Model, Terms, check_indices, check_model, constant_mass_into,
+    model_size_warnings,
 };
 use nalgebra::{DMatrix, Dim, Dyn};
 use serde::{Deserialize, Serialize};
@@ -525,6 +526,10 @@ impl Block for InverseDynamics {
             ));
         }
         Ok(out)
+    }
+
+    fn size_warnings(&self) -> Vec<ParamProblem> {
+        model_size_warnings(self.params.model.as_ref())
     }
 
     fn check_parameters(&self) -> Vec<ParamProblem> {

@@ -12,7 +12,7 @@ use crate::engine::{
     OutputPort, Outputs, ParamProblem, PortProblem, RunTime, RustType, Setup, Signal, Structure,
     StructureSource,
 };
-use crate::models::{Dynamics, HeldModel, Model, check_indices, check_model};
+use crate::models::{Dynamics, HeldModel, Model, check_indices, check_model, model_size_warnings};
 use nalgebra::Dyn;
 use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
@@ -467,6 +467,10 @@ impl Block for Plant {
             OutputPort::state("qd", Some(Signal::new(n, Kind::Velocity))),
             OutputPort::state("qdd", Some(Signal::new(n, Kind::Acceleration))),
         ])
+    }
+
+    fn size_warnings(&self) -> Vec<ParamProblem> {
+        model_size_warnings(self.params.model.as_ref())
     }
 
     fn check_parameters(&self) -> Vec<ParamProblem> {

@@ -175,6 +175,15 @@ pub trait Block: BlockClone + fmt::Debug + Send + Sync {
         Vec::new()
     }
 
+    /// What makes the block slow or big to evaluate (a model of thousands
+    /// of bodies), each problem naming the parameter and saying the cost.
+    /// Warned about before the graph is checked and built (`fpiac check`,
+    /// `fpiac run`), not refused. Asked of the block as loaded, before its
+    /// parameters are checked. Empty, the default.
+    fn size_warnings(&self) -> Vec<ParamProblem> {
+        Vec::new()
+    }
+
     /// Restores the initial state (cycle 0). Must not allocate. By default
     /// nothing (a block without state).
     fn reset(&mut self) {}

@@ -23,9 +23,10 @@ fn bytes(b: f64) -> String {
 
 impl Urdf {
     /// The warning printed before a robot of [`BIG_ROBOT_BODIES`] bodies
-    /// or more is evaluated: the number of bodies and the depth of the
-    /// tree, the memory of its matrices and the cost of one evaluation;
-    /// `None` for a smaller robot.
+    /// or more is evaluated (after `warning: ` or the block it is in): the
+    /// number of bodies and the depth of the tree, the memory of its
+    /// matrices and the cost of one evaluation, and a help line; `None`
+    /// for a smaller robot.
     pub fn size_warning(&self) -> Option<String> {
         let n = self.tree.len();
         if n < BIG_ROBOT_BODIES {
@@ -41,7 +42,7 @@ impl Urdf {
         let steps = depth.iter().sum::<usize>() as f64;
         let flops = nf.powi(3) / 3.0;
         Some(format!(
-            "warning: `{}` has {n} bodies ({deepest} deep): M(q) and C(q, qd) are {} each (8 n^2 bytes), the regressor Y with its workspace {} (128 n^2 bytes); one evaluation of M walks {steps:.1e} body-ancestor pairs, and a Plant or InverseDynamics that solves with M factorises it every cycle, n^3/3 = {flops:.1e} flops (about {:.1} s a cycle at 1 Gflop/s)\n  help: merge the links that need not move with `type=\"fixed\"` joints, which removes their bodies",
+            "`{}` has {n} bodies ({deepest} deep): M(q) and C(q, qd) are {} each (8 n^2 bytes), the regressor Y with its workspace {} (128 n^2 bytes); one evaluation of M walks {steps:.1e} body-ancestor pairs, and a Plant or InverseDynamics that solves with M factorises it every cycle, n^3/3 = {flops:.1e} flops (about {:.1} s a cycle at 1 Gflop/s)\n  help: merge the links that need not move with `type=\"fixed\"` joints, which removes their bodies",
             self.spec.file,
             bytes(8.0 * nf * nf),
             bytes(128.0 * nf * nf),
