@@ -103,7 +103,12 @@ fn load_with(args: &GraphArgs, sets: &[String]) -> Result<Graph, LoadError> {
 
 /// `fpiac check`: the graph's schedule.
 fn check(graph: &GraphArgs) -> Result<(), error::CliError> {
-    let sim = load(graph)?.build()?;
+    let g = load(graph)?;
+    let big = fpiac::run::big_graph_warning(&g);
+    for w in big.into_iter().chain(fpiac::run::size_warnings(&g)) {
+        errln!("{w}");
+    }
+    let sim = g.build()?;
     for w in sim.stability_warnings() {
         errln!("{w}");
     }

@@ -244,6 +244,14 @@ pub trait Model: ModelObject + fmt::Debug + Send + Sync {
     /// prefix them with `model.`.
     fn check_parameters(&self) -> Vec<ParamProblem>;
 
+    /// A warning (without `warning: `) to print before the model is
+    /// evaluated when its size makes an evaluation slow or big (a URDF robot of thousands of bodies:
+    /// `BIG_ROBOT_BODIES` of the `urdf` module); `None`, the default,
+    /// for a model of a few coordinates.
+    fn size_warning(&self) -> Option<String> {
+        None
+    }
+
     /// The structure of `M(q)` (default [`MassStructure::General`]).
     #[inline]
     fn mass_structure(&self) -> MassStructure {
@@ -305,6 +313,13 @@ pub trait Dynamics: Model + Clone + 'static {
     /// evaluates (a block, when it is prepared); this is where a model may
     /// allocate.
     fn workspace(&self) -> Self::Workspace;
+
+    /// A workspace for [`Terms::Regressor`] as well, when the regressor
+    /// needs more room than the other terms (a URDF robot's `n x n` motion
+    /// subspaces); by default [`Dynamics::workspace`].
+    fn regressor_workspace(&self) -> Self::Workspace {
+        self.workspace()
+    }
 
     /// Writes the `terms` asked for at `(q, qd)` (`n` components each;
     /// `qd` is not read for [`Terms::Mass`]), using `workspace` (made by
@@ -373,6 +388,16 @@ pub(crate) fn check_model(model: &dyn Model, problems: &mut Vec<ParamProblem>) {
     for p in model.check_parameters() {
         problems.push(ParamProblem::new(format!("model.{}", p.param), p.message));
     }
+}
+
+/// The model's [`Model::size_warning`] as the warning of a block holding
+/// it in its `model` parameter ([`crate::engine::Block::size_warnings`]).
+pub(crate) fn model_size_warnings(model: &dyn Model) -> Vec<ParamProblem> {
+    model
+        .size_warning()
+        .map(|w| ParamProblem::new("model", w))
+        .into_iter()
+        .collect()
 }
 
 /// Problems for a list of 0-based coordinate indices of a model of `n`

@@ -8,7 +8,7 @@ use crate::engine::{
     Block, Cycle, Fault, InputPort, Inputs, Kind, OutputPort, Outputs, ParamProblem, PortProblem,
     Setup, Signal,
 };
-use crate::models::{DomainError, Evaluator, Model, check_model};
+use crate::models::{DomainError, Evaluator, Model, check_model, model_size_warnings};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
@@ -190,6 +190,10 @@ impl Block for SlotineLi {
         ])
     }
 
+    fn size_warnings(&self) -> Vec<ParamProblem> {
+        model_size_warnings(self.model.as_ref())
+    }
+
     fn check_parameters(&self) -> Vec<ParamProblem> {
         let mut p = Vec::new();
         let n = self.model.dof();
@@ -274,7 +278,7 @@ impl Block for SlotineLi {
         let initial = self.model.regressor_parameters().unwrap_or_default();
         let np = initial.len();
         self.scratch = Some(Scratch {
-            evaluator: self.model.evaluator(),
+            evaluator: self.model.regressor_evaluator(),
             lambda: per_component(&self.lambda, n),
             kd: per_component(&self.kd, n),
             gamma: per_component(&self.gamma, np),
