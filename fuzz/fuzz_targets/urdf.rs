@@ -1,0 +1,10 @@
+//! The `urdf` entry (`fuzz/entries/urdf.rs`), whose documentation says what
+//! the input is; `tests/fuzz_corpora.rs` replays its corpus.
+#![no_main]
+
+#[path = "../entries/mod.rs"]
+mod entries;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    entries::urdf::run(data);
+});
