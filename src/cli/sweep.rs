@@ -13,9 +13,8 @@ use fpiac::progress::sweep_bar;
 use fpiac::run::manifest::{Manifest, describe, fingerprint, guard, manifest_path, overrides};
 use fpiac::run::{signal_exit_code, signal_name, signals};
 use fpiac::sweep::{
-    Axis, Checked, Ended, Grid, METRIC_NAMES, MapSpec, Outcome, ScaleKind, Shard, Status,
-    SweepOptions, SweepTable, check_points, header, journal_path, render_map, run_points,
-    shard_len,
+    Axis, Ended, Grid, METRIC_NAMES, MapSpec, Outcome, ScaleKind, Shard, Status, SweepOptions,
+    SweepTable, check_points, header, journal_path, render_map, run_points, shard_len,
 };
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -201,7 +200,9 @@ fn sweep(job: &Job<'_>) -> Result<(), CliError> {
     if !job.allow_invalid {
         let checked = check_points(&graph, &grid, job.opts.shard);
         if !checked.invalid.is_empty() {
-            return Err(CliError::Input(refusal(&checked, grid.len())));
+            return Err(CliError::Input(
+                checked.refusal(grid.len(), "`--allow-invalid`"),
+            ));
         }
     }
     let dir = job
@@ -375,43 +376,6 @@ fn check_map(grid: &Grid, (x, y, _): &(String, String, String)) -> Result<(), St
         ));
     }
     Ok(())
-}
-
-/// Invalid points shown in the refusal.
-const SHOWN_INVALID: usize = 10;
-
-/// The error of a sweep refused for its invalid points.
-fn refusal(c: &Checked, total: usize) -> String {
-    let how = if c.exhaustive {
-        format!(
-            "{} of {} grid points are invalid",
-            c.invalid.len(),
-            c.checked
-        )
-    } else {
-        format!(
-            "{} of the {} grid points checked (a sample of {total}) are invalid",
-            c.invalid.len(),
-            c.checked
-        )
-    };
-    let mut s = format!("{how}; nothing was run");
-    for p in c.invalid.iter().take(SHOWN_INVALID) {
-        s.push_str(&format!(
-            "\n  point {} ({}): {}",
-            p.index,
-            p.values.join(", "),
-            p.reason
-        ));
-    }
-    if c.invalid.len() > SHOWN_INVALID {
-        s.push_str(&format!(
-            "\n  ... and {} more",
-            c.invalid.len() - SHOWN_INVALID
-        ));
-    }
-    s.push_str("\n  help: narrow the grid to valid values, or add `--allow-invalid` to run them anyway (status `invalid` in sweep.csv)");
-    s
 }
 
 /// How a map looks: title, unit, colour scale.

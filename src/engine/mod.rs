@@ -106,6 +106,7 @@ mod text;
 
 pub use load::paths::{PathField, Resolved, from_str_in, normalize, relative_to, resolve_paths};
 pub use load::section::{SectionInfo, parse_section, registered_sections};
+pub use record::every::EveryLog;
 pub use record::log::{Recorder, SignalLog, write_atomically, write_number};
 pub use record::stream::{FLUSH_BYTES, FLUSH_INTERVAL, StreamLog, partial_path};
 pub use run::fault::{RunFault, all_below, round_time};
@@ -118,6 +119,7 @@ pub use system::block::{
     registered_blocks,
 };
 pub use system::compiled_form::{CompiledForm, GenericArg, RustType, StructureSource};
+pub use system::endpoint::{Endpoint, EndpointError};
 pub use system::graph::{Graph, NamedBlock, Node, Rate, Subsystem, Wire};
 pub use system::io::{Inputs, Outputs};
 pub use system::port::{InputPort, OutputPort};

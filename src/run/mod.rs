@@ -12,7 +12,8 @@
 //! through [`RunHooks`]: the lines of the report, a warning before a big
 //! log or for a block unstable at its period
 //! ([`Simulation::stability_warnings`]), the progress of the run. Every error is a [`RunError`], whose
-//! [`RunError::exit_code`] is the one table of exit codes.
+//! [`RunError::exit_code`] is the one table of exit codes. [`run_in_memory`]
+//! is the same run with the signals kept in memory and nothing written.
 //!
 //! The library never installs a signal handler: a command-line binary
 //! calls [`signals::install`] and passes [`signals::FLAG`]; a host program
@@ -38,6 +39,7 @@
 
 mod error;
 pub mod manifest;
+mod memory;
 mod options;
 #[cfg(unix)]
 pub mod signals;
@@ -46,6 +48,7 @@ mod stop;
 mod terminal;
 
 pub use error::{EXIT_FAULT, EXIT_INPUT, EXIT_IO, RunError};
+pub use memory::{MemoryRun, run_in_memory};
 pub use options::{BIG_LOG_BYTES, LogChoice, RunOptions, big_log_warning};
 pub use stop::{
     EngineStep, KernelStep, Stepper, Stop, StopFlag, TICK_EVERY, interrupted_message,

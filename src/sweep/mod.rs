@@ -28,7 +28,9 @@ pub use precheck::{
     AXIS_SAMPLE, Checked, EXHAUSTIVE_POINTS, InvalidPoint, check_points, points_to_check,
 };
 pub use row::{Outcome, Status, SweepRow};
-pub use run::{Ended, SweepOptions, header, metric_signals, run, run_points, shard_len};
+#[cfg(feature = "cli")]
+pub use run::run;
+pub use run::{Ended, SweepOptions, header, metric_signals, run_points, run_table, shard_len};
 pub use scale::{ColourScale, LogScaleError, ScaleKind, number};
 pub use table::{SweepTable, TableError, complete_prefix, push_record};
 pub use tap::{MetricsTap, TapHandle, Tapped, summary_metrics};

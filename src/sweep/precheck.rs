@@ -116,3 +116,45 @@ pub fn check_points(graph: &Graph, grid: &Grid, shard: Option<Shard>) -> Checked
         invalid,
     }
 }
+
+/// Invalid points named in [`Checked::refusal`].
+const SHOWN_INVALID: usize = 10;
+
+impl Checked {
+    /// The message of a sweep of `total` points refused for its invalid
+    /// points: how many, the first few with their values and reason, and
+    /// the help, which names the way to run them anyway (`allow`:
+    /// `` `--allow-invalid` `` on the command line).
+    pub fn refusal(&self, total: usize, allow: &str) -> String {
+        let how = if self.exhaustive {
+            format!(
+                "{} of {} grid points are invalid",
+                self.invalid.len(),
+                self.checked
+            )
+        } else {
+            format!(
+                "{} of the {} grid points checked (a sample of {total}) are invalid",
+                self.invalid.len(),
+                self.checked
+            )
+        };
+        let mut s = format!("{how}; nothing was run");
+        for p in self.invalid.iter().take(SHOWN_INVALID) {
+            s.push_str(&format!(
+                "\n  point {} ({}): {}",
+                p.index,
+                p.values.join(", "),
+                p.reason
+            ));
+        }
+        if self.invalid.len() > SHOWN_INVALID {
+            s.push_str(&format!(
+                "\n  ... and {} more",
+                self.invalid.len() - SHOWN_INVALID
+            ));
+        }
+        s.push_str(&format!("\n  help: narrow the grid to valid values, or add {allow} to run them anyway (status `invalid` in sweep.csv)"));
+        s
+    }
+}

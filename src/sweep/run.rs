@@ -10,6 +10,7 @@ use super::metrics::{METRIC_NAMES, MetricSignals, MetricsSpec};
 use super::row::{Outcome, SweepRow};
 use super::table::SweepTable;
 use crate::engine::{Graph, LoadError, ProblemKind, Simulation, round_time};
+#[cfg(feature = "cli")]
 use indicatif::ProgressBar;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
@@ -70,6 +71,9 @@ pub fn metric_signals(graph: &Graph) -> Result<MetricSignals, LoadError> {
 /// errors before anything runs; a point whose graph fails its checks gets
 /// the status `invalid`; a run-time fault gives `stopped`, with its cycle,
 /// time and reason, and metrics over the cycles recorded before it.
+/// (With the `cli` feature, which brings the progress bar; [`run_table`]
+/// is the same without it.)
+#[cfg(feature = "cli")]
 pub fn run(
     graph: &Graph,
     grid: &Grid,
@@ -77,17 +81,34 @@ pub fn run(
     progress: &ProgressBar,
 ) -> Result<SweepTable, LoadError> {
     progress.set_length(shard_len(grid.len(), opts.shard) as u64);
-    let mut rows = Vec::new();
     let threads = rayon::current_num_threads();
-    run_points(graph, grid, opts, threads, &|_| false, &|| false, |i, r| {
-        progress.inc(1);
+    let (table, _) = run_table(graph, grid, opts, threads, &|| false, || progress.inc(1))?;
+    Ok(table)
+}
+
+/// [`run`] on `threads` threads, calling `tick` once per finished run (on
+/// the calling thread) and stopping when `stop()` holds (see
+/// [`run_points`]): the table of the runs that finished, sorted by grid
+/// index (every point unless stopped), and how the sweep ended.
+pub fn run_table(
+    graph: &Graph,
+    grid: &Grid,
+    opts: &SweepOptions,
+    threads: usize,
+    stop: &(dyn Fn() -> bool + Sync),
+    mut tick: impl FnMut(),
+) -> Result<(SweepTable, Ended), LoadError> {
+    let mut rows = Vec::new();
+    let ended = run_points(graph, grid, opts, threads, &|_| false, stop, |i, r| {
+        tick();
         rows.push((i, r));
     })?;
     rows.sort_by_key(|r| r.0);
-    Ok(SweepTable {
+    let table = SweepTable {
         header: header(grid),
         rows: rows.into_iter().map(|r| r.1.fields()).collect(),
-    })
+    };
+    Ok((table, ended))
 }
 
 /// Number of grid indices of a grid of `len` points in `shard`.

@@ -104,21 +104,30 @@ impl Graph {
         dt: Option<f64>,
     ) -> Result<Graph, LoadError> {
         let mut g = Graph::load(path)?;
+        g.set_times(duration, dt)?;
+        g.set_all(sets)?;
+        Ok(g)
+    }
+
+    /// Overrides the simulated `duration` and the cycle time `dt` when
+    /// given, as `--duration` and `--dt` do: each must be a positive
+    /// finite number (the problem names the option). Nothing is changed
+    /// when one is refused.
+    pub fn set_times(&mut self, duration: Option<f64>, dt: Option<f64>) -> Result<(), LoadError> {
         let options: Vec<Problem> = [("--duration", duration), ("--dt", dt)]
             .into_iter()
-            .filter_map(|(option, v)| option_problem(&g.source.file, option, v?))
+            .filter_map(|(option, v)| option_problem(&self.source.file, option, v?))
             .collect();
         if !options.is_empty() {
             return Err(LoadError { problems: options });
         }
-        g.set_all(sets)?;
         if let Some(d) = duration {
-            g.duration = Some(d);
+            self.duration = Some(d);
         }
         if let Some(dt) = dt {
-            g.dt = Some(dt);
+            self.dt = Some(dt);
         }
-        Ok(g)
+        Ok(())
     }
 
     /// Sets each `(path, value, said)` of `sets` as [`Graph::set_said`]

@@ -133,6 +133,12 @@ impl SignalLog {
         )
     }
 
+    /// Every row, one after the other: `t` followed by every column (row
+    /// major, [`SignalLog::rows`] rows of `columns().len() + 1` values).
+    pub fn values(&self) -> &[f64] {
+        &self.data
+    }
+
     /// Row `r`: `t` followed by every column.
     pub fn row(&self, r: usize) -> &[f64] {
         let w = self.columns.len() + 1;

@@ -33,6 +33,19 @@ pub enum EndpointError {
     },
 }
 
+impl<'a> Endpoint<'a> {
+    /// Parses `text` (`block.port`, `block.port[i]`, `block.port[a..b]`).
+    ///
+    /// ```
+    /// use fpiac::engine::Endpoint;
+    /// let e = Endpoint::parse("controller.deformation.deformed[0]").unwrap();
+    /// assert_eq!((e.block, e.port, e.range), ("controller.deformation", "deformed", Some((0, 1))));
+    /// ```
+    pub fn parse(text: &'a str) -> Result<Endpoint<'a>, EndpointError> {
+        parse(text)
+    }
+}
+
 /// The forms of an endpoint, as the errors give them.
 const FORM: &str = "write `block.port`, `block.port[i]` or `block.port[a..b]`";
 
