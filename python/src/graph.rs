@@ -147,18 +147,21 @@ impl PyGraph {
             let done = run_in_memory(graph, &options, &mut stepper, &stop);
             (done, stepper.error)
         });
-        let done = done.map_err(|e| run_error(py, &e))?;
-        let log = done.sim.log().clone();
+        let mut done = done.map_err(|e| run_error(py, &e))?;
+        if let Err(Stop::Interrupted(_)) = done.outcome {
+            return Err(interrupt.unwrap_or_else(|| {
+                pyo3::exceptions::PyKeyboardInterrupt::new_err("the run was interrupted")
+            }));
+        }
+        // the log moves out of the simulation: no copy
+        let log = done.sim.take_log();
         let result = PyLog::new(log, Some(done.manifest)).with_report(done.summary, done.warnings);
         match done.outcome {
-            Ok(()) => Ok(result),
             Err(Stop::Fault(fault)) => {
                 let text = format!("{fault}");
                 Err(run_fault(py, &fault, text, result))
             }
-            Err(Stop::Interrupted(_)) => Err(interrupt.unwrap_or_else(|| {
-                pyo3::exceptions::PyKeyboardInterrupt::new_err("the run was interrupted")
-            })),
+            _ => Ok(result),
         }
     }
 

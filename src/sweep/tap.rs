@@ -172,6 +172,9 @@ impl Recorder for MetricsTap {
     fn memory(&self) -> Option<&SignalLog> {
         self.inner.memory()
     }
+    fn take_memory(&mut self) -> Option<SignalLog> {
+        self.inner.take_memory()
+    }
 
     fn clone_box(&self) -> Box<dyn Recorder> {
         self.inner.clone_box()

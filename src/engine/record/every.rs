@@ -50,6 +50,9 @@ impl Recorder for EveryLog {
     fn memory(&self) -> Option<&SignalLog> {
         Some(&self.log)
     }
+    fn take_memory(&mut self) -> Option<SignalLog> {
+        self.log.take_memory()
+    }
     fn clone_box(&self) -> Box<dyn Recorder> {
         Box::new(self.clone())
     }
@@ -74,5 +77,8 @@ mod tests {
         log.clear();
         log.record(9.0, &[1.0], &[(0, 1)]);
         assert_eq!(log.rows(), 1);
+        let taken = log.take_memory().map(|l| l.values().to_vec());
+        assert_eq!(taken, Some(vec![9.0, 1.0]));
+        assert_eq!((log.rows(), log.columns().len()), (0, 1));
     }
 }

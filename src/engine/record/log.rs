@@ -32,6 +32,11 @@ pub trait Recorder: std::fmt::Debug + Send {
     fn memory(&self) -> Option<&SignalLog> {
         None
     }
+    /// Moves the rows in memory out (leaving no rows), if this recorder
+    /// keeps them: the log of a finished run without a copy.
+    fn take_memory(&mut self) -> Option<SignalLog> {
+        None
+    }
     /// A recorder for a copy of the simulation. A recorder that cannot be
     /// copied (a file) gives an in-memory [`SignalLog`] with its columns.
     fn clone_box(&self) -> Box<dyn Recorder>;
@@ -59,6 +64,13 @@ impl Recorder for SignalLog {
     }
     fn memory(&self) -> Option<&SignalLog> {
         Some(self)
+    }
+    fn take_memory(&mut self) -> Option<SignalLog> {
+        let columns = self.columns.clone();
+        Some(std::mem::replace(
+            self,
+            SignalLog::with_capacity(columns, 0),
+        ))
     }
     fn clone_box(&self) -> Box<dyn Recorder> {
         Box::new(self.clone())

@@ -234,6 +234,13 @@ impl Simulation {
         self.log.memory().unwrap_or(&EMPTY_LOG)
     }
 
+    /// Moves the recorded signals out when they are kept in memory (an
+    /// empty log, with the columns, stays); an empty log otherwise. For a
+    /// host that keeps the log of a finished run without copying it.
+    pub fn take_log(&mut self) -> SignalLog {
+        self.log.take_memory().unwrap_or_default()
+    }
+
     /// The recorder (an in-memory [`SignalLog`] unless replaced).
     pub fn recorder(&self) -> &dyn Recorder {
         self.log.as_ref()
