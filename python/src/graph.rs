@@ -118,8 +118,8 @@ impl PyGraph {
     }
 
     /// Runs the graph as `fpiac run` does, keeping the signals in memory
-    /// (the GIL is released; Ctrl-C raises KeyboardInterrupt within about
-    /// 25 ms). `duration` and `dt` override the graph's (s), `log_every`
+    /// (the GIL is released; Ctrl-C raises KeyboardInterrupt: the run asks
+    /// Python for pending signals every 25 ms). `duration` and `dt` override the graph's (s), `log_every`
     /// keeps one cycle in N, `log` is None (the graph's `log`), "all" or
     /// "none". Returns the log; raises GraphError before the first cycle
     /// and RunFault (with the signals so far) on a run-time fault.
