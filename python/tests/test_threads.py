@@ -16,13 +16,13 @@ from conftest import FIG13
 def test_two_threads_at_once_give_the_sequential_values():
     g = fpiac.load(FIG13)
     h = fpiac.load(FIG13).set("desired.a", 5.0)
-    expected = [g.run(duration=100.0).values, h.run(duration=100.0).values]
+    expected = [g.run(duration=300.0).values, h.run(duration=300.0).values]
     got: list = [None, None]
     spans: list = [None, None]
 
     def work(i, graph):
         t0 = time.monotonic()
-        got[i] = graph.run(duration=100.0).values
+        got[i] = graph.run(duration=300.0).values
         spans[i] = (t0, time.monotonic())
 
     threads = [threading.Thread(target=work, args=(i, x)) for i, x in enumerate([g, h])]
@@ -42,7 +42,7 @@ def test_the_main_thread_runs_python_while_a_graph_runs():
 
     def work():
         t0 = time.monotonic()
-        g.run(duration=400.0, log="none")
+        g.run(duration=2000.0, log="none")
         took.append(time.monotonic() - t0)
         done.set()
 
