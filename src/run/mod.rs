@@ -13,7 +13,8 @@
 //! graph is built ([`big_graph_warning`]), before a big
 //! log or for a block unstable at its period
 //! ([`Simulation::stability_warnings`]), the progress of the run. Every error is a [`RunError`], whose
-//! [`RunError::exit_code`] is the one table of exit codes.
+//! [`RunError::exit_code`] is the one table of exit codes. [`run_in_memory`]
+//! is the same run with the signals kept in memory and nothing written.
 //!
 //! The library never installs a signal handler: a command-line binary
 //! calls [`signals::install`] and passes [`signals::FLAG`]; a host program
@@ -39,6 +40,7 @@
 
 mod error;
 pub mod manifest;
+mod memory;
 mod options;
 #[cfg(unix)]
 pub mod signals;
@@ -48,6 +50,7 @@ mod stop;
 mod terminal;
 
 pub use error::{EXIT_FAULT, EXIT_INPUT, EXIT_IO, RunError};
+pub use memory::{MemoryRun, run_in_memory};
 pub use options::{BIG_LOG_BYTES, LogChoice, RunOptions, big_log_warning};
 pub use size::{BIG_GRAPH_BLOCKS, big_graph_warning, flat_blocks, size_warnings};
 pub use stop::{
