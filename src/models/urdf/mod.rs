@@ -113,7 +113,7 @@ pub enum UrdfError {
         source: urdf_rs::UrdfError,
     },
     /// The file's elements nest deeper than a URDF's do
-    /// ([`MAX_NESTING`](nesting::MAX_NESTING) levels); the XML parser is
+    /// (more than 64 levels); the XML parser is
     /// not asked to read it.
     #[error(
         "the URDF file `{file}` nests its elements more than {limit} levels deep at line {line}: a URDF nests a few (robot, link, visual, geometry, mesh)"
