@@ -20,8 +20,9 @@ fn options(out: &Path) -> RunOptions {
     }
 }
 
-/// The SIGINT disposition of this process (`SIG_DFL` unless someone
-/// installed a handler).
+/// The SIGINT disposition of this process (`SIG_DFL`, or `SIG_IGN` when the
+/// tests were started in the background by a shell without job control,
+/// unless someone installed a handler).
 fn sigint_handler() -> libc::sighandler_t {
     // SAFETY: querying (null new action) into a zeroed sigaction.
     unsafe {
@@ -34,6 +35,7 @@ fn sigint_handler() -> libc::sighandler_t {
 #[test]
 fn a_library_run_installs_no_signal_handler_and_says_what_fpiac_run_says() {
     let out = out_dir("lines");
+    let before = sigint_handler();
     let report = run(
         Path::new(GRAPH),
         &options(&out),
@@ -43,7 +45,9 @@ fn a_library_run_installs_no_signal_handler_and_says_what_fpiac_run_says() {
         &mut Quiet,
     )
     .unwrap();
-    assert_eq!(sigint_handler(), libc::SIG_DFL);
+    // unchanged by the run: no handler of fpiac's
+    assert_eq!(sigint_handler(), before);
+    assert!(before == libc::SIG_DFL || before == libc::SIG_IGN);
     assert_eq!(report.cycles, 500);
     assert_eq!(
         report.csv.as_deref(),
