@@ -21,17 +21,9 @@ fn temp_dir(name: &str) -> PathBuf {
     d
 }
 
-/// A small deterministic generator for the kill moments (xorshift64).
-struct Moments(u64);
-
-impl Moments {
-    fn next_ms(&mut self, lo: u64, hi: u64) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        lo + self.0 % (hi - lo)
-    }
-}
+#[path = "common/moments.rs"]
+mod moments;
+use moments::Moments;
 
 /// The files under `dir` by their final names (relative, sorted): not the
 /// temporaries that an atomic write renames (`.name.tmp-PID`).

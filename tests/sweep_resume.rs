@@ -38,17 +38,9 @@ fn run(out: &Path, extra: &[&str]) -> Output {
     sweep_command(out, extra).output().unwrap()
 }
 
-/// A small deterministic generator for the kill moments (xorshift64).
-struct Moments(u64);
-
-impl Moments {
-    fn next_ms(&mut self, lo: u64, hi: u64) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        lo + self.0 % (hi - lo)
-    }
-}
+#[path = "common/moments.rs"]
+mod moments;
+use moments::Moments;
 
 /// The rows of a journal (complete records only) are rows of `reference`.
 fn assert_journal_is_a_subset(journal: &Path, reference: &SweepTable) -> usize {

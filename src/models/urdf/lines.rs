@@ -40,7 +40,8 @@ pub fn link_line(text: &str, name: &str) -> Option<usize> {
     tag_start(text, "link", name).map(|at| line_of(text, at))
 }
 
-fn line_of(text: &str, at: usize) -> usize {
+/// The 1-based line of byte offset `at`.
+pub fn line_of(text: &str, at: usize) -> usize {
     text[..at].matches('\n').count() + 1
 }
 

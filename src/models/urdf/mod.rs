@@ -188,7 +188,7 @@ impl Urdf {
         if let Some(at) = nesting::too_deep(&text, nesting::MAX_NESTING) {
             return Err(UrdfError::Nesting {
                 file: file.clone(),
-                line: text[..at].matches('\n').count() + 1,
+                line: lines::line_of(&text, at),
                 limit: nesting::MAX_NESTING,
             });
         }
